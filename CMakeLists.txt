@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.16)
+
+# Release unless the user asks otherwise: the DEM hot loops are useless at -O0.
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SOFTIMPACT_WITH_FEM "Build the deal.II plate (fem/)" ON)
+# Developer switch: build only fem/ and tests/fem (the plate can be worked on while the rest is
+# being edited).
+option(SOFTIMPACT_FEM_ONLY "Build only fem/ and its tests" OFF)
+
+# deal.II must be found before project() so that it can seed the compiler cache variables.
+find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} /usr/lib/x86_64-linux-gnu/cmake/deal.II)
+set(_softimpact_build_type ${CMAKE_BUILD_TYPE})
+deal_ii_initialize_cached_variables()
+set(CMAKE_BUILD_TYPE ${_softimpact_build_type} CACHE STRING "Build type" FORCE)
+
+project(SoftImpact LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(OpenMP)
+find_package(GTest REQUIRED)
+find_package(Python3 COMPONENTS Interpreter)
+# Plots need Debian's matplotlib: prefer the system interpreter, which sees it.
+set(SOFTIMPACT_PYTHON "" CACHE FILEPATH "Python interpreter that imports matplotlib")
+if(NOT SOFTIMPACT_PYTHON)
+  foreach(cand /usr/bin/python3 ${Python3_EXECUTABLE})
+    if(EXISTS ${cand})
+      execute_process(COMMAND ${cand} -c "import matplotlib, numpy" RESULT_VARIABLE _rc
+                      OUTPUT_QUIET ERROR_QUIET)
+      if(_rc EQUAL 0)
+        set(SOFTIMPACT_PYTHON ${cand} CACHE FILEPATH "Python interpreter that imports matplotlib" FORCE)
+        break()
+      endif()
+    endif()
+  endforeach()
+endif()
+if(SOFTIMPACT_PYTHON)
+  message(STATUS "Plots with ${SOFTIMPACT_PYTHON}")
+else()
+  message(WARNING "No python3 with matplotlib found: figures will not be drawn")
+endif()
+
+# Strict warnings on our own code only.
+set(SOFTIMPACT_WARNINGS -Wall -Wextra -Wpedantic)
+
+enable_testing()
+if(SOFTIMPACT_FEM_ONLY)
+  add_subdirectory(fem)
+  add_subdirectory(tests/fem)
+  return()
+endif()
+add_subdirectory(dem)
+add_subdirectory(coupling)
+if(SOFTIMPACT_WITH_FEM AND EXISTS ${CMAKE_SOURCE_DIR}/fem/CMakeLists.txt)
+  add_subdirectory(fem)
+endif()
+add_subdirectory(apps)
+add_subdirectory(tests)

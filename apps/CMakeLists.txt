@@ -1,0 +1,25 @@
+# The command-line programs. parameters.cc is the only file here that includes deal.II (its
+# ParameterHandler reads the .prm/.json scene files).
+add_library(softimpact_app STATIC parameters.cc study.cc options.cc run_command.cc paper.cc sweep.cc)
+target_link_libraries(softimpact_app softimpact_coupling)
+target_compile_options(softimpact_app PRIVATE ${SOFTIMPACT_WARNINGS})
+deal_ii_setup_target(softimpact_app)
+if(SOFTIMPACT_PYTHON)
+  target_compile_definitions(softimpact_app PRIVATE SOFTIMPACT_PYTHON="${SOFTIMPACT_PYTHON}")
+endif()
+
+add_executable(softimpact softimpact.cc)
+target_link_libraries(softimpact softimpact_app)
+target_compile_options(softimpact PRIVATE ${SOFTIMPACT_WARNINGS})
+if(TARGET softimpact_fem)
+  target_link_libraries(softimpact softimpact_fem)
+  target_compile_definitions(softimpact PRIVATE SOFTIMPACT_HAVE_FEM)
+endif()
+deal_ii_setup_target(softimpact)
+
+# Plot scripts next to the binary: build/share/softimpact.
+file(GLOB _plots ${CMAKE_CURRENT_SOURCE_DIR}/plots/*.py)
+foreach(_p ${_plots})
+  get_filename_component(_n ${_p} NAME)
+  configure_file(${_p} ${CMAKE_BINARY_DIR}/share/softimpact/${_n} COPYONLY)
+endforeach()

@@ -1,0 +1,35 @@
+#pragma once
+// The subcommands of `softimpact`. Each takes the arguments after its name and returns the
+// exit code; bad input throws UsageError (exit 2).
+#include <string>
+#include <vector>
+
+namespace softimpact::app {
+
+using Args = std::vector<std::string>;
+
+int build_command(const Args& args);
+int run_command(const Args& args);
+int paper_command(const Args& args);
+int sweep_command(const Args& args);
+
+// Small option parser: --name value pairs and flags, with a clear error for anything else.
+class Options {
+public:
+  Options(const Args& args, const std::vector<std::string>& with_value,
+          const std::vector<std::string>& flags, int max_positional);
+  bool has(const std::string& name) const;
+  std::string get(const std::string& name, const std::string& fallback = "") const;
+  double get_double(const std::string& name, double fallback, double lo, double hi) const;
+  std::vector<int> get_int_list(const std::string& name, std::vector<int> fallback, int lo,
+                                int hi) const;
+  std::vector<double> get_double_list(const std::string& name, std::vector<double> fallback,
+                                      double lo, double hi) const;
+  const std::vector<std::string>& positional() const { return positional_; }
+
+private:
+  std::vector<std::pair<std::string, std::string>> values_;
+  std::vector<std::string> positional_;
+};
+
+} // namespace softimpact::app

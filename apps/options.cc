@@ -1,0 +1,97 @@
+#include "apps/commands.h"
+#include "apps/parameters.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+namespace softimpact::app {
+
+Options::Options(const Args& args, const std::vector<std::string>& with_value,
+                 const std::vector<std::string>& flags, int max_positional) {
+  auto listed = [](const std::vector<std::string>& v, const std::string& s) {
+    return std::find(v.begin(), v.end(), s) != v.end();
+  };
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a.rfind("--", 0) == 0) {
+      if (listed(with_value, a)) {
+        if (i + 1 >= args.size())
+          throw UsageError("option " + a + " needs a value");
+        values_.emplace_back(a, args[++i]);
+      } else if (listed(flags, a)) {
+        values_.emplace_back(a, "1");
+      } else {
+        std::string allowed;
+        for (const auto& o : with_value)
+          allowed += " " + o + " VALUE";
+        for (const auto& o : flags)
+          allowed += " " + o;
+        throw UsageError("unknown option '" + a +
+                         "'; allowed:" + (allowed.empty() ? " none" : allowed));
+      }
+    } else {
+      if (static_cast<int>(positional_.size()) >= max_positional)
+        throw UsageError("unexpected argument '" + a + "'");
+      positional_.push_back(a);
+    }
+  }
+}
+
+bool Options::has(const std::string& name) const {
+  for (const auto& [k, v] : values_)
+    if (k == name)
+      return true;
+  return false;
+}
+
+std::string Options::get(const std::string& name, const std::string& fallback) const {
+  std::string out = fallback;
+  for (const auto& [k, v] : values_)
+    if (k == name)
+      out = v;
+  return out;
+}
+
+static double parse_number(const std::string& name, const std::string& s, double lo, double hi) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || *end != '\0' || !std::isfinite(v) || v < lo || v > hi) {
+    std::ostringstream o;
+    o << "option " << name << ": '" << s << "' is not a number in [" << lo << ", " << hi << "]";
+    throw UsageError(o.str());
+  }
+  return v;
+}
+
+double Options::get_double(const std::string& name, double fallback, double lo, double hi) const {
+  return has(name) ? parse_number(name, get(name), lo, hi) : fallback;
+}
+
+std::vector<double> Options::get_double_list(const std::string& name, std::vector<double> fallback,
+                                             double lo, double hi) const {
+  if (!has(name))
+    return fallback;
+  std::vector<double> out;
+  std::stringstream ss(get(name));
+  std::string item;
+  while (std::getline(ss, item, ','))
+    out.push_back(parse_number(name, item, lo, hi));
+  if (out.empty())
+    throw UsageError("option " + name + " needs a comma-separated list");
+  return out;
+}
+
+std::vector<int> Options::get_int_list(const std::string& name, std::vector<int> fallback, int lo,
+                                       int hi) const {
+  std::vector<int> out;
+  for (double v : get_double_list(name, {}, lo, hi)) {
+    if (v != std::floor(v))
+      throw UsageError("option " + name + ": " + std::to_string(v) + " is not a whole number");
+    out.push_back(static_cast<int>(v));
+  }
+  return has(name) ? out : fallback;
+}
+
+} // namespace softimpact::app

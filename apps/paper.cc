@@ -1,0 +1,241 @@
+// `softimpact paper`: the seven rigid-target runs of Table 1, their figures and a report that
+// checks the paper's seven statements (spec/model.md section 7) against our numbers.
+#include "apps/commands.h"
+#include "apps/parameters.h"
+#include "apps/study.h"
+#include "dem/io.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+namespace softimpact::app {
+
+namespace {
+
+struct PaperTest {
+  int id;
+  double speed, radius, alpha, mass, energy; // Table 1 (mass of test 2: 9301.3, see model.md)
+};
+
+const PaperTest table1[] = {
+    {1, 0.005, 23, 0.01, 9301.3, 0.116}, {2, 0.013, 23, 0.01, 9301.3, 0.786},
+    {3, 0.02, 23, 0.01, 9301.3, 1.86},   {4, 0.02, 9, 0.01, 714.8, 0.143},
+    {5, 0.02, 17, 0.01, 4111.7, 0.82},   {6, 0.005, 23, 0.9, 9301.3, 0.116},
+    {7, 0.02, 9, 0.9, 714.8, 0.143}};
+
+// Shape measures of one force history, read off the windowed curve.
+struct Shape {
+  double pulse = 0; // first contact to the end of the last window above 2 % of the peak
+  int maxima = 0;   // local maxima above 2 % of the peak: the oscillations
+};
+
+Shape shape_of(const coupling::ImpactResult& r) {
+  Shape s;
+  const auto& F = r.window_force;
+  const double floor = 0.02 * r.peak_force;
+  for (std::size_t k = 0; k < F.size(); ++k) {
+    if (F[k] > floor)
+      s.pulse = r.window_time[k] - r.first_contact;
+    const double prev = k > 0 ? F[k - 1] : 0.0, next = k + 1 < F.size() ? F[k + 1] : 0.0;
+    if (F[k] > floor && F[k] > prev && F[k] >= next)
+      ++s.maxima;
+  }
+  return s;
+}
+
+std::string yes_no(bool b) {
+  return b ? "**holds**" : "**does not hold**";
+}
+
+double rel(double a, double b) {
+  return std::abs(a - b) / std::max(std::abs(a), std::abs(b));
+}
+
+std::string report(const std::map<int, SummaryRow>& rows, const std::map<int, Shape>& shape,
+                   double window, const dem::CompactionReport& cube, double wall_total) {
+  std::ostringstream o;
+  o << std::setprecision(4);
+  auto has = [&](std::initializer_list<int> ids) {
+    for (int i : ids)
+      if (!rows.count(i))
+        return false;
+    return true;
+  };
+  auto R = [&](int i) -> const coupling::ImpactResult& { return rows.at(i).result; };
+  auto P = [&](int i) { return shape.at(i).pulse; };
+
+  o << "# Reproduction of French (2009), Table 1, on a rigid target\n\n"
+    << "Written by `softimpact paper`. Every number below comes from this run. Times are in "
+       "T_c, forces in K_moy r_moy, masses in M_moy; windows of "
+    << window << " T_c.\n\n";
+  o << "Compacted cube: solid fraction " << cube.core_solid_fraction << " in its core ("
+    << cube.solid_fraction << " over the whole box), " << cube.contacts_per_grain
+    << " contacts per grain, mean residual overlap " << cube.mean_overlap << " r_moy, "
+    << cube.steps << " compaction steps" << (cube.converged ? "" : " (NOT converged)") << ".\n\n";
+  o << "| test | R | v0 | alpha | grains | M_T (ours) | M_T (paper) | diff | E_inc | peak | "
+       "t_max | contact | pulse | maxima | rebound v | wall s |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [id, w] : rows) {
+    const PaperTest& t = table1[id - 1];
+    const auto& r = w.result;
+    o << "| " << id << " | " << t.radius << " | " << t.speed << " | " << t.alpha << " | "
+      << w.particles << " | " << r.total_mass << " | " << t.mass << " | " << std::showpos
+      << 100 * (r.total_mass / t.mass - 1) << std::noshowpos << " % | " << r.incident_energy
+      << " | " << r.peak_force << " | " << r.t_max << " | " << r.contact_time << " | "
+      << shape.at(id).pulse << " | " << shape.at(id).maxima << " | " << r.rebound_velocity << " | "
+      << r.wall_seconds << " |\n";
+  }
+  o << "\nDefinitions: *peak* is the largest window force; *t_max* runs from the first contact "
+       "to the end of that window; *contact* runs from the first to the last step with any "
+       "grain on the target; *pulse* from the first contact to the end of the last window above "
+       "2 % of the peak (grains that linger or bounce back after the bag has left make "
+       "*contact* long without load); *maxima* counts the local maxima of the windowed curve "
+       "above 2 % of the peak. Whole study: "
+    << wall_total << " s of wall time.\n\n";
+
+  o << "## The paper's statements\n\n";
+  // 1. Oscillations, more with longer contact.
+  if (rows.size() >= 3) {
+    std::vector<std::pair<double, int>> v;
+    for (const auto& [id, s] : shape)
+      v.emplace_back(s.pulse, s.maxima);
+    std::sort(v.begin(), v.end());
+    int concordant = 0, discordant = 0;
+    for (std::size_t a = 0; a < v.size(); ++a)
+      for (std::size_t b = a + 1; b < v.size(); ++b) {
+        if (v[b].second > v[a].second)
+          ++concordant;
+        else if (v[b].second < v[a].second)
+          ++discordant;
+      }
+    const int most = std::max_element(v.begin(), v.end(), [](auto& a, auto& b) {
+                       return a.second < b.second;
+                     })->second;
+    const bool ok = most >= 2 && concordant > discordant;
+    o << "1. *Curves oscillate, more so the longer the contact.* " << yes_no(ok) << ": up to "
+      << most << " maxima per curve; over pairs of tests ordered by pulse length, " << concordant
+      << " pairs have more maxima with the longer pulse, " << discordant << " fewer.\n";
+  }
+  if (has({1, 2, 3})) {
+    const bool shorter = P(1) > P(2) && P(2) > P(3);
+    const bool higher = R(1).peak_force < R(2).peak_force && R(2).peak_force < R(3).peak_force;
+    const double spread = std::max({R(1).t_max, R(2).t_max, R(3).t_max}) -
+                          std::min({R(1).t_max, R(2).t_max, R(3).t_max});
+    const bool same = spread <= window;
+    o << "2. *Faster impact (tests 1, 2, 3): shorter contact, higher peak, same T_max.* "
+      << yes_no(shorter && higher && same) << ": pulse " << P(1) << ", " << P(2) << ", " << P(3)
+      << " (" << (shorter ? "shorter" : "not monotone") << "); peak " << R(1).peak_force << ", "
+      << R(2).peak_force << ", " << R(3).peak_force << " (" << (higher ? "higher" : "not monotone")
+      << "); t_max " << R(1).t_max << ", " << R(2).t_max << ", " << R(3).t_max << " (spread "
+      << spread << (same ? " <= " : " > ") << "one window " << window << ").\n";
+  }
+  if (has({3, 4, 5})) {
+    const bool longer = P(4) < P(5) && P(5) < P(3);
+    const bool higher = R(4).peak_force < R(5).peak_force && R(5).peak_force < R(3).peak_force;
+    const bool later = R(4).t_max < R(5).t_max && R(5).t_max < R(3).t_max;
+    double shortest = 1e300;
+    for (const auto& [id, s] : shape)
+      shortest = std::min(shortest, s.pulse);
+    const bool dirac = P(4) <= shortest;
+    o << "3. *Larger bag (tests 4, 5, 3): longer contact, higher peak, later T_max; test 4 near "
+         "a Dirac pulse.* "
+      << yes_no(longer && higher && later && dirac) << ": pulse " << P(4) << ", " << P(5) << ", "
+      << P(3) << "; peak " << R(4).peak_force << ", " << R(5).peak_force << ", " << R(3).peak_force
+      << "; t_max " << R(4).t_max << ", " << R(5).t_max << ", " << R(3).t_max << "; test 4 has "
+      << (dirac ? "the" : "not the") << " shortest pulse of the study.\n";
+  }
+  if (has({1, 6, 4, 7})) {
+    const double a = rel(P(1), P(6)), b = rel(P(4), P(7));
+    o << "4. *Damping does not change the contact duration (1/6, 4/7).* "
+      << yes_no(a < 0.2 && b < 0.2) << " (within 20 %): pulse " << P(1) << " vs " << P(6) << " ("
+      << 100 * a << " %), " << P(4) << " vs " << P(7) << " (" << 100 * b
+      << " %); first-to-last-touch contact " << R(1).contact_time << " vs " << R(6).contact_time
+      << ", " << R(4).contact_time << " vs " << R(7).contact_time << ".\n";
+  }
+  if (has({4, 7}))
+    o << "5. *R = 9, v0 = 0.02: higher peak with low damping.* "
+      << yes_no(R(4).peak_force > R(7).peak_force) << ": " << R(4).peak_force << " (alpha 0.01) vs "
+      << R(7).peak_force << " (alpha 0.9).\n";
+  if (has({1, 6}))
+    o << "6. *R = 23, v0 = 0.005: high damping gives a later T_max and a higher peak.* "
+      << yes_no(R(6).t_max > R(1).t_max && R(6).peak_force > R(1).peak_force) << ": t_max "
+      << R(1).t_max << " (alpha 0.01) vs " << R(6).t_max << " (alpha 0.9); peak " << R(1).peak_force
+      << " vs " << R(6).peak_force << ".\n";
+  if (has({1, 6, 4, 7})) {
+    const double e = rel(R(1).incident_energy, R(4).incident_energy);
+    const double peaks = R(4).peak_force / R(1).peak_force;
+    const double pulses = P(1) / P(4);
+    const bool ok = e < 0.35 && (peaks > 2 || peaks < 0.5 || pulses > 2 || pulses < 0.5);
+    o << "7. *Incident energy alone does not fix the response.* " << yes_no(ok) << ": E_incident "
+      << R(1).incident_energy << " (test 1) vs " << R(4).incident_energy << " (test 4), " << 100 * e
+      << " % apart, yet the peak differs by a factor " << peaks << " and the pulse by a factor "
+      << pulses << ".\n";
+  }
+  o << "\nA statement that does not hold is reported as such: the model is not tuned to force "
+       "it. See docs/reproduction.md for the discussion of the construction choices that govern "
+       "each one.\n";
+  return o.str();
+}
+
+} // namespace
+
+int paper_command(const Args& args) {
+  const Options o(args, {"--out", "--tests", "--cache-dir", "--dt"}, {}, 0);
+  if (!o.has("--out"))
+    throw UsageError("--out DIR is required (softimpact paper --out DIR)");
+  const std::string dir = o.get("--out");
+  const std::vector<int> tests = o.get_int_list("--tests", {1, 2, 3, 4, 5, 6, 7}, 1, 7);
+  Scene base = default_scene();
+  if (o.has("--cache-dir"))
+    base.cache_directory = o.get("--cache-dir");
+  base.impact.dt = o.get_double("--dt", base.impact.dt, 1e-4, 10);
+  steps_per_window_or_throw(base.impact.window, base.impact.dt);
+  make_directory(dir);
+
+  const double t0 = wall_clock();
+  const dem::CompactedCube cube = obtain_cube(base, 23.0, true);
+  std::map<int, SummaryRow> rows;
+  std::map<int, Shape> shapes;
+  for (int id : tests) {
+    if (rows.count(id))
+      continue;
+    const PaperTest& t = table1[id - 1];
+    Scene s = base;
+    s.carve.radius = t.radius;
+    s.impact.speed = t.speed;
+    s.contact.alpha = t.alpha;
+    const dem::Impactor bag = obtain_impactor(s, &cube);
+    std::cerr << "test " << id << ": R = " << t.radius << ", v0 = " << t.speed
+              << ", alpha = " << t.alpha << ", " << bag.particles.size() << " grains\n";
+    SummaryRow row{
+        id, t.radius, t.speed, t.alpha, bag.particles.size(), bag.envelope_count, bag.joints.size(),
+        {}};
+    row.result = run_impact(s, bag, dir, RunFiles{true, true, "test" + std::to_string(id) + "_"},
+                            "test " + std::to_string(id));
+    shapes[id] = shape_of(row.result);
+    print_summary(row, s.units);
+    rows[id] = std::move(row);
+  }
+  std::vector<SummaryRow> list;
+  for (auto& [id, w] : rows)
+    list.push_back(w);
+  write_summary_csv(dir + "/summary.csv", list);
+  const double total = wall_clock() - t0;
+  dem::write_atomically(dir + "/report.md", [&](std::ostream& f) {
+    f << report(rows, shapes, base.impact.window, cube.report, total);
+  });
+  run_plot("plot_paper.py", {dir});
+  for (int id : tests)
+    run_plot("plot_loads.py",
+             {dir + "/test" + std::to_string(id) + "_rings.csv",
+              dir + "/test" + std::to_string(id) + "_loads.png", "test " + std::to_string(id)});
+  std::cout << "paper study: " << rows.size() << " tests in " << std::setprecision(3) << total
+            << " s; wrote " << dir << "/summary.csv, report.md, fig3a.png, fig3b.png, fig4.png\n";
+  return 0;
+}
+
+} // namespace softimpact::app

@@ -1,0 +1,282 @@
+#include "apps/parameters.h"
+
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <boost/property_tree/json_parser.hpp>
+#include <boost/property_tree/ptree.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+namespace softimpact::app {
+
+using dealii::ParameterHandler;
+namespace Patterns = dealii::Patterns;
+
+double PhysicalScales::time() const {
+  return std::sqrt(mass / stiffness);
+}
+double PhysicalScales::force() const {
+  return stiffness * length;
+}
+
+namespace {
+
+constexpr double big = std::numeric_limits<double>::max();
+
+void declare(ParameterHandler& prm) {
+  const Scene d;
+  auto num = [](double v) {
+    std::ostringstream o;
+    o.precision(12);
+    o << v;
+    return o.str();
+  };
+  prm.enter_subsection("Impactor");
+  prm.declare_entry("Radius", num(d.carve.radius), Patterns::Double(0.5, 1000),
+                    "R, mean radius of the bag, in r_moy (paper: 9, 17, 23)");
+  prm.declare_entry("Shell half width", num(d.carve.shell_half_width), Patterns::Double(0, 100),
+                    "e: grains with R + e - d > 0 are kept; the envelope is R - e <= d <= R + e");
+  prm.declare_entry("Joint tolerance", num(d.carve.joint_tolerance), Patterns::Double(0, 1),
+                    "gap below which two envelope grains count as touching (0: overlap only)");
+  prm.declare_entry("Radius spread", num(d.grains.radius_spread), Patterns::Double(0, 0.3),
+                    "standard deviation of the grain radius, in r_moy");
+  prm.declare_entry("Radius truncation", num(d.grains.radius_truncation), Patterns::Double(0.1, 5),
+                    "draws beyond this many deviations are redrawn");
+  prm.declare_entry("Seed", std::to_string(d.grains.seed), Patterns::Integer(0),
+                    "seed of the radius draws and grid jitter: the same seed gives the same bag");
+  prm.declare_entry("Particles file", "", Patterns::Anything(),
+                    "particles.csv of a bag to load instead of building one");
+  prm.declare_entry("Joints file", "", Patterns::Anything(),
+                    "joints.csv that goes with the particles file");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Compaction");
+  prm.declare_entry("Grains per side", "0", Patterns::Integer(0, 400),
+                    "the grid holds n^3 grains; 0: large enough for R (and for R = 23, so that "
+                    "every scene up to the paper's size shares the paper's cube)");
+  prm.declare_entry("Target overlap", num(d.compaction.target_overlap), Patterns::Double(1e-6, 0.1),
+                    "mean overlap per contact at which the growth stops, in r_moy");
+  prm.declare_entry("Damping ratio", num(d.compaction.alpha), Patterns::Double(0, 0.99),
+                    "contact damping while compacting");
+  prm.declare_entry("Drag", num(d.compaction.drag), Patterns::Double(0, 10),
+                    "global viscous drag rate while compacting, in 1/T_c");
+  prm.declare_entry("Max steps", std::to_string(d.compaction.max_steps), Patterns::Integer(1),
+                    "cap on the compaction steps");
+  prm.declare_entry("Cache directory", "", Patterns::Anything(),
+                    "where compacted cubes are kept (empty: $SOFTIMPACT_CACHE or "
+                    "~/.cache/softimpact)");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Contact");
+  prm.declare_entry("Damping ratio", num(d.contact.alpha), Patterns::Double(0, 0.99),
+                    "alpha of eq. 6 (paper: 0.01 or 0.9)");
+  prm.declare_entry("Stiffness", num(d.grains.stiffness), Patterns::Double(1e-6, 1e6),
+                    "K_i of every grain, in K_moy");
+  prm.declare_entry("Repulsive only", "false", Patterns::Bool(),
+                    "false: the paper's law as written (the dashpot may pull at the end of a "
+                    "damped contact); true: a contact force never pulls");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Run");
+  prm.declare_entry("Impact speed", num(d.impact.speed), Patterns::Double(0, 10),
+                    "|v0|, in r_moy / T_c (paper: 0.005, 0.013, 0.02)");
+  prm.declare_entry("Initial gap", num(d.impact.gap), Patterns::Double(0, 1e6),
+                    "h0 = R + gap: height of the bag centre at t = 0, in r_moy");
+  prm.declare_entry("Time step", num(d.impact.dt), Patterns::Double(1e-6, 10), "dt, in T_c");
+  prm.declare_entry("Allow unstable time step", "false", Patterns::Bool(),
+                    "run even when dt exceeds the estimated critical step (to study failure)");
+  prm.declare_entry("Force window", num(d.impact.window), Patterns::Double(1e-6, 1e9),
+                    "Delta T of the force average, in T_c; a whole multiple of the time step");
+  prm.declare_entry("Stop time after release", num(d.impact.stop_after_release),
+                    Patterns::Double(1e-6, 1e9),
+                    "Delta T_arret: stop once the target felt no force for this long");
+  prm.declare_entry("Max steps", std::to_string(d.impact.max_steps), Patterns::Integer(1),
+                    "cap on the impact steps");
+  prm.declare_entry("Output directory", d.output_directory, Patterns::Anything(),
+                    "where the run writes its files");
+  prm.declare_entry("Target", d.target, Patterns::Selection("rigid plane"),
+                    "what the bag hits (the deal.II plate joins with the coupling issue)");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Load map");
+  prm.declare_entry("Ring width", num(d.loads.ring_width), Patterns::Double(1e-3, 1e6),
+                    "width of the rings around the impact axis, in r_moy");
+  prm.declare_entry("Rings", "0", Patterns::Integer(0, 100000),
+                    "number of rings (0: enough to cover 2 (R + e))");
+  prm.declare_entry("Cell size", num(d.loads.cell), Patterns::Double(1e-3, 1e6),
+                    "side of the x-y grid cells, in r_moy");
+  prm.declare_entry("Cells per side", "0", Patterns::Integer(0, 10000),
+                    "grid cells per side (0: enough to cover 4 (R + e))");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Units");
+  prm.declare_entry("Length", "0", Patterns::Double(0, big),
+                    "r_moy in m; 0 for a non-dimensional run (then all three are 0)");
+  prm.declare_entry("Mass", "0", Patterns::Double(0, big), "M_moy in kg");
+  prm.declare_entry("Stiffness", "0", Patterns::Double(0, big), "K_moy in N/m");
+  prm.leave_subsection();
+}
+
+std::string info_of(const dealii::ExceptionBase& e) {
+  std::ostringstream o;
+  e.print_info(o);
+  // deal.II spreads the message over indented lines; one line reads better in a terminal.
+  std::string s, word;
+  std::istringstream in(o.str());
+  while (in >> word)
+    s += (s.empty() ? "" : " ") + word;
+  return s;
+}
+
+Scene extract(ParameterHandler& prm) {
+  Scene s;
+  prm.enter_subsection("Impactor");
+  s.carve.radius = prm.get_double("Radius");
+  s.carve.shell_half_width = prm.get_double("Shell half width");
+  s.carve.joint_tolerance = prm.get_double("Joint tolerance");
+  s.grains.radius_spread = prm.get_double("Radius spread");
+  s.grains.radius_truncation = prm.get_double("Radius truncation");
+  s.grains.seed = static_cast<std::uint64_t>(prm.get_integer("Seed"));
+  s.particles_file = prm.get("Particles file");
+  s.joints_file = prm.get("Joints file");
+  prm.leave_subsection();
+  prm.enter_subsection("Compaction");
+  s.compaction.grains_per_side = prm.get_integer("Grains per side");
+  s.compaction.target_overlap = prm.get_double("Target overlap");
+  s.compaction.alpha = prm.get_double("Damping ratio");
+  s.compaction.drag = prm.get_double("Drag");
+  s.compaction.max_steps = prm.get_integer("Max steps");
+  s.cache_directory = prm.get("Cache directory");
+  prm.leave_subsection();
+  prm.enter_subsection("Contact");
+  s.contact.alpha = prm.get_double("Damping ratio");
+  s.grains.stiffness = prm.get_double("Stiffness");
+  s.contact.min_force =
+      prm.get_bool("Repulsive only") ? 0.0 : -std::numeric_limits<double>::infinity();
+  prm.leave_subsection();
+  prm.enter_subsection("Run");
+  s.impact.speed = prm.get_double("Impact speed");
+  s.impact.gap = prm.get_double("Initial gap");
+  s.impact.dt = prm.get_double("Time step");
+  s.impact.allow_unstable_dt = prm.get_bool("Allow unstable time step");
+  s.impact.window = prm.get_double("Force window");
+  s.impact.stop_after_release = prm.get_double("Stop time after release");
+  s.impact.max_steps = prm.get_integer("Max steps");
+  s.output_directory = prm.get("Output directory");
+  s.target = prm.get("Target");
+  prm.leave_subsection();
+  prm.enter_subsection("Load map");
+  s.loads.ring_width = prm.get_double("Ring width");
+  s.loads.rings = prm.get_integer("Rings");
+  s.loads.cell = prm.get_double("Cell size");
+  s.loads.cells_per_side = prm.get_integer("Cells per side");
+  prm.leave_subsection();
+  prm.enter_subsection("Units");
+  s.units.length = prm.get_double("Length");
+  s.units.mass = prm.get_double("Mass");
+  s.units.stiffness = prm.get_double("Stiffness");
+  prm.leave_subsection();
+  return s;
+}
+
+// Checks that tie several entries together, which the patterns cannot express.
+void cross_check(const Scene& s, const std::string& where) {
+  auto fail = [&](const std::string& m) { throw UsageError(where + ": " + m); };
+  const double q = s.impact.window / s.impact.dt;
+  if (std::abs(q - std::round(q)) > 1e-9 * q)
+    fail("Run/Force window = " + std::to_string(s.impact.window) +
+         " must be a whole multiple of Run/Time step = " + std::to_string(s.impact.dt));
+  if (s.carve.shell_half_width >= s.carve.radius)
+    fail("Impactor/Shell half width = " + std::to_string(s.carve.shell_half_width) +
+         " must be smaller than Impactor/Radius = " + std::to_string(s.carve.radius));
+  if (s.grains.radius_spread * s.grains.radius_truncation >= 0.9)
+    fail("Impactor/Radius spread x Radius truncation = " +
+         std::to_string(s.grains.radius_spread * s.grains.radius_truncation) +
+         " must stay below 0.9 so that every radius is positive");
+  const int set = (s.units.length > 0) + (s.units.mass > 0) + (s.units.stiffness > 0);
+  if (set != 0 && set != 3)
+    fail("Units: set all of Length, Mass and Stiffness (> 0) or none of them");
+  if (s.particles_file.empty() != s.joints_file.empty())
+    fail("Impactor/Particles file and Joints file go together: set both or neither");
+}
+
+} // namespace
+
+// JSON scenes are turned into .prm text first, so that a bad value gets the same message as in
+// a .prm file (deal.II's own JSON reader does not name the entry). Objects are subsections,
+// strings or numbers are entries.
+void json_to_prm(const boost::property_tree::ptree& node, const std::string& indent,
+                 std::ostringstream& out) {
+  for (const auto& [key, child] : node) {
+    if (key.empty())
+      throw UsageError("JSON arrays are not parameters (near '" + child.data() + "')");
+    if (child.empty()) {
+      out << indent << "set " << key << " = " << child.data() << "\n";
+    } else {
+      out << indent << "subsection " << key << "\n";
+      json_to_prm(child, indent + "  ", out);
+      out << indent << "end\n";
+    }
+  }
+}
+
+Scene default_scene() {
+  ParameterHandler prm;
+  declare(prm);
+  return extract(prm);
+}
+
+Scene read_scene(const std::string& path) {
+  {
+    std::ifstream probe(path);
+    if (!probe)
+      throw UsageError("cannot open the parameter file '" + path + "'");
+  }
+  const bool json = path.size() > 5 && path.substr(path.size() - 5) == ".json";
+  const bool prm_ext = path.size() > 4 && path.substr(path.size() - 4) == ".prm";
+  if (!json && !prm_ext)
+    throw UsageError("parameter file '" + path + "' must end in .prm or .json");
+  ParameterHandler prm;
+  declare(prm);
+  try {
+    if (json) {
+      boost::property_tree::ptree tree;
+      try {
+        boost::property_tree::read_json(path, tree);
+      } catch (const boost::property_tree::json_parser_error& e) {
+        throw UsageError("in parameter file '" + path + "': line " + std::to_string(e.line()) +
+                         ": " + e.message());
+      }
+      std::ostringstream text;
+      json_to_prm(tree, "", text);
+      std::istringstream in(text.str());
+      prm.parse_input(in, path + " (as .prm)");
+    } else {
+      prm.parse_input(path);
+    }
+  } catch (const UsageError&) {
+    throw;
+  } catch (const dealii::ExceptionBase& e) {
+    throw UsageError("in parameter file '" + path + "': " + info_of(e) +
+                     "\n(`softimpact parameters` lists every entry with its allowed values)");
+  } catch (const std::exception& e) {
+    throw UsageError("in parameter file '" + path + "': " + e.what());
+  }
+  Scene s = extract(prm);
+  cross_check(s, "in parameter file '" + path + "'");
+  return s;
+}
+
+std::string documented_parameters() {
+  ParameterHandler prm;
+  declare(prm);
+  std::ostringstream o;
+  prm.print_parameters(o, ParameterHandler::OutputStyle::PRM);
+  return o.str();
+}
+
+} // namespace softimpact::app

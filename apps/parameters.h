@@ -1,0 +1,50 @@
+#pragma once
+// A scene described by a parameter file (deal.II ParameterHandler .prm, or .json). The parsing
+// lives here, outside dem/, so the DEM core never sees deal.II.
+#include "coupling/impact_run.h"
+#include "coupling/load_map.h"
+#include "dem/forces.h"
+#include "dem/impactor_builder.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace softimpact::app {
+
+// Bad user input: the message names the parameter (or file and line) and what is allowed.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Optional physical scales; all zero for a non-dimensional run.
+struct PhysicalScales {
+  double length = 0;    // r_moy [m]
+  double mass = 0;      // M_moy [kg]
+  double stiffness = 0; // K_moy [N/m]
+  bool active() const { return length > 0; }
+  double time() const;  // T_c [s]
+  double force() const; // K_moy r_moy [N]
+};
+
+struct Scene {
+  dem::GrainParameters grains;
+  dem::CompactionParameters compaction; // grains_per_side 0: sized for the study
+  dem::CarveParameters carve;
+  dem::ContactModel contact;
+  coupling::ImpactParameters impact;
+  coupling::LoadMapParameters loads; // rings 0 / cells 0: sized from the bag
+  PhysicalScales units;
+  std::string particles_file, joints_file; // load a bag instead of building one
+  std::string cache_directory;             // empty: $SOFTIMPACT_CACHE or ~/.cache/softimpact
+  std::string output_directory = "softimpact-out";
+  std::string target = "rigid plane";
+};
+
+// Reads a .prm or .json scene file; throws UsageError with a clear message.
+Scene read_scene(const std::string& path);
+// The defaults (paper's test 3), as a scene.
+Scene default_scene();
+// Every entry with its type, range and documentation, in .prm form.
+std::string documented_parameters();
+
+} // namespace softimpact::app

@@ -1,0 +1,47 @@
+"""Space-time picture of the load on the target: window-averaged force per ring around the
+impact axis, against time.
+
+usage: plot_loads.py RINGS_CSV OUT_PNG TITLE
+"""
+import csv
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def main(path, out, title):
+    rows = list(csv.DictReader(open(path)))
+    if not rows:
+        return
+    times = sorted({float(r["t"]) for r in rows})
+    rings = sorted({int(r["ring"]) for r in rows})
+    width = float(rows[0]["r_outer"]) - float(rows[0]["r_inner"])
+    p = np.zeros((len(rings), len(times)))
+    ti = {t: i for i, t in enumerate(times)}
+    for r in rows:
+        p[int(r["ring"]), ti[float(r["t"])]] = float(r["pressure"])
+    used = np.nonzero(p.max(axis=1) > 0)[0]
+    top = (used.max() + 2) if used.size else len(rings)
+    dt = times[0]
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    im = ax.imshow(p[:top], origin="lower", aspect="auto", cmap="viridis",
+                   extent=[0, times[-1], 0, top * width], interpolation="nearest")
+    fig.colorbar(im, ax=ax, label="mean pressure (K_moy / r_moy), window-averaged")
+    ax.set_xlabel("t (T_c), windows of %g" % dt)
+    ax.set_ylabel("distance from the impact axis (r_moy)")
+    ax.set_title("Load on the target in space and time: " + title)
+    fig.tight_layout()
+    tmp = out + ".tmp.png"
+    fig.savefig(tmp, dpi=110)
+    os.replace(tmp, out)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 4:
+        sys.exit(__doc__)
+    main(*sys.argv[1:])

@@ -1,0 +1,92 @@
+// `softimpact run` and `softimpact build`: one scene from a parameter file.
+#include "apps/commands.h"
+#include "apps/parameters.h"
+#include "apps/study.h"
+#include "dem/io.h"
+
+#include <iostream>
+
+namespace softimpact::app {
+
+namespace {
+
+Scene scene_from(const Options& o) {
+  return o.positional().empty() ? default_scene() : read_scene(o.positional()[0]);
+}
+
+void check_scene_files(const Scene& s) {
+  if (!s.particles_file.empty()) {
+    // Read now so that a bad file fails before any output is made.
+    const auto p = dem::read_particles_csv(s.particles_file);
+    dem::read_joints_csv(s.joints_file, p);
+  }
+}
+
+} // namespace
+
+int build_command(const Args& args) {
+  const Options o(args, {"--out", "--cache-dir"}, {}, 1);
+  Scene s = scene_from(o);
+  if (o.has("--cache-dir"))
+    s.cache_directory = o.get("--cache-dir");
+  if (!o.has("--out"))
+    throw UsageError("--out DIR is required");
+  const std::string dir = o.get("--out");
+  check_scene_files(s);
+  dem::Impactor bag;
+  dem::CompactedCube cube;
+  if (s.particles_file.empty()) {
+    cube = obtain_cube(s, s.carve.radius, true);
+    bag = obtain_impactor(s, &cube);
+  } else {
+    bag = obtain_impactor(s, nullptr);
+  }
+  make_directory(dir);
+  dem::write_atomically(dir + "/particles.csv",
+                        [&](std::ostream& f) { dem::write_particles_csv(f, bag.particles); });
+  dem::write_atomically(dir + "/joints.csv",
+                        [&](std::ostream& f) { dem::write_joints_csv(f, bag.joints); });
+  dem::write_atomically(dir + "/bag.vtu",
+                        [&](std::ostream& f) { dem::write_vtu(f, bag.particles, bag.joints); });
+  std::cout << "bag R = " << s.carve.radius << ": " << bag.particles.size() << " grains, "
+            << bag.envelope_count << " in the envelope, " << bag.joints.size()
+            << " joints, M_T = " << dem::total_mass(bag.particles);
+  if (s.particles_file.empty())
+    std::cout << "; cube solid fraction " << cube.report.core_solid_fraction;
+  std::cout << "\nwrote " << dir << "/particles.csv, joints.csv, bag.vtu\n";
+  return 0;
+}
+
+int run_command(const Args& args) {
+  const Options o(args, {"--out", "--cache-dir"}, {}, 1);
+  if (o.positional().empty())
+    throw UsageError("run needs a parameter file (softimpact run FILE.prm)");
+  Scene s = read_scene(o.positional()[0]);
+  if (o.has("--cache-dir"))
+    s.cache_directory = o.get("--cache-dir");
+  const std::string dir = o.get("--out", s.output_directory);
+  check_scene_files(s);
+  dem::CompactedCube cube;
+  if (s.particles_file.empty())
+    cube = obtain_cube(s, s.carve.radius, true);
+  const dem::Impactor bag = obtain_impactor(s, s.particles_file.empty() ? &cube : nullptr);
+  make_directory(dir);
+  SummaryRow row{0,
+                 s.carve.radius,
+                 s.impact.speed,
+                 s.contact.alpha,
+                 bag.particles.size(),
+                 bag.envelope_count,
+                 bag.joints.size(),
+                 {}};
+  row.result = run_impact(s, bag, dir, RunFiles{true, true, ""}, "impact");
+  write_summary_csv(dir + "/summary.csv", {row});
+  write_energy_csv(dir + "/energy.csv", row.result);
+  run_plot("plot_loads.py", {dir + "/rings.csv", dir + "/loads.png", "scene"});
+  print_summary(row, s.units);
+  std::cout << "wrote " << dir
+            << "/summary.csv, force.csv, energy.csv, rings.csv, grid.csv, loads.png\n";
+  return 0;
+}
+
+} // namespace softimpact::app

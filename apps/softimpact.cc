@@ -1,0 +1,90 @@
+// softimpact: the command-line front end. Thin: it parses, dispatches and reports; the
+// physics lives in dem/ and coupling/, the plate in fem/.
+#include "apps/commands.h"
+#include "apps/parameters.h"
+#include "apps/study.h"
+#include "coupling/impact_run.h"
+#include "dem/io.h"
+
+#ifdef SOFTIMPACT_HAVE_FEM
+#include "fem/plate_command.h"
+#endif
+
+#include <cstring>
+#include <iostream>
+
+namespace {
+
+const char* usage =
+    "usage: softimpact COMMAND [options]\n"
+    "  paper --out DIR [--tests 1,..,7] [--cache-dir D]\n"
+    "        the paper's seven rigid-target runs (Table 1): summary.csv, test<N>_force.csv,\n"
+    "        fig3a.png, fig3b.png, fig4.png, report.md and per-test load maps\n"
+    "  run FILE.prm|FILE.json [--out DIR]\n"
+    "        one scene described by a parameter file\n"
+    "  build [FILE.prm] --out DIR\n"
+    "        build (or rebuild from the cache) the scene's bag: particles.csv, joints.csv, "
+    "bag.vtu\n"
+    "  sweep --out DIR [--test N] [--dt LIST]\n"
+    "        one paper test at a range of time steps: error of the force history against the\n"
+    "        finest run versus wall time, up to where velocity Verlet fails\n"
+    "  parameters\n"
+    "        every parameter-file entry with its type, range, default and meaning\n"
+    "  plate FILE.prm\n"
+    "        the deal.II plate on its own (static, modal, transient); works under mpirun\n";
+
+} // namespace
+
+int main(int argc, char** argv) {
+  using namespace softimpact::app;
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") ||
+      !std::strcmp(argv[1], "help")) {
+    std::cout << usage;
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string cmd = argv[1];
+  if (cmd == "plate") {
+#ifdef SOFTIMPACT_HAVE_FEM
+    return softimpact::fem::plate_command(argc, argv);
+#else
+    std::cerr << "softimpact: this build has no deal.II plate (configure with "
+                 "SOFTIMPACT_WITH_FEM=ON)\n";
+    return 2;
+#endif
+  }
+  const Args args(argv + 2, argv + argc);
+  try {
+    if (cmd == "paper")
+      return paper_command(args);
+    if (cmd == "run")
+      return run_command(args);
+    if (cmd == "build")
+      return build_command(args);
+    if (cmd == "sweep")
+      return sweep_command(args);
+    if (cmd == "parameters") {
+      Options(args, {}, {}, 0);
+      std::cout << documented_parameters();
+      return 0;
+    }
+    std::cerr << "softimpact: unknown command '" << cmd
+              << "' (allowed: paper, run, build, sweep, parameters, plate)\n"
+              << usage;
+    return 2;
+  } catch (const UsageError& e) {
+    std::cerr << "softimpact " << cmd << ": " << e.what() << "\n";
+    return 2;
+  } catch (const softimpact::dem::InputError& e) {
+    std::cerr << "softimpact " << cmd << ": " << e.what() << "\n";
+    return 2;
+  } catch (const softimpact::coupling::BlowUpError& e) {
+    std::cerr << "softimpact " << cmd << ": " << e.what() << "\n";
+    return 3;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "softimpact " << cmd << ": " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "softimpact " << cmd << ": error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,316 @@
+#include "apps/study.h"
+
+#include "coupling/rigid_plane.h"
+#include "dem/io.h"
+#include "dem/system.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <unistd.h>
+
+namespace softimpact::app {
+
+namespace fs = std::filesystem;
+
+static double now_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+double wall_clock() {
+  return now_seconds();
+}
+
+void steps_per_window_or_throw(double window, double dt) {
+  try {
+    coupling::steps_per_window(window, dt);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+}
+
+int cube_grains_per_side(const Scene& s, double largest_radius) {
+  if (s.compaction.grains_per_side > 0)
+    return s.compaction.grains_per_side;
+  return dem::grains_per_side_for(std::max(largest_radius, 23.0), s.carve.shell_half_width);
+}
+
+void make_directory(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw UsageError("cannot create the output directory '" + dir + "': " + ec.message());
+}
+
+namespace {
+
+std::string cache_directory(const Scene& s) {
+  if (!s.cache_directory.empty())
+    return s.cache_directory;
+  if (const char* c = std::getenv("SOFTIMPACT_CACHE"); c && *c)
+    return c;
+  if (const char* h = std::getenv("HOME"); h && *h)
+    return std::string(h) + "/.cache/softimpact";
+  return ".softimpact-cache";
+}
+
+// Everything the compaction depends on, spelled out: the cache key and its check.
+std::string cube_key(const Scene& s, int n) {
+  std::ostringstream o;
+  o << std::setprecision(17) << "v2 seed=" << s.grains.seed << " spread=" << s.grains.radius_spread
+    << " trunc=" << s.grains.radius_truncation << " K=" << s.grains.stiffness << " n=" << n
+    << " overlap=" << s.compaction.target_overlap << " alpha=" << s.compaction.alpha
+    << " drag=" << s.compaction.drag << " growth=" << s.compaction.max_growth_rate
+    << " dt=" << s.compaction.dt << " max=" << s.compaction.max_steps;
+  return o.str();
+}
+
+std::string fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  std::ostringstream o;
+  o << std::hex << std::setw(16) << std::setfill('0') << h;
+  return o.str();
+}
+
+} // namespace
+
+dem::CompactedCube obtain_cube(const Scene& s, double largest_radius, bool verbose) {
+  dem::CompactionParameters c = s.compaction;
+  c.grains_per_side = cube_grains_per_side(s, largest_radius);
+  const std::string key = cube_key(s, c.grains_per_side);
+  const std::string dir = cache_directory(s);
+  const std::string path = dir + "/cube-" + fnv1a(key) + ".csv";
+  // The cube file is particles.csv with a first comment line: the key, then the report.
+  if (fs::exists(path)) {
+    const std::string head = dem::read_comment_line(path);
+    const auto bar = head.find(" | ");
+    if (bar != std::string::npos && head.substr(0, bar) == key) {
+      dem::CompactedCube cube;
+      std::istringstream rep(head.substr(bar + 3));
+      dem::CompactionReport& r = cube.report;
+      int conv = 0;
+      rep >> cube.side >> r.steps >> conv >> r.solid_fraction >> r.core_solid_fraction >>
+          r.mean_overlap >> r.contacts_per_grain >> r.growth;
+      if (rep) {
+        r.converged = conv != 0;
+        r.box_side = cube.side;
+        cube.grains = dem::read_particles_csv(path);
+        if (verbose)
+          std::cerr << "compacted cube: " << cube.grains.size() << " grains, from cache " << path
+                    << "\n";
+        return cube;
+      }
+    }
+    std::cerr << "warning: ignoring the unreadable cache file " << path << "\n";
+  }
+  if (verbose)
+    std::cerr << "compacting a cube of " << c.grains_per_side << "^3 grains (once; cached in "
+              << dir << ")\n";
+  ProgressLine line("compaction");
+  const double t0 = now_seconds();
+  dem::CompactedCube cube = dem::compact(s.grains, c, [&](long step, double) {
+    // The run ends on convergence, typically within a fifth of the step cap.
+    line.update(std::min(0.99, step / (0.2 * c.max_steps)), "step " + std::to_string(step));
+  });
+  line.finish();
+  const auto& r = cube.report;
+  if (verbose)
+    std::cerr << "compaction: " << r.steps << " steps in " << std::fixed << std::setprecision(1)
+              << now_seconds() - t0 << std::defaultfloat << std::setprecision(4)
+              << " s, solid fraction " << r.core_solid_fraction << " (core), " << r.solid_fraction
+              << " (whole box), " << r.contacts_per_grain << " contacts per grain, mean overlap "
+              << r.mean_overlap << (r.converged ? "" : "  [NOT converged: step cap reached]")
+              << "\n";
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  try {
+    dem::write_atomically(path, [&](std::ostream& o) {
+      o << "# " << key << " | " << std::setprecision(17) << cube.side << ' ' << r.steps << ' '
+        << int(r.converged) << ' ' << r.solid_fraction << ' ' << r.core_solid_fraction << ' '
+        << r.mean_overlap << ' ' << r.contacts_per_grain << ' ' << r.growth << "\n";
+      dem::write_particles_csv(o, cube.grains);
+    });
+  } catch (const std::exception& e) {
+    std::cerr << "warning: could not cache the compacted cube: " << e.what() << "\n";
+  }
+  return cube;
+}
+
+dem::Impactor obtain_impactor(const Scene& s, const dem::CompactedCube* cube) {
+  if (!s.particles_file.empty()) {
+    dem::Impactor imp;
+    imp.particles = dem::read_particles_csv(s.particles_file);
+    imp.joints = dem::read_joints_csv(s.joints_file, imp.particles);
+    for (auto e : imp.particles.envelope)
+      imp.envelope_count += e;
+    return imp;
+  }
+  return dem::carve(*cube, s.carve);
+}
+
+void write_force_csv(const std::string& path, const coupling::ImpactResult& r) {
+  dem::write_atomically(path, [&](std::ostream& o) {
+    o << "t,F\n" << std::setprecision(12);
+    for (std::size_t k = 0; k < r.window_time.size(); ++k)
+      o << r.window_time[k] << ',' << r.window_force[k] << '\n';
+  });
+}
+
+void write_energy_csv(const std::string& path, const coupling::ImpactResult& r) {
+  dem::write_atomically(path, [&](std::ostream& o) {
+    o << "t,kinetic,contact_elastic,joint_elastic,target_elastic,dissipated,total\n"
+      << std::setprecision(12);
+    for (const auto& l : r.ledger)
+      o << l.t << ',' << l.kinetic << ',' << l.contact_elastic << ',' << l.joint_elastic << ','
+        << l.target_elastic << ',' << l.dissipated << ',' << l.total() << '\n';
+  });
+}
+
+void write_summary_csv(const std::string& path, const std::vector<SummaryRow>& rows) {
+  dem::write_atomically(path, [&](std::ostream& o) {
+    o << "test,R,v0,alpha,n_particles,n_envelope,n_joints,M_T,E_incident,peak_force,t_max,"
+         "contact_time,impulse,rebound_velocity,steps,wall_seconds\n"
+      << std::setprecision(10);
+    for (const SummaryRow& w : rows) {
+      const auto& r = w.result;
+      o << w.test << ',' << w.radius << ',' << w.speed << ',' << w.alpha << ',' << w.particles
+        << ',' << w.envelope << ',' << w.joints << ',' << r.total_mass << ',' << r.incident_energy
+        << ',' << r.peak_force << ',' << r.t_max << ',' << r.contact_time << ',' << r.impulse << ','
+        << r.rebound_velocity << ',' << r.steps << ',' << std::setprecision(4) << r.wall_seconds
+        << std::setprecision(10) << '\n';
+    }
+  });
+}
+
+void print_summary(const SummaryRow& w, const PhysicalScales& u) {
+  const auto& r = w.result;
+  std::ostringstream o;
+  o << std::setprecision(6);
+  o << "  bag: R = " << w.radius << ", " << w.particles << " grains (" << w.envelope
+    << " in the envelope, " << w.joints << " joints), M_T = " << r.total_mass
+    << ", E_incident = " << r.incident_energy << "\n";
+  o << "  peak force " << r.peak_force << " at t_k = " << r.peak_time << " (t_max = " << r.t_max
+    << " after first contact at " << r.first_contact << "), contact time " << r.contact_time
+    << "\n";
+  o << "  impulse " << r.impulse << " (momentum change " << r.momentum_change
+    << "), rebound velocity " << r.rebound_velocity << ", energy ledger closes to "
+    << r.ledger_max_error << " of E0\n";
+  o << "  " << r.steps << " steps (" << to_string(r.stop) << ") in " << r.wall_seconds << " s, "
+    << r.particle_steps_per_second / 1e6 << " million particle-steps/s, critical dt estimate "
+    << r.stability.critical_dt << "\n";
+  if (u.active())
+    o << "  physical: T_c = " << u.time() << " s, peak force " << r.peak_force * u.force()
+      << " N, contact time " << r.contact_time * u.time()
+      << " s, v0 = " << w.speed * u.length / u.time() << " m/s\n";
+  std::cout << o.str();
+}
+
+coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, const std::string& dir,
+                                  const RunFiles& files, const std::string& label) {
+  dem::DemSystem sys;
+  sys.particles = bag.particles;
+  sys.joints = bag.joints;
+  sys.model = s.contact;
+  coupling::RigidPlane plane;
+  coupling::ImpactRun run(sys, plane, s.impact, s.carve.radius);
+
+  coupling::LoadMapParameters lp = s.loads;
+  const double extent = s.carve.radius + s.carve.shell_half_width;
+  if (lp.rings == 0)
+    lp.rings = static_cast<int>(std::ceil(2.0 * extent / lp.ring_width));
+  if (lp.cells_per_side == 0)
+    lp.cells_per_side = static_cast<int>(std::ceil(4.0 * extent / lp.cell));
+  coupling::LoadMap map(lp, s.impact.window, s.impact.dt);
+  if (files.loads)
+    run.set_load_map(&map);
+
+  ProgressLine line(label);
+  run.set_progress([&](const coupling::Progress& p) {
+    std::ostringstream o;
+    o << "t = " << std::setprecision(5) << p.t << ", F = " << std::setprecision(3) << p.force;
+    line.update(std::min(0.99, p.step / p.expected_steps), o.str());
+  });
+  coupling::ImpactResult r = run.run();
+  line.finish();
+  if (files.force)
+    write_force_csv(dir + "/" + files.prefix + "force.csv", r);
+  if (files.loads) {
+    dem::write_atomically(dir + "/" + files.prefix + "rings.csv",
+                          [&](std::ostream& o) { map.write_rings_csv(o); });
+    dem::write_atomically(dir + "/" + files.prefix + "grid.csv",
+                          [&](std::ostream& o) { map.write_grid_csv(o); });
+  }
+  return r;
+}
+
+static std::string executable_dir() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(".") : exe.parent_path().string();
+}
+
+bool run_plot(const std::string& name, const std::vector<std::string>& args) {
+#ifdef SOFTIMPACT_PYTHON
+  const std::string python = SOFTIMPACT_PYTHON;
+#else
+  const std::string python;
+#endif
+  const std::string script = executable_dir() + "/../share/softimpact/" + name;
+  if (python.empty() || !fs::exists(script)) {
+    std::cerr << "warning: cannot draw " << name
+              << " (no python3 with matplotlib found at build time, or script missing)\n";
+    return false;
+  }
+  std::string cmd = "'" + python + "' '" + script + "'";
+  for (const auto& a : args)
+    cmd += " '" + a + "'";
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0)
+    std::cerr << "warning: plotting script " << name << " failed (exit " << rc << ")\n";
+  return rc == 0;
+}
+
+bool ProgressLine::enabled() {
+  return ::isatty(STDERR_FILENO) == 1;
+}
+
+ProgressLine::ProgressLine(std::string label) : label_(std::move(label)), start_(now_seconds()) {}
+
+ProgressLine::~ProgressLine() {
+  finish();
+}
+
+void ProgressLine::update(double fraction, const std::string& detail) {
+  if (!enabled())
+    return;
+  const double t = now_seconds();
+  if (t - last_ < 0.25)
+    return;
+  last_ = t;
+  const double elapsed = t - start_;
+  std::ostringstream o;
+  o << "\r" << label_ << ": " << std::fixed << std::setprecision(0) << 100 * fraction << " % | "
+    << detail << " | " << elapsed << " s";
+  if (fraction > 0.02)
+    o << ", about " << elapsed * (1 - fraction) / fraction << " s left";
+  o << "\033[K";
+  std::cerr << o.str() << std::flush;
+  shown_ = true;
+}
+
+void ProgressLine::finish() {
+  if (shown_)
+    std::cerr << "\r\033[K" << std::flush;
+  shown_ = false;
+}
+
+} // namespace softimpact::app

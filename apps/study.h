@@ -1,0 +1,77 @@
+#pragma once
+// What the commands share: the compacted cube (cached on disk), bags, one impact run with its
+// files, and a progress line for terminals.
+#include "apps/parameters.h"
+#include "coupling/impact_run.h"
+#include "dem/impactor_builder.h"
+
+#include <functional>
+#include <string>
+
+namespace softimpact::app {
+
+// Grains per side of the cube a scene uses: as set, or sized for max(R, 23) so that every bag
+// up to the paper's size is carved from the paper's cube.
+int cube_grains_per_side(const Scene& s, double largest_radius);
+
+// The compacted cube: read from the cache when one with the same construction parameters is
+// there, else compacted and stored.
+dem::CompactedCube obtain_cube(const Scene& s, double largest_radius, bool verbose);
+
+// The scene's bag: loaded from its files, or carved from the cube.
+dem::Impactor obtain_impactor(const Scene& s, const dem::CompactedCube* cube);
+
+struct RunFiles {
+  bool force = true, loads = true;
+  std::string prefix; // e.g. "test3_" in the paper study
+};
+
+// Runs the scene's impact with its bag; writes <prefix>force.csv, <prefix>rings.csv,
+// <prefix>grid.csv into dir (each written whole or not at all).
+coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, const std::string& dir,
+                                  const RunFiles& files, const std::string& label);
+
+void write_force_csv(const std::string& path, const coupling::ImpactResult& r);
+// energy.csv: the ledger samples.
+void write_energy_csv(const std::string& path, const coupling::ImpactResult& r);
+
+struct SummaryRow {
+  int test = 0;
+  double radius = 0, speed = 0, alpha = 0;
+  std::size_t particles = 0, envelope = 0, joints = 0;
+  coupling::ImpactResult result;
+};
+// summary.csv with the paper study's columns.
+void write_summary_csv(const std::string& path, const std::vector<SummaryRow>& rows);
+// A human summary of one run, on stdout.
+void print_summary(const SummaryRow& row, const PhysicalScales& units);
+
+// Seconds on a monotonic clock.
+double wall_clock();
+// Throws UsageError unless the force window is a whole number of time steps.
+void steps_per_window_or_throw(double window, double dt);
+
+// Makes dir (and parents); throws UsageError naming it if impossible.
+void make_directory(const std::string& dir);
+
+// Runs the plotting script `name` (in share/softimpact next to the binary) with args; returns
+// false with a warning if python/matplotlib is missing or the script fails.
+bool run_plot(const std::string& name, const std::vector<std::string>& args);
+
+// A progress line with elapsed and estimated time left, on a terminal only (stderr).
+class ProgressLine {
+public:
+  explicit ProgressLine(std::string label);
+  ~ProgressLine();
+  void update(double fraction, const std::string& detail);
+  void finish();
+  static bool enabled();
+
+private:
+  std::string label_;
+  double start_;
+  double last_ = -1;
+  bool shown_ = false;
+};
+
+} // namespace softimpact::app

@@ -1,0 +1,111 @@
+#pragma once
+// The paper's impact run (section 3): the bag starts at v0 = -|v0| z with its centre at
+// h0 = R + gap, the explicit loop advances the DEM impactor against a Target, and the run
+// stops once the target has felt no force for a while after contact began, or at a step cap.
+#include "coupling/load_map.h"
+#include "coupling/target.h"
+#include "coupling/window_average.h"
+#include "dem/stability.h"
+#include "dem/system.h"
+
+#include <functional>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace softimpact::coupling {
+
+struct ImpactParameters {
+  double speed = 0.02;               // |v0|, in r_moy / T_c
+  double gap = 3.0;                  // h0 = R + gap, in r_moy
+  double dt = 0.1;                   // in T_c
+  double window = 100.0;             // Delta T of the force average, in T_c
+  double stop_after_release = 200.0; // Delta T_arret, in T_c
+  long max_steps = 500000;
+  bool allow_unstable_dt = false;   // run even if dt exceeds the estimated critical step
+  double energy_growth_limit = 0.1; // blow-up when the ledger total exceeds E0 by this fraction
+  long check_every = 100;           // steps between blow-up checks and ledger samples
+};
+
+// Energy ledger at one instant: kinetic + elastic (contacts, joints, target contacts)
+// + dissipated must stay equal to the initial total.
+struct LedgerSample {
+  double t, kinetic, contact_elastic, joint_elastic, target_elastic, dissipated;
+  double total() const {
+    return kinetic + contact_elastic + joint_elastic + target_elastic + dissipated;
+  }
+};
+
+enum class StopReason { released, max_steps };
+
+struct ImpactResult {
+  double total_mass = 0, incident_energy = 0;
+  std::vector<double> window_time, window_force; // F(t_k), t_k from the start of the run
+  double peak_force = 0;
+  double peak_time = 0; // t_k of the peak window
+  double t_max = 0;     // peak_time - first contact
+  double first_contact = -1, last_contact = -1;
+  double contact_time = 0;     // last_contact - first_contact
+  double impulse = 0;          // sum of dt F_n
+  double momentum_change = 0;  // M_T (v_z,after - v_z,before) of the impactor
+  double rebound_velocity = 0; // centre-of-mass v_z at the end (> 0: away from the target)
+  long steps = 0;
+  double wall_seconds = 0;
+  double particle_steps_per_second = 0;
+  double ledger_max_error = 0; // max |total - E0| / E0 over the samples
+  std::vector<LedgerSample> ledger;
+  std::vector<double> step_force; // F_n of every step (n = 0..steps)
+  dem::StabilityEstimate stability;
+  StopReason stop = StopReason::max_steps;
+  std::size_t neighbor_rebuilds = 0;
+  std::size_t memory_bytes = 0;
+};
+
+// Thrown when a run diverges; says where and suggests why.
+struct BlowUpError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Progress {
+  long step;
+  double t;
+  double force;
+  bool in_contact;
+  double expected_steps; // estimate of the whole run, refined once the contact ends
+};
+
+class ImpactRun {
+public:
+  // bag_radius: R, to place the centre at R + gap. The system's particles are taken as
+  // centred on the origin and at rest; the run places and launches them.
+  ImpactRun(dem::DemSystem& system, Target& target, const ImpactParameters& p, double bag_radius);
+
+  void set_progress(std::function<void(const Progress&)> f) { progress_ = std::move(f); }
+  void set_load_map(LoadMap* map) { load_map_ = map; }
+  // Called once per step after the forces (coupled targets and tests use it).
+  void set_step_observer(std::function<void(long, const TargetStep&)> f) {
+    observer_ = std::move(f);
+  }
+
+  ImpactResult run();
+
+private:
+  void place_and_launch();
+  LedgerSample sample(double t, double dissipated) const;
+  [[noreturn]] void blow_up(long step, double t, const std::string& what) const;
+
+  dem::DemSystem& sys_;
+  Target& target_;
+  ImpactParameters p_;
+  double bag_radius_;
+  TargetStep target_step_;
+  std::function<void(const Progress&)> progress_;
+  std::function<void(long, const TargetStep&)> observer_;
+  LoadMap* load_map_ = nullptr;
+  dem::StabilityEstimate stability_;
+};
+
+const char* to_string(StopReason r);
+
+} // namespace softimpact::coupling

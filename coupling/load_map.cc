@@ -1,0 +1,76 @@
+#include "coupling/load_map.h"
+
+#include "coupling/window_average.h"
+
+#include <cmath>
+#include <iomanip>
+#include <ostream>
+#include <stdexcept>
+
+namespace softimpact::coupling {
+
+LoadMap::LoadMap(const LoadMapParameters& p, double window, double dt)
+    : p_(p), window_(window), dt_(dt), per_window_(steps_per_window(window, dt)) {
+  if (p.ring_width <= 0 || p.rings < 1 || p.cell <= 0 || p.cells_per_side < 1)
+    throw std::invalid_argument("load map: ring width and cell size must be > 0, counts >= 1");
+}
+
+void LoadMap::deposit(std::size_t k, double x, double y, double load) {
+  while (ring_impulse_.size() <= k) {
+    ring_impulse_.emplace_back(p_.rings, 0.0);
+    grid_impulse_.emplace_back(static_cast<std::size_t>(p_.cells_per_side) * p_.cells_per_side,
+                               0.0);
+  }
+  const double half = 0.5 * p_.cell * p_.cells_per_side;
+  const double dx = x - p_.centre_x, dy = y - p_.centre_y;
+  const int r = std::min(p_.rings - 1, static_cast<int>(std::hypot(dx, dy) / p_.ring_width));
+  ring_impulse_[k][r] += load;
+  const long ix = static_cast<long>(std::floor((dx + half) / p_.cell));
+  const long iy = static_cast<long>(std::floor((dy + half) / p_.cell));
+  if (ix >= 0 && iy >= 0 && ix < p_.cells_per_side && iy < p_.cells_per_side)
+    grid_impulse_[k][iy * p_.cells_per_side + ix] += load;
+}
+
+void LoadMap::add(long step, const std::vector<ContactRecord>& contacts) {
+  const std::size_t k = static_cast<std::size_t>(window_of_step(step, per_window_));
+  for (const ContactRecord& c : contacts)
+    deposit(k, c.x, c.y, -c.fz * dt_); // impulse pressing the target down
+}
+
+void LoadMap::add_impulse(long step, double x, double y, double impulse) {
+  deposit(static_cast<std::size_t>(window_of_step(step, per_window_)), x, y, impulse);
+}
+
+double LoadMap::window_force(std::size_t k) const {
+  double s = 0;
+  for (double v : ring_impulse_[k])
+    s += v;
+  return s / window_;
+}
+
+void LoadMap::write_rings_csv(std::ostream& out) const {
+  out << "t,ring,r_inner,r_outer,force,pressure\n" << std::setprecision(10);
+  for (std::size_t k = 0; k < windows(); ++k)
+    for (int r = 0; r < p_.rings; ++r) {
+      const double a = r * p_.ring_width, b = (r + 1) * p_.ring_width;
+      const double f = ring_force(k, r);
+      out << (k + 1) * window_ << ',' << r << ',' << a << ',' << b << ',' << f << ','
+          << f / (M_PI * (b * b - a * a)) << '\n';
+    }
+}
+
+void LoadMap::write_grid_csv(std::ostream& out) const {
+  out << "t,ix,iy,x,y,force\n" << std::setprecision(10);
+  const double half = 0.5 * p_.cell * p_.cells_per_side;
+  for (std::size_t k = 0; k < windows(); ++k) {
+    if (window_force(k) == 0)
+      continue;
+    for (int iy = 0; iy < p_.cells_per_side; ++iy)
+      for (int ix = 0; ix < p_.cells_per_side; ++ix)
+        out << (k + 1) * window_ << ',' << ix << ',' << iy << ','
+            << p_.centre_x - half + (ix + 0.5) * p_.cell << ','
+            << p_.centre_y - half + (iy + 0.5) * p_.cell << ',' << cell_force(k, ix, iy) << '\n';
+  }
+}
+
+} // namespace softimpact::coupling

@@ -1,0 +1,17 @@
+#pragma once
+// The paper's target: a rigid plane z = 0 (eqs. 2, 5, 8).
+#include "coupling/target.h"
+
+namespace softimpact::coupling {
+
+class RigidPlane final : public Target {
+public:
+  std::string name() const override { return "rigid plane z = 0"; }
+  void add_contact_forces(dem::ParticleSet& p, dem::VelocityView v, const dem::ContactModel& model,
+                          TargetStep& out) override;
+
+private:
+  std::vector<dem::WallContact> scratch_;
+};
+
+} // namespace softimpact::coupling

@@ -1,0 +1,107 @@
+#pragma once
+// Force evaluation: particle-particle contacts (eqs. 1, 3, 4, 6, 7), tension-only joints
+// (eq. 9) and plane walls (eqs. 2, 5, 8). Each adds into ParticleSet::f* and returns a tally
+// of elastic energy and dissipated power, which the energy ledger integrates.
+#include "dem/contact_search.h"
+#include "dem/particles.h"
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace softimpact::dem {
+
+struct ContactModel {
+  double alpha = 0.01; // damping ratio of eq. 6
+  // -infinity: the paper's law as written, the dashpot may pull at the end of a damped
+  // contact; 0: a contact that can only push.
+  double min_force = -std::numeric_limits<double>::infinity();
+};
+
+// The dashpot of eq. 6 makes the contact force jump when a contact opens or closes inside a
+// step (the overlap is zero there, its rate is not). The trapezoid of velocity Verlet then
+// misses an impulse of order dt times the jump: restitution would be only first order in dt.
+// Each such contact records the missing impulse, estimated from the fraction of the step it
+// was closed (overlap linear over the step), and the system applies it with the closing
+// half-kick. Contacts that stay closed, and forces that vary smoothly, need no correction.
+struct ImpulseCorrection {
+  std::uint32_t i, j; // j == wall_index for a wall or target contact
+  double jx, jy, jz;  // impulse added to i (and subtracted from j)
+};
+constexpr std::uint32_t wall_index = 0xffffffffu;
+
+struct EventCorrections {
+  std::vector<ImpulseCorrection> impulses;
+  double dissipated_energy = 0; // matching correction of the dashpot work
+  void clear() {
+    impulses.clear();
+    dissipated_energy = 0;
+  }
+};
+
+// What the dashpots see: the velocity estimate of v(t + dt) (see system.h), the step, the
+// largest speed (to bound which separated pairs may have touched during the step), and where
+// to record the event corrections (null: none).
+struct VelocityView {
+  const double* x;
+  const double* y;
+  const double* z;
+  double dt = 0;
+  double max_speed = 0;
+  EventCorrections* events = nullptr;
+};
+
+struct ForceTally {
+  double elastic_energy = 0;   // sum of k delta^2 / 2 over active contacts or joints
+  double dissipated_power = 0; // work rate of the dashpots (>= 0)
+  double overlap_sum = 0;      // sum of overlaps, for compaction control
+  std::size_t active = 0;      // contacts (or stretched joints) that carried a force
+  ForceTally& operator+=(const ForceTally& o) {
+    elastic_energy += o.elastic_energy;
+    dissipated_power += o.dissipated_power;
+    overlap_sum += o.overlap_sum;
+    active += o.active;
+    return *this;
+  }
+};
+
+ForceTally add_pair_forces(ParticleSet& p, VelocityView v, const NeighborList& nl,
+                           const ContactModel& model);
+// The pairs whose first grain is in [begin, end), into the given force arrays (threads give
+// each block its own arrays, summed afterwards in a fixed order).
+ForceTally add_pair_forces(const ParticleSet& p, VelocityView v, const NeighborList& nl,
+                           const ContactModel& model, std::size_t begin, std::size_t end,
+                           double* fx, double* fy, double* fz);
+
+// Joints of the envelope: springs between centres that work in tension only, no damping.
+struct JointSet {
+  std::vector<std::uint32_t> i, j;
+  std::vector<double> rest_length, stiffness;
+  std::size_t size() const { return i.size(); }
+  void add(std::uint32_t a, std::uint32_t b, double rest, double k) {
+    i.push_back(a);
+    j.push_back(b);
+    rest_length.push_back(rest);
+    stiffness.push_back(k);
+  }
+};
+
+ForceTally add_joint_forces(ParticleSet& p, const JointSet& joints);
+
+// A rigid plane n.x = offset; the particles live on the side n.x > offset (n unit).
+struct PlaneWall {
+  double nx = 0, ny = 0, nz = 1, offset = 0;
+};
+
+// One particle-wall contact: the normal force the particle exerts on the wall.
+struct WallContact {
+  std::uint32_t particle;
+  double force;
+};
+
+// Contact of every particle with a rigid plane: k = K_i, M = m_i (eqs. 5, 8). When contacts
+// is given, it receives one record per active contact (appended).
+ForceTally add_wall_forces(ParticleSet& p, VelocityView v, const PlaneWall& wall,
+                           const ContactModel& model, std::vector<WallContact>* contacts = nullptr);
+
+} // namespace softimpact::dem

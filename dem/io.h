@@ -1,0 +1,38 @@
+#pragma once
+// Files of the DEM core: particles.csv, joints.csv, a ParaView .vtu of a bag, and the write
+// discipline every output follows (temporary name, then rename: no half-written file).
+#include "dem/forces.h"
+#include "dem/particles.h"
+
+#include <functional>
+#include <iosfwd>
+#include <stdexcept>
+#include <string>
+
+namespace softimpact::dem {
+
+// A malformed or missing input file; the message names the file and the line.
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Writes through a temporary file in the same folder and renames it over path when write()
+// returns; on any failure the temporary is removed and path is untouched.
+void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& write);
+
+// particles.csv: id,x,y,z,radius,mass,stiffness,envelope (ids are 0..n-1 in order).
+void write_particles_csv(std::ostream& out, const ParticleSet& p);
+// joints.csv: i,j,rest_length (ids as in particles.csv).
+void write_joints_csv(std::ostream& out, const JointSet& joints);
+void write_vtu(std::ostream& out, const ParticleSet& p, const JointSet& joints);
+
+// Readers check the header, the column count, numbers, ranges (radius, mass, stiffness > 0,
+// envelope 0/1, ids consecutive, joint ids in range and distinct, rest length > 0). Lines
+// starting with '#' are comments. Joint stiffness is the series stiffness of its pair.
+ParticleSet read_particles_csv(const std::string& path);
+JointSet read_joints_csv(const std::string& path, const ParticleSet& p);
+
+// The first comment line of a file, without '#' and spaces; empty if none.
+std::string read_comment_line(const std::string& path);
+
+} // namespace softimpact::dem

@@ -1,0 +1,38 @@
+#pragma once
+// Particle storage, structure-of-arrays: the force and integration loops stream through one
+// array per component, which keeps them contiguous and vectorisable.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace softimpact::dem {
+
+struct ParticleSet {
+  std::vector<double> x, y, z;    // centre position
+  std::vector<double> vx, vy, vz; // velocity
+  std::vector<double> fx, fy, fz; // total force of the current step
+  std::vector<double> radius, mass, inv_mass, stiffness;
+  std::vector<std::uint8_t> envelope; // 1 when the grain belongs to the bag's envelope
+
+  std::size_t size() const { return x.size(); }
+
+  void resize(std::size_t n);
+  void reserve(std::size_t n);
+  // Appends a particle at rest; returns its index.
+  std::size_t add(double px, double py, double pz, double r, double m, double k);
+  void zero_forces();
+  // Keeps only the particles whose flag is set, in their order; returns old->new index map
+  // (-1 for removed particles).
+  std::vector<long> keep(const std::vector<bool>& flag);
+};
+
+struct Vec3 {
+  double x = 0, y = 0, z = 0;
+};
+
+Vec3 centre_of_mass(const ParticleSet& p);
+Vec3 momentum(const ParticleSet& p);
+double total_mass(const ParticleSet& p);
+double kinetic_energy(const ParticleSet& p);
+
+} // namespace softimpact::dem

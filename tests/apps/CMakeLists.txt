@@ -1,0 +1,6 @@
+add_executable(test_cli test_cli.cc)
+target_link_libraries(test_cli PRIVATE GTest::gtest_main)
+target_compile_definitions(test_cli PRIVATE SOFTIMPACT_BIN="$<TARGET_FILE:softimpact>")
+add_dependencies(test_cli softimpact)
+include(GoogleTest)
+gtest_discover_tests(test_cli PROPERTIES LABELS apps)

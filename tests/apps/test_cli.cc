@@ -1,0 +1,152 @@
+// The command line as a user meets it: bad input gets a message naming the parameter, a
+// non-zero exit and no output; a small scene runs end to end.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Outcome {
+  int code;
+  std::string output; // stdout and stderr together
+};
+
+Outcome softimpact(const std::string& args) {
+  const std::string cmd = std::string(SOFTIMPACT_BIN) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (pipe && fgets(buf.data(), buf.size(), pipe))
+    out += buf.data();
+  const int status = pipe ? pclose(pipe) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string temp_dir(const std::string& name) {
+  const fs::path d = fs::path(::testing::TempDir()) / ("softimpact_cli_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d.string();
+}
+
+std::string write(const std::string& path, const std::string& text) {
+  std::ofstream(path) << text;
+  return path;
+}
+
+// A small, fast scene: a 9^3 cube and a bag of radius 4, cache and output in dir.
+std::string small_scene(const std::string& dir, const std::string& extra_run = "") {
+  return "subsection Impactor\n  set Radius = 4\nend\n"
+         "subsection Compaction\n  set Grains per side = 9\n  set Cache directory = " +
+         dir + "/cache\nend\n" + "subsection Run\n  set Output directory = " + dir + "/out\n" +
+         extra_run + "end\n";
+}
+
+} // namespace
+
+TEST(Cli, UnknownEntryIsNamed) {
+  const std::string d = temp_dir("unknown");
+  const auto r =
+      softimpact("run " + write(d + "/s.prm", "subsection Run\n  set Tme step = 1\nend\n"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("Tme step"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("Line <2>"), std::string::npos) << r.output;
+}
+
+TEST(Cli, OutOfRangeAndWrongTypeNameTheParameterAndTheRange) {
+  const std::string d = temp_dir("range");
+  auto r = softimpact("run " + write(d + "/s.prm", "subsection Run\n  set Time step = -1\nend\n"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("Time step"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("1e-06...10"), std::string::npos) << r.output;
+  r = softimpact("run " + write(d + "/t.prm", "subsection Run\n  set Impact speed = fast\nend\n"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("Impact speed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("fast"), std::string::npos) << r.output;
+}
+
+TEST(Cli, JsonIsAcceptedAndChecked) {
+  const std::string d = temp_dir("json");
+  const auto r = softimpact("run " + write(d + "/s.json", R"({"Run": {"Time step": "100"}})"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("Time step"), std::string::npos) << r.output;
+}
+
+TEST(Cli, MissingFileAndBadOptionsFailClearly) {
+  auto r = softimpact("run /nonexistent/scene.prm");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("cannot open"), std::string::npos) << r.output;
+  r = softimpact("paper --outt x");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--outt"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--out VALUE"), std::string::npos) << r.output;
+  r = softimpact("paper --out x --tests 8");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--tests"), std::string::npos) << r.output;
+  r = softimpact("frobnicate");
+  EXPECT_EQ(r.code, 2);
+}
+
+TEST(Cli, WindowMustBeAWholeNumberOfSteps) {
+  const std::string d = temp_dir("window");
+  const auto r =
+      softimpact("run " + write(d + "/s.prm", "subsection Run\n  set Time step = 0.3\nend\n"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("Force window"), std::string::npos) << r.output;
+}
+
+TEST(Cli, MalformedBagFileNamesTheLineAndWritesNothing) {
+  const std::string d = temp_dir("badbag");
+  write(d + "/p.csv", "id,x,y,z,radius,mass,stiffness,envelope\n0,0,0,0,1,1,1,0\n1,0,0,3,1,1\n");
+  write(d + "/j.csv", "i,j,rest_length\n");
+  const std::string prm = "subsection Impactor\n  set Particles file = " + d +
+                          "/p.csv\n  set Joints file = " + d + "/j.csv\nend\n" +
+                          "subsection Run\n  set Output directory = " + d + "/out\nend\n";
+  const auto r = softimpact("run " + write(d + "/s.prm", prm));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("p.csv:3"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("expected 8 columns"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/out")) << "output written despite bad input";
+}
+
+TEST(Cli, UnstableStepIsRefusedUnlessAllowed) {
+  const std::string d = temp_dir("unstable");
+  const auto r = softimpact("run " + write(d + "/s.prm", small_scene(d, "  set Time step = 1\n")));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("critical step"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/out/summary.csv"));
+}
+
+TEST(Cli, SmallSceneRunsEndToEnd) {
+  const std::string d = temp_dir("e2e");
+  const std::string prm = write(d + "/s.prm", small_scene(d));
+  const auto b = softimpact("build " + prm + " --out " + d + "/bag");
+  ASSERT_EQ(b.code, 0) << b.output;
+  for (const char* f : {"particles.csv", "joints.csv", "bag.vtu"})
+    EXPECT_TRUE(fs::exists(d + "/bag/" + f)) << f;
+  const auto r = softimpact("run " + prm);
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"summary.csv", "force.csv", "energy.csv", "rings.csv", "grid.csv"})
+    EXPECT_TRUE(fs::exists(d + "/out/" + f)) << f;
+  std::ifstream in(d + "/out/summary.csv");
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  EXPECT_EQ(header, "test,R,v0,alpha,n_particles,n_envelope,n_joints,M_T,E_incident,peak_force,"
+                    "t_max,contact_time,impulse,rebound_velocity,steps,wall_seconds");
+  EXPECT_EQ(std::count(row.begin(), row.end(), ','), 15);
+  // The cube was cached: a second build reads it instead of compacting again.
+  const auto again = softimpact("build " + prm + " --out " + d + "/bag2");
+  EXPECT_NE(again.output.find("from cache"), std::string::npos) << again.output;
+  // No temporary file is left behind.
+  for (const auto& e : fs::directory_iterator(d + "/out"))
+    EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+}

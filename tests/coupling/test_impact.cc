@@ -1,0 +1,203 @@
+// The impact run against conservation laws and the definitions of section 3 of the paper.
+#include "coupling/impact_run.h"
+#include "coupling/load_map.h"
+#include "coupling/rigid_plane.h"
+#include "coupling/window_average.h"
+#include "dem/contact_law.h"
+#include "dem/impactor_builder.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+
+using namespace softimpact;
+
+namespace {
+
+const dem::CompactedCube& small_cube() {
+  static const dem::CompactedCube cube = [] {
+    dem::GrainParameters g;
+    dem::CompactionParameters c;
+    c.grains_per_side = 9;
+    return dem::compact(g, c);
+  }();
+  return cube;
+}
+
+dem::DemSystem small_bag(double alpha, double radius = 4.0) {
+  const dem::Impactor imp = dem::carve(small_cube(), dem::CarveParameters{radius, 1.5, 0.0});
+  dem::DemSystem s;
+  s.particles = imp.particles;
+  s.joints = imp.joints;
+  s.model.alpha = alpha;
+  return s;
+}
+
+dem::DemSystem single_grain() {
+  dem::DemSystem s;
+  s.particles.add(0, 0, 0, 1.0, 1.0, 1.0);
+  return s;
+}
+
+} // namespace
+
+TEST(WindowAverage, ImpulsesLandInTheirWindow) {
+  // dt = 0.1, T = 1: steps 1..10 are window 0 (t in (0, 1]), 11..20 window 1.
+  coupling::WindowAverage w(1.0, 0.1);
+  EXPECT_EQ(w.per_window(), 10);
+  for (long n = 1; n <= 20; ++n)
+    w.add(n, n <= 10 ? 2.0 : 5.0);
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_NEAR(w.force(0), 2.0, 1e-14); // a constant force averages to itself
+  EXPECT_NEAR(w.force(1), 5.0, 1e-14);
+  EXPECT_DOUBLE_EQ(w.time(0), 1.0);
+  EXPECT_DOUBLE_EQ(w.time(1), 2.0);
+  w.add(21, 1.0);
+  EXPECT_NEAR(w.force(2), 0.1, 1e-14); // one step of a 10-step window
+  EXPECT_THROW(coupling::WindowAverage(1.0, 0.3), std::invalid_argument);
+}
+
+TEST(ImpactRun, SingleGrainBounceMatchesTheClosedForm) {
+  // One grain on the plane: impulse m v (1 + e), contact duration pi / w_d, rebound e v.
+  const double alpha = 0.1, v = 0.02, dt = 0.01;
+  dem::DemSystem s = single_grain();
+  s.model.alpha = alpha;
+  coupling::RigidPlane plane;
+  coupling::ImpactParameters p;
+  p.speed = v;
+  p.dt = dt;
+  p.gap = 0.1; // centre at R + gap with R = 1: 0.1 above touching
+  p.window = 1.0;
+  p.stop_after_release = 5.0;
+  coupling::ImpactRun run(s, plane, p, 1.0);
+  const auto r = run.run();
+  const double e = dem::restitution(alpha);
+  EXPECT_EQ(r.stop, coupling::StopReason::released);
+  EXPECT_NEAR(r.impulse, v * (1 + e), 1e-3 * v);
+  EXPECT_NEAR(r.rebound_velocity, e * v, 1e-3 * v);
+  // Step resolution: first and last steps with the grain on the plane.
+  EXPECT_NEAR(r.contact_time, dem::contact_duration(1, 1, alpha), 2 * dt);
+  // Stop criterion: exactly Delta T_arret after the last contact step.
+  EXPECT_NEAR(r.steps * dt, r.last_contact + p.stop_after_release, 1e-9);
+}
+
+TEST(ImpactRun, StopsAtTheStepCap) {
+  dem::DemSystem s = single_grain();
+  coupling::RigidPlane plane;
+  coupling::ImpactParameters p;
+  p.speed = 0.0; // never reaches the plane
+  p.max_steps = 250;
+  coupling::ImpactRun run(s, plane, p, 1.0);
+  const auto r = run.run();
+  EXPECT_EQ(r.stop, coupling::StopReason::max_steps);
+  EXPECT_EQ(r.steps, 250);
+  EXPECT_LT(r.first_contact, 0);
+}
+
+TEST(ImpactRun, ImpulseEqualsMomentumChangeOfTheBag) {
+  for (double alpha : {0.01, 0.9}) {
+    dem::DemSystem s = small_bag(alpha);
+    coupling::RigidPlane plane;
+    coupling::ImpactParameters p;
+    p.speed = 0.02;
+    coupling::ImpactRun run(s, plane, p, 4.0);
+    const auto r = run.run();
+    ASSERT_GT(r.impulse, 0);
+    EXPECT_NEAR(r.impulse / r.momentum_change, 1.0, 1e-9) << "alpha " << alpha;
+    // The windows add up to the same impulse.
+    const double windows =
+        std::accumulate(r.window_force.begin(), r.window_force.end(), 0.0) * p.window;
+    EXPECT_NEAR(windows / r.impulse, 1.0, 1e-9);
+    // Physical bounds: between a plastic (M v) and an elastic (2 M v) bounce.
+    EXPECT_GT(r.impulse, r.total_mass * p.speed);
+    EXPECT_LT(r.impulse, 2 * r.total_mass * p.speed);
+    EXPECT_GE(r.rebound_velocity, 0);
+    EXPECT_LT(r.rebound_velocity, p.speed);
+  }
+}
+
+TEST(ImpactRun, EnergyLedgerClosesAndConvergesWithTheStep) {
+  // kinetic + elastic + dissipated stays equal to the initial energy, to an error that is
+  // second order in dt.
+  auto closure = [](double dt) {
+    dem::DemSystem s = small_bag(0.3);
+    coupling::RigidPlane plane;
+    coupling::ImpactParameters p;
+    p.speed = 0.02;
+    p.dt = dt;
+    p.check_every = 10;
+    coupling::ImpactRun run(s, plane, p, 4.0);
+    return run.run().ledger_max_error;
+  };
+  const double e1 = closure(0.1), e2 = closure(0.05);
+  EXPECT_LT(e1, 0.02);
+  EXPECT_LT(e2, e1 / 2.5); // order 2 gives 4; events and sampling leave some slack
+}
+
+TEST(ImpactRun, RefusesAnUnstableStepAndCatchesABlowUp) {
+  dem::DemSystem s = small_bag(0.01);
+  coupling::RigidPlane plane;
+  coupling::ImpactParameters p;
+  p.dt = 2.0;
+  p.window = 100;
+  try {
+    coupling::ImpactRun run(s, plane, p, 4.0);
+    FAIL() << "dt = 2 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("critical"), std::string::npos) << e.what();
+  }
+  p.allow_unstable_dt = true;
+  p.speed = 0.05;
+  coupling::ImpactRun run(s, plane, p, 4.0);
+  try {
+    run.run();
+    FAIL() << "no blow-up detected at dt = 2";
+  } catch (const coupling::BlowUpError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("step"), std::string::npos) << m;
+    EXPECT_NE(m.find("particle"), std::string::npos) << m;
+  }
+}
+
+TEST(LoadMap, RingsAndGridKeepTheTotalAndThePlace) {
+  coupling::LoadMapParameters lp;
+  lp.ring_width = 1.0;
+  lp.rings = 10;
+  lp.cell = 2.0;
+  lp.cells_per_side = 10;
+  coupling::LoadMap map(lp, 1.0, 0.5);
+  // Two steps in window 0: forces 3 at (0.5, 0), 1 at (0, 2.5); one in window 1: 4 at (-3, -3).
+  map.add(1, {{0, 0.5, 0.0, 0, 0, 0, -3.0}});
+  map.add(2, {{1, 0.0, 2.5, 0, 0, 0, -1.0}});
+  map.add(3, {{2, -3.0, -3.0, 0, 0, 0, -4.0}});
+  ASSERT_EQ(map.windows(), 2u);
+  EXPECT_NEAR(map.window_force(0), (3.0 + 1.0) * 0.5 / 1.0, 1e-15);
+  EXPECT_NEAR(map.ring_force(0, 0), 1.5, 1e-15);
+  EXPECT_NEAR(map.ring_force(0, 2), 0.5, 1e-15);
+  EXPECT_NEAR(map.ring_force(1, 4), 2.0, 1e-15); // r = 4.24
+  // Grid cells: 10 cells of 2 from -10 to 10; (0.5, 0) in (5, 5), (-3, -3) in (3, 3).
+  EXPECT_NEAR(map.cell_force(0, 5, 5), 1.5, 1e-15);
+  EXPECT_NEAR(map.cell_force(0, 5, 6), 0.5, 1e-15);
+  EXPECT_NEAR(map.cell_force(1, 3, 3), 2.0, 1e-15);
+}
+
+TEST(ImpactRun, SmallBagEndToEndLoadMapMatchesTheForce) {
+  dem::DemSystem s = small_bag(0.01, 5.0);
+  coupling::RigidPlane plane;
+  coupling::ImpactParameters p;
+  coupling::LoadMapParameters lp;
+  lp.rings = 20;
+  lp.cells_per_side = 20;
+  coupling::LoadMap map(lp, p.window, p.dt);
+  coupling::ImpactRun run(s, plane, p, 5.0);
+  run.set_load_map(&map);
+  const auto r = run.run();
+  EXPECT_EQ(r.stop, coupling::StopReason::released);
+  ASSERT_EQ(map.windows() <= r.window_force.size(), true);
+  for (std::size_t k = 0; k < map.windows(); ++k)
+    EXPECT_NEAR(map.window_force(k), r.window_force[k], 1e-12 * r.peak_force) << k;
+  EXPECT_GT(r.peak_force, 0);
+  EXPECT_GT(r.t_max, 0);
+  EXPECT_LT(r.t_max, r.contact_time + p.window);
+}

@@ -1,0 +1,132 @@
+// Contact search against brute force, and the conservation laws of the explicit step.
+#include "dem/contact_search.h"
+#include "dem/random.h"
+#include "dem/stability.h"
+#include "dem/system.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <utility>
+
+using namespace softimpact::dem;
+
+namespace {
+
+// A loose random gas of grains in a box, with random velocities.
+DemSystem random_gas(int n, double box, double speed, std::uint64_t seed) {
+  DemSystem s;
+  Random rng(seed);
+  while (static_cast<int>(s.particles.size()) < n) {
+    const double r = rng.uniform(0.8, 1.2);
+    const double x = rng.uniform(0, box), y = rng.uniform(0, box), z = rng.uniform(0, box);
+    bool free = true;
+    for (std::size_t j = 0; j < s.particles.size() && free; ++j) {
+      const double dx = x - s.particles.x[j], dy = y - s.particles.y[j], dz = z - s.particles.z[j];
+      free = dx * dx + dy * dy + dz * dz > std::pow(r + s.particles.radius[j], 2);
+    }
+    if (!free)
+      continue;
+    const std::size_t i = s.particles.add(x, y, z, r, r * r * r, 1.0);
+    s.particles.vx[i] = rng.uniform(-speed, speed);
+    s.particles.vy[i] = rng.uniform(-speed, speed);
+    s.particles.vz[i] = rng.uniform(-speed, speed);
+  }
+  return s;
+}
+
+} // namespace
+
+TEST(NeighborList, FindsExactlyThePairsWithinTheCutoff) {
+  DemSystem s = random_gas(400, 18, 0.0, 7);
+  NeighborList nl(0.4);
+  nl.update(s.particles, true);
+  std::set<std::pair<std::uint32_t, std::uint32_t>> listed, expected;
+  for (std::uint32_t i = 0; i < s.particles.size(); ++i)
+    for (std::uint32_t k = nl.offsets()[i]; k < nl.offsets()[i + 1]; ++k) {
+      const std::uint32_t j = nl.neighbors()[k];
+      EXPECT_LT(i, j); // half list
+      listed.insert({i, j});
+    }
+  const auto& p = s.particles;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t j = i + 1; j < p.size(); ++j) {
+      const double d = std::sqrt(std::pow(p.x[i] - p.x[j], 2) + std::pow(p.y[i] - p.y[j], 2) +
+                                 std::pow(p.z[i] - p.z[j], 2));
+      if (d < p.radius[i] + p.radius[j] + 0.4)
+        expected.insert({i, j});
+    }
+  EXPECT_EQ(listed, expected);
+  EXPECT_GT(expected.size(), 100u);
+}
+
+TEST(NeighborList, RebuildsBeforeAContactCanBeMissed) {
+  // A far-flung grain stretches the bounding box: the grid must stay small and exact.
+  DemSystem s = random_gas(200, 14, 0.0, 3);
+  s.particles.add(1e6, 0, 0, 1.0, 1.0, 1.0);
+  NeighborList nl(0.3);
+  nl.update(s.particles, true);
+  EXPECT_FALSE(nl.needs_rebuild(s.particles));
+  s.particles.x[5] += 0.16; // 2 x 0.16 > skin
+  EXPECT_TRUE(nl.needs_rebuild(s.particles));
+  EXPECT_LT(nl.memory_bytes(), 200000u);
+}
+
+TEST(Conservation, MomentumOfAFreeCollidingGas) {
+  DemSystem s = random_gas(300, 20, 0.05, 11);
+  s.model.alpha = 0.3;
+  s.initialise_forces();
+  const Vec3 q0 = momentum(s.particles);
+  double scale = 0;
+  for (std::size_t i = 0; i < s.particles.size(); ++i)
+    scale += s.particles.mass[i] * 0.05;
+  std::size_t contacts = 0;
+  for (int n = 0; n < 3000; ++n) {
+    s.begin_step(0.1);
+    contacts += s.compute_internal_forces().active;
+    s.end_step(0.1);
+  }
+  const Vec3 q = momentum(s.particles);
+  EXPECT_GT(contacts, 1000u); // there were collisions to test
+  EXPECT_NEAR(q.x, q0.x, 1e-12 * scale);
+  EXPECT_NEAR(q.y, q0.y, 1e-12 * scale);
+  EXPECT_NEAR(q.z, q0.z, 1e-12 * scale);
+}
+
+TEST(Conservation, EnergyErrorIsBoundedAndDoesNotDriftWithoutDamping) {
+  // alpha = 0, no joints: kinetic + contact energy is conserved up to a bounded oscillating
+  // error of order (w dt)^2 (oracles.md). A dense gas in a box of six walls keeps colliding.
+  DemSystem s = random_gas(250, 17, 0.05, 5);
+  s.model.alpha = 0;
+  const PlaneWall walls[6] = {{1, 0, 0, 0},    {-1, 0, 0, -17}, {0, 1, 0, 0},
+                              {0, -1, 0, -17}, {0, 0, 1, 0},    {0, 0, -1, -17}};
+  const double dt = 0.05;
+  auto forces = [&] {
+    ForceTally t = s.compute_internal_forces();
+    for (const auto& w : walls)
+      t += add_wall_forces(s.particles, s.dashpot_velocities(), w, s.model);
+    return t.elastic_energy;
+  };
+  s.initialise_forces();
+  double elastic = forces();
+  const double e0 = kinetic_energy(s.particles) + elastic;
+  const StabilityEstimate est = estimate_critical_time_step(s.particles, s.joints, true);
+  const double bound = std::pow(est.omega_max * dt, 2) / 4; // harmonic Verlet error amplitude
+  double worst = 0, first = 0, last = 0;
+  const int steps = 40000;
+  for (int n = 0; n < steps; ++n) {
+    s.begin_step(dt);
+    elastic = forces();
+    s.end_step(dt);
+    const double err = (kinetic_energy(s.particles) + elastic - e0) / e0;
+    worst = std::max(worst, std::abs(err));
+    if (n < steps / 4)
+      first += err / (steps / 4);
+    if (n >= 3 * steps / 4)
+      last += err / (steps / 4);
+  }
+  EXPECT_LT(worst, bound);
+  // No drift: the mean error of the last quarter is no larger than the bound's tenth.
+  EXPECT_LT(std::abs(last - first), 0.1 * bound);
+}
