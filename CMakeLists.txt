@@ -17,6 +17,12 @@ deal_ii_initialize_cached_variables()
 set(CMAKE_BUILD_TYPE ${_softimpact_build_type} CACHE STRING "Build type" FORCE)
 
 project(SoftImpact LANGUAGES CXX)
+# deal.II's cache seeding empties the Release flags (its targets get theirs from
+# deal_ii_setup_target); our own libraries need them. -fno-math-errno lets sqrt be one
+# instruction; it changes no result.
+if(NOT CMAKE_CXX_FLAGS_RELEASE)
+  set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG -fno-math-errno" CACHE STRING "Release flags" FORCE)
+endif()
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -193,6 +193,7 @@ int paper_command(const Args& args) {
   if (o.has("--cache-dir"))
     base.cache_directory = o.get("--cache-dir");
   base.impact.dt = o.get_double("--dt", base.impact.dt, 1e-4, 10);
+  base.threads = static_cast<int>(o.get_double("--threads", base.threads, 1, 256));
   steps_per_window_or_throw(base.impact.window, base.impact.dt);
   make_directory(dir);
 

@@ -8,6 +8,9 @@
 
 #include <cmath>
 #include <fstream>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 #include <limits>
 #include <sstream>
 
@@ -15,6 +18,14 @@ namespace softimpact::app {
 
 using dealii::ParameterHandler;
 namespace Patterns = dealii::Patterns;
+
+int default_threads() {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
 
 double PhysicalScales::time() const {
   return std::sqrt(mass / stiffness);
@@ -227,7 +238,9 @@ void json_to_prm(const boost::property_tree::ptree& node, const std::string& ind
 Scene default_scene() {
   ParameterHandler prm;
   declare(prm);
-  return extract(prm);
+  Scene s = extract(prm);
+  s.threads = default_threads();
+  return s;
 }
 
 Scene read_scene(const std::string& path) {
@@ -267,6 +280,7 @@ Scene read_scene(const std::string& path) {
     throw UsageError("in parameter file '" + path + "': " + e.what());
   }
   Scene s = extract(prm);
+  s.threads = default_threads();
   cross_check(s, "in parameter file '" + path + "'");
   return s;
 }

@@ -38,7 +38,11 @@ struct Scene {
   std::string cache_directory;             // empty: $SOFTIMPACT_CACHE or ~/.cache/softimpact
   std::string output_directory = "softimpact-out";
   std::string target = "rigid plane";
+  int threads = 1; // set from --threads; the results do not depend on it
 };
+
+// Threads to use by default: every core OpenMP sees.
+int default_threads();
 
 // Reads a .prm or .json scene file; throws UsageError with a clear message.
 Scene read_scene(const std::string& path);

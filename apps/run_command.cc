@@ -25,10 +25,11 @@ void check_scene_files(const Scene& s) {
 } // namespace
 
 int build_command(const Args& args) {
-  const Options o(args, {"--out", "--cache-dir"}, {}, 1);
+  const Options o(args, {"--out", "--cache-dir", "--threads"}, {}, 1);
   Scene s = scene_from(o);
   if (o.has("--cache-dir"))
     s.cache_directory = o.get("--cache-dir");
+  s.threads = static_cast<int>(o.get_double("--threads", s.threads, 1, 256));
   if (!o.has("--out"))
     throw UsageError("--out DIR is required");
   const std::string dir = o.get("--out");
@@ -58,12 +59,13 @@ int build_command(const Args& args) {
 }
 
 int run_command(const Args& args) {
-  const Options o(args, {"--out", "--cache-dir"}, {}, 1);
+  const Options o(args, {"--out", "--cache-dir", "--threads"}, {}, 1);
   if (o.positional().empty())
     throw UsageError("run needs a parameter file (softimpact run FILE.prm)");
   Scene s = read_scene(o.positional()[0]);
   if (o.has("--cache-dir"))
     s.cache_directory = o.get("--cache-dir");
+  s.threads = static_cast<int>(o.get_double("--threads", s.threads, 1, 256));
   const std::string dir = o.get("--out", s.output_directory);
   check_scene_files(s);
   dem::CompactedCube cube;

@@ -17,7 +17,7 @@ namespace {
 
 const char* usage =
     "usage: softimpact COMMAND [options]\n"
-    "  paper --out DIR [--tests 1,..,7] [--cache-dir D]\n"
+    "  paper --out DIR [--tests 1,..,7] [--cache-dir D] [--dt DT]\n"
     "        the paper's seven rigid-target runs (Table 1): summary.csv, test<N>_force.csv,\n"
     "        fig3a.png, fig3b.png, fig4.png, report.md and per-test load maps\n"
     "  run FILE.prm|FILE.json [--out DIR]\n"
@@ -28,10 +28,14 @@ const char* usage =
     "  sweep --out DIR [--test N] [--dt LIST]\n"
     "        one paper test at a range of time steps: error of the force history against the\n"
     "        finest run versus wall time, up to where velocity Verlet fails\n"
+    "  bench --out DIR [--tests 3,4] [--threads 1,2] [--radii 9,17,23,40] [--no-lammps]\n"
+    "        throughput side by side with LAMMPS (if installed), thread and size scaling\n"
     "  parameters\n"
     "        every parameter-file entry with its type, range, default and meaning\n"
     "  plate FILE.prm\n"
-    "        the deal.II plate on its own (static, modal, transient); works under mpirun\n";
+    "        the deal.II plate on its own (static, modal, transient); works under mpirun\n"
+    "Every DEM command also takes --threads N (default: all cores); the results are the same\n"
+    "bits for any N.\n";
 
 } // namespace
 
@@ -62,13 +66,15 @@ int main(int argc, char** argv) {
       return build_command(args);
     if (cmd == "sweep")
       return sweep_command(args);
+    if (cmd == "bench")
+      return bench_command(args);
     if (cmd == "parameters") {
       Options(args, {}, {}, 0);
       std::cout << documented_parameters();
       return 0;
     }
     std::cerr << "softimpact: unknown command '" << cmd
-              << "' (allowed: paper, run, build, sweep, parameters, plate)\n"
+              << "' (allowed: paper, run, build, sweep, bench, parameters, plate)\n"
               << usage;
     return 2;
   } catch (const UsageError& e) {

@@ -86,6 +86,7 @@ std::string fnv1a(const std::string& s) {
 dem::CompactedCube obtain_cube(const Scene& s, double largest_radius, bool verbose) {
   dem::CompactionParameters c = s.compaction;
   c.grains_per_side = cube_grains_per_side(s, largest_radius);
+  c.threads = s.threads;
   const std::string key = cube_key(s, c.grains_per_side);
   const std::string dir = cache_directory(s);
   const std::string path = dir + "/cube-" + fnv1a(key) + ".csv";
@@ -220,6 +221,7 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
   sys.particles = bag.particles;
   sys.joints = bag.joints;
   sys.model = s.contact;
+  sys.set_threads(s.threads);
   coupling::RigidPlane plane;
   coupling::ImpactRun run(sys, plane, s.impact, s.carve.radius);
 

@@ -35,7 +35,7 @@ struct Point {
 } // namespace
 
 int sweep_command(const Args& args) {
-  const Options o(args, {"--out", "--test", "--dt", "--cache-dir"}, {}, 0);
+  const Options o(args, {"--out", "--test", "--dt", "--cache-dir", "--threads"}, {}, 0);
   if (!o.has("--out"))
     throw UsageError("--out DIR is required");
   const int test = static_cast<int>(o.get_double("--test", 4, 1, 7));
@@ -54,6 +54,7 @@ int sweep_command(const Args& args) {
   s.impact.speed = V[test - 1];
   s.contact.alpha = A[test - 1];
   s.impact.allow_unstable_dt = true; // the point is to find where it fails
+  s.threads = static_cast<int>(o.get_double("--threads", s.threads, 1, 256));
   for (double dt : dts)
     steps_per_window_or_throw(s.impact.window, dt);
   const std::string dir = o.get("--out");

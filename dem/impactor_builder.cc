@@ -94,6 +94,7 @@ CompactedCube compact(const GrainParameters& g, const CompactionParameters& c,
   sys.particles = grid_of_grains(g, c.grains_per_side, &side0);
   sys.model.alpha = c.alpha;
   sys.model.min_force = 0; // no cohesion while packing
+  sys.set_threads(c.threads);
   ParticleSet& p = sys.particles;
   const std::size_t n = p.size();
   const std::vector<double> r0 = p.radius;

@@ -27,6 +27,7 @@ struct CompactionParameters {
   double max_growth_rate = 5e-4; // largest relative radius growth per unit time
   double dt = 0.2;               // well below the critical step (about 0.34)
   long max_steps = 200000;
+  int threads = 1; // does not change the result (system.h)
 };
 
 struct CompactionReport {

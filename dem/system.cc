@@ -9,6 +9,9 @@
 
 namespace softimpact::dem {
 
+// Below this many grains a step is too short to pay for waking a second thread.
+constexpr long parallel_threshold = 4000;
+
 void DemSystem::set_threads(int n) {
 #ifdef _OPENMP
   threads_ = std::max(1, n);
@@ -39,7 +42,9 @@ void DemSystem::begin_step(double dt) {
   dt_ = dt;
   events_.clear();
   const long nn = static_cast<long>(n);
-#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : v2max)
+#pragma omp parallel for num_threads(threads_) schedule(static)                                    \
+    reduction(max                                                                                  \
+              : v2max) if (nn >= parallel_threshold)
   for (long i = 0; i < nn; ++i) {
     const double a = h * p.inv_mass[i];
     const double ax = a * p.fx[i], ay = a * p.fy[i], az = a * p.fz[i];
@@ -77,7 +82,8 @@ ForceTally DemSystem::compute_internal_forces() {
   double* fz[force_blocks] = {p.fz.data(), bz_.data()};
   ForceTally tally[force_blocks];
   const VelocityView v = dashpot_velocities();
-#pragma omp parallel for num_threads(std::min(threads_, int(force_blocks))) schedule(static, 1)
+#pragma omp parallel for num_threads(std::min(threads_, int(force_blocks)))                        \
+    schedule(static, 1) if (n >= parallel_threshold)
   for (int b = 0; b < force_blocks; ++b) {
     std::fill(fx[b], fx[b] + n, 0.0);
     std::fill(fy[b], fy[b] + n, 0.0);
@@ -88,7 +94,7 @@ ForceTally DemSystem::compute_internal_forces() {
     tally[b] = add_pair_forces(p, vb, neighbors, model, lo[b], hi[b], fx[b], fy[b], fz[b]);
   }
   const long nn = static_cast<long>(n);
-#pragma omp parallel for num_threads(threads_) schedule(static)
+#pragma omp parallel for num_threads(threads_) schedule(static) if (nn >= parallel_threshold)
   for (long i = 0; i < nn; ++i) {
     p.fx[i] += bx_[i];
     p.fy[i] += by_[i];
@@ -111,7 +117,7 @@ void DemSystem::end_step(double dt) {
   ParticleSet& p = particles;
   const double h = 0.5 * dt;
   const long nn = static_cast<long>(p.size());
-#pragma omp parallel for num_threads(threads_) schedule(static)
+#pragma omp parallel for num_threads(threads_) schedule(static) if (nn >= parallel_threshold)
   for (long i = 0; i < nn; ++i) {
     const double a = h * p.inv_mass[i];
     p.vx[i] += a * p.fx[i];

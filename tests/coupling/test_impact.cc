@@ -201,3 +201,20 @@ TEST(ImpactRun, SmallBagEndToEndLoadMapMatchesTheForce) {
   EXPECT_GT(r.t_max, 0);
   EXPECT_LT(r.t_max, r.contact_time + p.window);
 }
+
+TEST(ImpactRun, OneAndTwoThreadsGiveBitIdenticalForces) {
+  // The pair forces go through fixed blocks summed in a fixed order (system.h): the number of
+  // threads must not change a single bit.
+  std::vector<double> history[2];
+  for (int threads : {1, 2}) {
+    dem::DemSystem s = small_bag(0.01, 5.0);
+    s.set_threads(threads);
+    coupling::RigidPlane plane;
+    coupling::ImpactParameters p;
+    coupling::ImpactRun run(s, plane, p, 5.0);
+    history[threads - 1] = run.run().step_force;
+  }
+  ASSERT_EQ(history[0].size(), history[1].size());
+  for (std::size_t n = 0; n < history[0].size(); ++n)
+    ASSERT_EQ(history[0][n], history[1][n]) << "step " << n;
+}

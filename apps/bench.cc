@@ -1,0 +1,278 @@
+// `softimpact bench`: DEM throughput, side by side with LAMMPS (Debian's `lmp`, when
+// installed) on the same bag, laws, dt and step count; thread and size scaling; memory.
+// A benchmark, not a test: the ratios come from runs made one after the other in one call.
+#include "apps/commands.h"
+#include "apps/parameters.h"
+#include "apps/study.h"
+#include "dem/contact_law.h"
+#include "dem/io.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <sys/resource.h>
+
+namespace softimpact::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Shape {
+  double peak = 0, contact = 0;
+};
+
+// Peak of the windowed force and the span of windows above 2 % of it.
+Shape shape_of(const std::vector<double>& t, const std::vector<double>& f, double window) {
+  Shape s;
+  for (double v : f)
+    s.peak = std::max(s.peak, v);
+  double first = -1, last = -1;
+  for (std::size_t k = 0; k < f.size(); ++k)
+    if (f[k] > 0.02 * s.peak) {
+      if (first < 0)
+        first = t[k] - window;
+      last = t[k];
+    }
+  s.contact = first < 0 ? 0 : last - first;
+  return s;
+}
+
+struct LammpsRun {
+  bool ran = false;
+  std::string why;
+  double loop_seconds = 0;
+  long steps = 0;
+  std::vector<double> t, f; // window forces from the bag's momentum change
+};
+
+// Tension-only joints: LAMMPS's bond_style table with one table per rest-length bin.
+constexpr int rest_bins = 64;
+
+LammpsRun run_lammps(const dem::Impactor& bag, const Scene& s, long steps, const std::string& dir) {
+  LammpsRun out;
+  if (std::system("command -v lmp > /dev/null 2>&1") != 0) {
+    out.why = "lmp not installed (apt-get install lammps)";
+    return out;
+  }
+  fs::create_directories(dir);
+  const auto& p = bag.particles;
+  const double h0 = s.carve.radius + s.impact.gap;
+  double rmin = 1e300, rmax = 0;
+  for (double L : bag.joints.rest_length) {
+    rmin = std::min(rmin, L);
+    rmax = std::max(rmax, L);
+  }
+  const double bin = (rmax - rmin) / rest_bins + 1e-12;
+  auto bin_of = [&](double L) { return std::min(rest_bins - 1, int((L - rmin) / bin)); };
+  {
+    std::ofstream d(dir + "/bag.data");
+    d << std::setprecision(17) << "SoftImpact bag\n\n"
+      << p.size() << " atoms\n1 atom types\n"
+      << bag.joints.size() << " bonds\n"
+      << rest_bins << " bond types\n\n"
+      << "-200 200 xlo xhi\n-200 200 ylo yhi\n-10 400 zlo zhi\n\nAtoms # hybrid sphere bond\n\n";
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double density = p.mass[i] / (4.0 / 3.0 * M_PI * std::pow(p.radius[i], 3));
+      d << i + 1 << " 1 " << p.x[i] << ' ' << p.y[i] << ' ' << p.z[i] + h0 << ' ' << 2 * p.radius[i]
+        << ' ' << density << " 1\n";
+    }
+    d << "\nVelocities\n\n";
+    for (std::size_t i = 0; i < p.size(); ++i)
+      d << i + 1 << " 0 0 " << -s.impact.speed << " 0 0 0\n";
+    d << "\nBonds\n\n";
+    for (std::size_t b = 0; b < bag.joints.size(); ++b)
+      d << b + 1 << ' ' << bin_of(bag.joints.rest_length[b]) + 1 << ' ' << bag.joints.i[b] + 1
+        << ' ' << bag.joints.j[b] + 1 << '\n';
+  }
+  {
+    // Each table: zero force below its rest length, k (r - L) pulling above.
+    std::ofstream t(dir + "/joints.table");
+    t << std::setprecision(17);
+    const double k = dem::series_stiffness(p.stiffness[0], p.stiffness[0]);
+    for (int b = 0; b < rest_bins; ++b) {
+      const double L = rmin + (b + 0.5) * bin;
+      t << "J" << b << "\nN 400\n\n";
+      for (int n = 0; n < 400; ++n) {
+        const double r = 0.5 + 4.0 * n / 399.0;
+        const double st = std::max(0.0, r - L);
+        t << n + 1 << ' ' << r << ' ' << 0.5 * k * st * st << ' ' << -k * st << '\n';
+      }
+      t << '\n';
+    }
+  }
+  const double K = p.stiffness[0];
+  // gran/hooke applies m_eff * gamma_n * v_n: gamma_n = 2 alpha sqrt(k / m_eff) matches eq. 6
+  // for the unit grain pair (k = K/2, m_eff = 1/2); the wall uses m_eff = m_i.
+  const double gamma_pair = 2 * s.contact.alpha * std::sqrt((K / 2) / 0.5);
+  const double gamma_wall = 2 * s.contact.alpha * std::sqrt(K / 1.0);
+  const long every = coupling::steps_per_window(s.impact.window, s.impact.dt);
+  {
+    std::ofstream in(dir + "/in.bag");
+    in << std::setprecision(17) << "units lj\natom_style hybrid sphere bond\n"
+       << "boundary f f f\ncomm_modify vel yes\nnewton on\n"
+       << "read_data bag.data\n"
+       << "pair_style gran/hooke " << K / 2 << " 0 " << gamma_pair << " 0 0 0\n"
+       << "pair_coeff * *\n"
+       << "bond_style table linear 400\n";
+    for (int b = 0; b < rest_bins; ++b)
+      in << "bond_coeff " << b + 1 << " joints.table J" << b << "\n";
+    in << "special_bonds lj/coul 1 1 1\n"
+       << "neighbor " << 0.3 << " bin\nneigh_modify delay 0 every 1 check yes\n"
+       << "fix integrate all nve/sphere\n"
+       << "fix plane all wall/gran hooke " << K << " 0 " << gamma_wall << " 0 0 0 zplane 0 NULL\n"
+       << "timestep " << s.impact.dt << "\n"
+       << "variable pz equal mass(all)*vcm(all,z)\n"
+       << "thermo_style custom step v_pz\nthermo " << every
+       << "\nthermo_modify format float %.17g\n"
+       << "run " << steps << "\n";
+  }
+  const std::string cmd = "cd '" + dir + "' && lmp -in in.bag -log log.lammps -screen none";
+  if (std::system(cmd.c_str()) != 0) {
+    out.why = "lmp failed: see " + dir + "/log.lammps";
+    return out;
+  }
+  std::ifstream log(dir + "/log.lammps");
+  std::string line;
+  bool table = false;
+  double last_pz = NAN;
+  while (std::getline(log, line)) {
+    if (line.rfind("Loop time of", 0) == 0) {
+      std::sscanf(line.c_str(), "Loop time of %lf", &out.loop_seconds);
+      table = false;
+    }
+    if (line.find("Step") != std::string::npos && line.find("v_pz") != std::string::npos) {
+      table = true;
+      continue;
+    }
+    if (table) {
+      long step;
+      double pz;
+      if (std::sscanf(line.c_str(), "%ld %lf", &step, &pz) == 2) {
+        if (!std::isnan(last_pz)) {
+          out.t.push_back(step * s.impact.dt);
+          out.f.push_back((pz - last_pz) / s.impact.window);
+        }
+        last_pz = pz;
+        out.steps = step;
+      }
+    }
+  }
+  out.ran = out.loop_seconds > 0;
+  if (!out.ran)
+    out.why = "no loop time in " + dir + "/log.lammps";
+  return out;
+}
+
+double peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;
+}
+
+} // namespace
+
+int bench_command(const Args& args) {
+  const Options o(args, {"--out", "--tests", "--threads", "--radii", "--size-steps", "--cache-dir"},
+                  {"--no-lammps"}, 0);
+  if (!o.has("--out"))
+    throw UsageError("--out DIR is required");
+  const std::string dir = o.get("--out");
+  const std::vector<int> tests = o.get_int_list("--tests", {3, 4}, 1, 7);
+  const std::vector<int> threads = o.get_int_list("--threads", {1, 2}, 1, 256);
+  const std::vector<double> radii = o.get_double_list("--radii", {9, 17, 23, 40}, 1, 200);
+  const long size_steps = static_cast<long>(o.get_double("--size-steps", 3000, 10, 1e8));
+  Scene base = default_scene();
+  if (o.has("--cache-dir"))
+    base.cache_directory = o.get("--cache-dir");
+  make_directory(dir);
+  static const double R[] = {23, 23, 23, 9, 17, 23, 9},
+                      V[] = {0.005, 0.013, 0.02, 0.02, 0.02, 0.005, 0.02},
+                      A[] = {0.01, 0.01, 0.01, 0.01, 0.01, 0.9, 0.9};
+  std::ostringstream md;
+  md << std::setprecision(4);
+  md << "## Side by side with LAMMPS (whole impact run, same bag, laws, dt, steps)\n\n"
+     << "| test | grains | steps | ours 1 thread (s) | Mps/s | LAMMPS (s) | Mps/s | ratio | ";
+  for (int th : threads)
+    if (th > 1)
+      md << "ours " << th << " threads (s) | speed-up | ";
+  md << "peak ours / LAMMPS | pulse ours / LAMMPS |\n|";
+  for (int c = 0; c < 10 + 2 * int(threads.size() - 1); ++c)
+    md << "---|";
+  md << "\n";
+  const dem::CompactedCube cube = obtain_cube(base, 23.0, true);
+  for (int test : tests) {
+    Scene s = base;
+    s.carve.radius = R[test - 1];
+    s.impact.speed = V[test - 1];
+    s.contact.alpha = A[test - 1];
+    const dem::Impactor bag = obtain_impactor(s, &cube);
+    std::map<int, coupling::ImpactResult> ours;
+    for (int th : threads) {
+      s.threads = th;
+      ours[th] = run_impact(s, bag, dir, RunFiles{false, false, ""}, "ours");
+      std::cerr << "test " << test << ", " << th << " thread(s): " << ours[th].wall_seconds
+                << " s, " << ours[th].particle_steps_per_second / 1e6 << " Mps/s\n";
+    }
+    const auto& one = ours[threads.front()];
+    const Shape a = shape_of(one.window_time, one.window_force, s.impact.window);
+    LammpsRun l;
+    if (o.has("--no-lammps"))
+      l.why = "--no-lammps";
+    else
+      l = run_lammps(bag, s, one.steps, dir + "/lammps_test" + std::to_string(test));
+    const double n = bag.particles.size();
+    md << "| " << test << " | " << n << " | " << one.steps << " | " << one.wall_seconds << " | "
+       << one.particle_steps_per_second / 1e6 << " | ";
+    if (l.ran)
+      md << l.loop_seconds << " | " << n * l.steps / l.loop_seconds / 1e6 << " | "
+         << l.loop_seconds / one.wall_seconds << " | ";
+    else
+      md << "- | - | - (" << l.why << ") | ";
+    for (int th : threads)
+      if (th > 1)
+        md << ours[th].wall_seconds << " | " << one.wall_seconds / ours[th].wall_seconds << " | ";
+    if (l.ran) {
+      const Shape b = shape_of(l.t, l.f, s.impact.window);
+      md << a.peak / b.peak << " (" << a.peak << " / " << b.peak << ") | " << a.contact / b.contact
+         << " (" << a.contact << " / " << b.contact << ") |\n";
+    } else {
+      md << a.peak << " / - | " << a.contact << " / - |\n";
+    }
+    std::cerr << md.str().substr(md.str().rfind("\n| " + std::to_string(test)) + 1);
+  }
+
+  md << "\n## Cost per particle-step against bag size (" << size_steps
+     << " steps from the start of test 3's scene, v0 = 0.02, alpha = 0.01)\n\n"
+     << "| R | grains | joints | threads | s | ns per particle-step | bytes per grain (accounted) "
+        "|\n"
+     << "|---|---|---|---|---|---|---|\n";
+  const double rmax = *std::max_element(radii.begin(), radii.end());
+  const dem::CompactedCube big = rmax > 23 ? obtain_cube(base, rmax, true) : cube;
+  for (double r : radii) {
+    Scene s = base;
+    s.carve.radius = r;
+    s.impact.max_steps = size_steps;
+    const dem::Impactor bag = obtain_impactor(s, &big);
+    for (int th : threads) {
+      s.threads = th;
+      const auto res = run_impact(s, bag, dir, RunFiles{false, false, ""}, "size");
+      md << "| " << r << " | " << bag.particles.size() << " | " << bag.joints.size() << " | " << th
+         << " | " << res.wall_seconds << " | "
+         << 1e9 * res.wall_seconds / (double(bag.particles.size()) * res.steps) << " | "
+         << double(res.memory_bytes) / bag.particles.size() << " |\n";
+    }
+  }
+  md << "\nPeak resident memory of this process (cubes and all): " << peak_rss_mb() << " MB.\n";
+  dem::write_atomically(dir + "/bench.md", [&](std::ostream& f) { f << md.str(); });
+  std::cout << md.str();
+  return 0;
+}
+
+} // namespace softimpact::app
