@@ -8,9 +8,6 @@
 
 #include <cmath>
 #include <fstream>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 #include <limits>
 #include <sstream>
 
@@ -19,12 +16,11 @@ namespace softimpact::app {
 using dealii::ParameterHandler;
 namespace Patterns = dealii::Patterns;
 
+// One thread unless asked: on a shared machine a second thread that gets preempted stalls
+// every step at the next barrier (measured: 2 threads 3x slower than 1 while another job ran).
+// The results are the same bits either way.
 int default_threads() {
-#ifdef _OPENMP
-  return omp_get_max_threads();
-#else
   return 1;
-#endif
 }
 
 double PhysicalScales::time() const {

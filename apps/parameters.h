@@ -41,7 +41,7 @@ struct Scene {
   int threads = 1; // set from --threads; the results do not depend on it
 };
 
-// Threads to use by default: every core OpenMP sees.
+// Threads to use by default (1; --threads N asks for more).
 int default_threads();
 
 // Reads a .prm or .json scene file; throws UsageError with a clear message.

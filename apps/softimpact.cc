@@ -34,8 +34,8 @@ const char* usage =
     "        every parameter-file entry with its type, range, default and meaning\n"
     "  plate FILE.prm\n"
     "        the deal.II plate on its own (static, modal, transient); works under mpirun\n"
-    "Every DEM command also takes --threads N (default: all cores); the results are the same\n"
-    "bits for any N.\n";
+    "Every DEM command also takes --threads N (default 1; use 2 on a quiet 2-core machine);\n"
+    "the results are the same bits for any N.\n";
 
 } // namespace
 

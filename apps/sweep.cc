@@ -5,6 +5,7 @@
 #include "apps/parameters.h"
 #include "apps/study.h"
 #include "dem/io.h"
+#include "dem/random.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,9 +16,12 @@ namespace softimpact::app {
 
 namespace {
 
-double relative_l2(const std::vector<double>& f, const std::vector<double>& ref) {
+// Relative L2 distance of two windowed histories over their first `upto` windows (all: 0).
+double relative_l2(const std::vector<double>& f, const std::vector<double>& ref,
+                   std::size_t upto = 0) {
   double num = 0, den = 0;
-  for (std::size_t k = 0; k < std::max(f.size(), ref.size()); ++k) {
+  const std::size_t n = upto ? upto : std::max(f.size(), ref.size());
+  for (std::size_t k = 0; k < n; ++k) {
     const double a = k < f.size() ? f[k] : 0.0, b = k < ref.size() ? ref[k] : 0.0;
     num += (a - b) * (a - b);
     den += b * b;
@@ -42,7 +46,7 @@ int sweep_command(const Args& args) {
   if (test != o.get_double("--test", 4, 1, 7))
     throw UsageError("option --test: a whole number from 1 to 7");
   std::vector<double> dts = o.get_double_list(
-      "--dt", {0.01, 0.02, 0.05, 0.1, 0.2, 0.25, 0.4, 0.5, 0.625, 0.8, 1.0}, 1e-4, 10);
+      "--dt", {0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.25, 0.4, 0.5, 0.625, 0.8, 1.0}, 1e-4, 10);
   std::sort(dts.begin(), dts.end());
   Scene s = default_scene();
   if (o.has("--cache-dir"))
@@ -80,19 +84,44 @@ int sweep_command(const Args& args) {
   if (pts.front().status != "ok")
     throw std::runtime_error("the finest time step diverged: no reference");
   const auto& ref = pts.front().r.window_force;
+  // The loading phase: up to the reference's peak window.
+  const std::size_t loading = std::max_element(ref.begin(), ref.end()) - ref.begin() + 1;
+  // A bag of grains is chaotic: moving every grain by a random 1e-6 r_moy (the size of the
+  // position error of a good step), at the finest step, shows how far two equally exact runs
+  // drift apart. No time step can do better than that floor.
+  double floor_all = 0, floor_loading = 0;
+  {
+    Scene si = s;
+    si.impact.dt = dts.front();
+    dem::Impactor nudged = bag;
+    dem::Random rng(12345);
+    for (std::size_t i = 0; i < nudged.particles.size(); ++i) {
+      nudged.particles.x[i] += 1e-6 * rng.uniform(-1, 1);
+      nudged.particles.y[i] += 1e-6 * rng.uniform(-1, 1);
+      nudged.particles.z[i] += 1e-6 * rng.uniform(-1, 1);
+    }
+    const auto r = run_impact(si, nudged, dir, RunFiles{false, false, ""}, "perturbed");
+    floor_all = relative_l2(r.window_force, ref);
+    floor_loading = relative_l2(r.window_force, ref, loading);
+    std::cerr << "perturbed reference: history " << floor_all << ", loading " << floor_loading
+              << "\n";
+  }
   dem::write_atomically(dir + "/sweep.csv", [&](std::ostream& f) {
-    f << "test,dt,status,error,wall_seconds,steps,peak_force,contact_time,critical_dt_estimate\n"
+    f << "test,dt,status,error,loading_error,peak_error,wall_seconds,steps,peak_force,"
+         "contact_time,critical_dt_estimate,chaos_floor,chaos_floor_loading\n"
       << std::setprecision(8);
+    const double ref_peak = pts.front().r.peak_force;
     for (const Point& p : pts) {
       f << test << ',' << p.dt << ',' << p.status << ',';
-      if (p.status == "ok" && &p != &pts.front())
-        f << relative_l2(p.r.window_force, ref);
-      else if (p.status == "ok")
-        f << 0;
+      if (p.status == "ok")
+        f << relative_l2(p.r.window_force, ref) << ','
+          << relative_l2(p.r.window_force, ref, loading) << ','
+          << std::abs(p.r.peak_force / ref_peak - 1);
       else
-        f << "nan";
+        f << "nan,nan,nan";
       f << ',' << p.r.wall_seconds << ',' << p.r.steps << ',' << p.r.peak_force << ','
-        << p.r.contact_time << ',' << pts.front().r.stability.critical_dt << '\n';
+        << p.r.contact_time << ',' << pts.front().r.stability.critical_dt << ',' << floor_all << ','
+        << floor_loading << '\n';
     }
   });
   run_plot("plot_sweep.py", {dir + "/sweep.csv", dir + "/speed_accuracy.png"});

@@ -16,6 +16,15 @@ inline double equivalent_mass(double mi, double mj) {
   return mi * mj / (mi + mj);
 }
 
+// Eqs. 4, 6, 7 for one grain pair with a single division: stiffness k and dashpot c.
+inline void pair_stiffness_and_damping(double ki, double kj, double mi, double mj, double alpha,
+                                       double& k, double& c) {
+  const double sk = ki + kj, sm = mi + mj;
+  const double inv = 1.0 / (sk * sm);
+  k = ki * kj * sm * inv;
+  c = 2.0 * alpha * std::sqrt(k * (mi * mj * sk * inv));
+}
+
 // Eq. 6: the dashpot coefficient that gives damping ratio alpha to a contact (k, m).
 inline double damping_coefficient(double alpha, double k, double m) {
   return 2.0 * alpha * std::sqrt(k * m);

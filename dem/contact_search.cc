@@ -20,6 +20,13 @@ bool NeighborList::needs_rebuild(const ParticleSet& p) const {
   return 2.0 * (std::sqrt(d2max) + growth_) >= skin_;
 }
 
+bool NeighborList::update_after_move(const ParticleSet& p, double max_displacement) {
+  if (x0_.size() == p.size() && 2.0 * (max_displacement + growth_) < skin_)
+    return false;
+  build(p);
+  return true;
+}
+
 bool NeighborList::update(const ParticleSet& p, bool force) {
   if (!force && !needs_rebuild(p))
     return false;

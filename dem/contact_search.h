@@ -20,6 +20,13 @@ public:
   // Rebuilds the list when needed (or always with force); returns true when it rebuilt.
   bool update(const ParticleSet& p, bool force = false);
   bool needs_rebuild(const ParticleSet& p) const;
+  // The same decision when the caller already knows the largest displacement since the last
+  // build (the integrator measures it while it moves the grains).
+  bool update_after_move(const ParticleSet& p, double max_displacement);
+  // Positions at the last build (empty before the first).
+  const std::vector<double>& built_x() const { return x0_; }
+  const std::vector<double>& built_y() const { return y0_; }
+  const std::vector<double>& built_z() const { return z0_; }
 
   // Radii that grow between rebuilds (compaction) shrink the remaining skin: report the
   // largest growth since the last build.

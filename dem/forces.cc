@@ -69,8 +69,8 @@ ForceTally add_pair_forces(const ParticleSet& p, VelocityView v, const NeighborL
           const double delta_dot =
               -((v.x[j] - v.x[i]) * ex + (v.y[j] - v.y[i]) * ey + (v.z[j] - v.z[i]) * ez);
           if (delta_dot < 0 && delta - v.dt * delta_dot > 0) {
-            const double k = series_stiffness(K[i], K[j]);
-            const double c = damping_coefficient(model.alpha, k, equivalent_mass(m[i], m[j]));
+            double k, c;
+            pair_stiffness_and_damping(K[i], K[j], m[i], m[j], model.alpha, k, c);
             const EventImpulse e = opening_correction(c, delta, delta_dot, model.min_force, v.dt);
             events->impulses.push_back({static_cast<std::uint32_t>(i), j, -e.impulse * ex,
                                         -e.impulse * ey, -e.impulse * ez});
@@ -86,8 +86,8 @@ ForceTally add_pair_forces(const ParticleSet& p, VelocityView v, const NeighborL
       // The overlap grows when j moves towards i along the line of centres.
       const double delta_dot =
           -((v.x[j] - v.x[i]) * ex + (v.y[j] - v.y[i]) * ey + (v.z[j] - v.z[i]) * ez);
-      const double k = series_stiffness(K[i], K[j]);
-      const double c = damping_coefficient(model.alpha, k, equivalent_mass(m[i], m[j]));
+      double k, c;
+      pair_stiffness_and_damping(K[i], K[j], m[i], m[j], model.alpha, k, c);
       const double f = contact_force(k, c, delta, delta_dot, model.min_force);
       if (events && delta_dot > 0 && delta < v.dt * delta_dot) {
         const EventImpulse e = closing_correction(c, delta, delta_dot, model.min_force, v.dt);
@@ -123,10 +123,12 @@ ForceTally add_joint_forces(ParticleSet& p, const JointSet& joints) {
   for (std::size_t b = 0; b < joints.size(); ++b) {
     const std::uint32_t i = joints.i[b], j = joints.j[b];
     const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
-    const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const double stretch = d - joints.rest_length[b];
-    if (stretch <= 0)
-      continue;                                         // a joint never pushes
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    const double rest = joints.rest_length[b];
+    if (d2 <= rest * rest)
+      continue; // a joint never pushes
+    const double d = std::sqrt(d2);
+    const double stretch = d - rest;
     const double f = joints.stiffness[b] * stretch / d; // pulls i towards j
     p.fx[i] += f * dx;
     p.fy[i] += f * dy;

@@ -38,13 +38,19 @@ void DemSystem::begin_step(double dt) {
   vpy_.resize(n);
   vpz_.resize(n);
   const double h = 0.5 * dt;
-  double v2max = 0;
+  double v2max = 0, d2max = 0;
   dt_ = dt;
   events_.clear();
   const long nn = static_cast<long>(n);
-#pragma omp parallel for num_threads(threads_) schedule(static)                                    \
-    reduction(max                                                                                  \
-              : v2max) if (nn >= parallel_threshold)
+  // The largest displacement since the last neighbour build is measured here, in the same
+  // pass as the drift, instead of in a pass of its own.
+  const bool built = neighbors.built_x().size() == n;
+  const double* x0 = neighbors.built_x().data();
+  const double* y0 = neighbors.built_y().data();
+  const double* z0 = neighbors.built_z().data();
+  // clang-format off
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : v2max, d2max) if (nn >= parallel_threshold)
+  // clang-format on
   for (long i = 0; i < nn; ++i) {
     const double a = h * p.inv_mass[i];
     const double ax = a * p.fx[i], ay = a * p.fy[i], az = a * p.fz[i];
@@ -58,9 +64,16 @@ void DemSystem::begin_step(double dt) {
     vpy_[i] = p.vy[i] + ay;
     vpz_[i] = p.vz[i] + az;
     v2max = std::max(v2max, vpx_[i] * vpx_[i] + vpy_[i] * vpy_[i] + vpz_[i] * vpz_[i]);
+    if (built) {
+      const double ex = p.x[i] - x0[i], ey = p.y[i] - y0[i], ez = p.z[i] - z0[i];
+      d2max = std::max(d2max, ex * ex + ey * ey + ez * ez);
+    }
   }
   max_speed_ = std::sqrt(v2max);
-  neighbors.update(p);
+  if (built)
+    neighbors.update_after_move(p, std::sqrt(d2max));
+  else
+    neighbors.update(p, true);
 }
 
 ForceTally DemSystem::compute_internal_forces() {
@@ -82,20 +95,24 @@ ForceTally DemSystem::compute_internal_forces() {
   double* fz[force_blocks] = {p.fz.data(), bz_.data()};
   ForceTally tally[force_blocks];
   const VelocityView v = dashpot_velocities();
-#pragma omp parallel for num_threads(std::min(threads_, int(force_blocks)))                        \
-    schedule(static, 1) if (n >= parallel_threshold)
+  // clang-format off
+#pragma omp parallel for num_threads(std::min(threads_, int(force_blocks))) schedule(static, 1) if (n >= parallel_threshold)
+  // clang-format on
   for (int b = 0; b < force_blocks; ++b) {
-    std::fill(fx[b], fx[b] + n, 0.0);
-    std::fill(fy[b], fy[b] + n, 0.0);
-    std::fill(fz[b], fz[b] + n, 0.0);
+    // The pairs (i, j > i) of block b touch grains from lo[b] on only; block 0 writes the
+    // force arrays themselves, so it clears them whole.
+    const std::size_t from = b == 0 ? 0 : lo[b];
+    std::fill(fx[b] + from, fx[b] + n, 0.0);
+    std::fill(fy[b] + from, fy[b] + n, 0.0);
+    std::fill(fz[b] + from, fz[b] + n, 0.0);
     VelocityView vb = v;
     block_events_[b].clear();
     vb.events = v.events ? &block_events_[b] : nullptr;
     tally[b] = add_pair_forces(p, vb, neighbors, model, lo[b], hi[b], fx[b], fy[b], fz[b]);
   }
-  const long nn = static_cast<long>(n);
+  const long nn = static_cast<long>(n), first = static_cast<long>(lo[1]);
 #pragma omp parallel for num_threads(threads_) schedule(static) if (nn >= parallel_threshold)
-  for (long i = 0; i < nn; ++i) {
+  for (long i = first; i < nn; ++i) {
     p.fx[i] += bx_[i];
     p.fy[i] += by_[i];
     p.fz[i] += bz_[i];
