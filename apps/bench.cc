@@ -191,6 +191,8 @@ int bench_command(const Args& args) {
   Scene base = default_scene();
   if (o.has("--cache-dir"))
     base.cache_directory = o.get("--cache-dir");
+  // Cubes compact with every thread asked for (their bits do not depend on it).
+  base.threads = *std::max_element(threads.begin(), threads.end());
   make_directory(dir);
   static const double R[] = {23, 23, 23, 9, 17, 23, 9},
                       V[] = {0.005, 0.013, 0.02, 0.02, 0.02, 0.005, 0.02},

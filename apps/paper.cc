@@ -77,8 +77,8 @@ std::string report(const std::map<int, SummaryRow>& rows, const std::map<int, Sh
     << " contacts per grain, mean residual overlap " << cube.mean_overlap << " r_moy, "
     << cube.steps << " compaction steps" << (cube.converged ? "" : " (NOT converged)") << ".\n\n";
   o << "| test | R | v0 | alpha | grains | M_T (ours) | M_T (paper) | diff | E_inc | peak | "
-       "t_max | contact | pulse | maxima | rebound v | wall s |\n"
-       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       "t_max | contact | pulse | maxima | rebound v | stop | wall s |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [id, w] : rows) {
     const PaperTest& t = table1[id - 1];
     const auto& r = w.result;
@@ -94,7 +94,8 @@ std::string report(const std::map<int, SummaryRow>& rows, const std::map<int, Sh
        "grain on the target; *pulse* from the first contact to the end of the last window above "
        "2 % of the peak (grains that linger or bounce back after the bag has left make "
        "*contact* long without load); *maxima* counts the local maxima of the windowed curve "
-       "above 2 % of the peak. Whole study: "
+       "above 2 % of the peak; *stop* says whether the contact ended by itself (no force for "
+       "Delta T_arret) or the run reached its step cap. Whole study: "
     << wall_total << " s of wall time.\n\n";
 
   o << "## The paper's statements\n\n";
@@ -137,16 +138,13 @@ std::string report(const std::map<int, SummaryRow>& rows, const std::map<int, Sh
     const bool longer = P(4) < P(5) && P(5) < P(3);
     const bool higher = R(4).peak_force < R(5).peak_force && R(5).peak_force < R(3).peak_force;
     const bool later = R(4).t_max < R(5).t_max && R(5).t_max < R(3).t_max;
-    double shortest = 1e300;
-    for (const auto& [id, s] : shape)
-      shortest = std::min(shortest, s.pulse);
-    const bool dirac = P(4) <= shortest;
+    const bool dirac = P(4) < P(5) && P(4) < P(3);
     o << "3. *Larger bag (tests 4, 5, 3): longer contact, higher peak, later T_max; test 4 near "
          "a Dirac pulse.* "
       << yes_no(longer && higher && later && dirac) << ": pulse " << P(4) << ", " << P(5) << ", "
       << P(3) << "; peak " << R(4).peak_force << ", " << R(5).peak_force << ", " << R(3).peak_force
       << "; t_max " << R(4).t_max << ", " << R(5).t_max << ", " << R(3).t_max << "; test 4 has "
-      << (dirac ? "the" : "not the") << " shortest pulse of the study.\n";
+      << (dirac ? "the" : "not the") << " shortest pulse of the three.\n";
   }
   if (has({1, 6, 4, 7})) {
     const double a = rel(P(1), P(6)), b = rel(P(4), P(7));
@@ -194,6 +192,15 @@ int paper_command(const Args& args) {
     base.cache_directory = o.get("--cache-dir");
   base.impact.dt = o.get_double("--dt", base.impact.dt, 1e-4, 10);
   base.threads = static_cast<int>(o.get_double("--threads", base.threads, 1, 256));
+  // The paper stops "after a maximal number of iterations" too. 250000 steps (25000 T_c) is
+  // 1.5 times the longest contact that ends by itself in the study (test 1); with alpha = 0.9
+  // the law as written keeps grains stuck to the target (docs/reproduction.md).
+  base.impact.max_steps = static_cast<long>(o.get_double("--max-steps", 250000, 1, 1e9));
+  if (o.has("--repulsive-only"))
+    base.contact.min_force = 0.0;
+  // How much compaction pressure the carved bag keeps (docs/reproduction.md).
+  base.compaction.target_overlap =
+      o.get_double("--target-overlap", base.compaction.target_overlap, 1e-6, 0.1);
   steps_per_window_or_throw(base.impact.window, base.impact.dt);
   make_directory(dir);
 

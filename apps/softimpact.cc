@@ -17,7 +17,8 @@ namespace {
 
 const char* usage =
     "usage: softimpact COMMAND [options]\n"
-    "  paper --out DIR [--tests 1,..,7] [--cache-dir D] [--dt DT]\n"
+    "  paper --out DIR [--tests 1,..,7] [--cache-dir D] [--dt DT] [--max-steps N]\n"
+    "        [--repulsive-only]\n"
     "        the paper's seven rigid-target runs (Table 1): summary.csv, test<N>_force.csv,\n"
     "        fig3a.png, fig3b.png, fig4.png, report.md and per-test load maps\n"
     "  run FILE.prm|FILE.json [--out DIR]\n"

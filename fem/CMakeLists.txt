@@ -1,0 +1,21 @@
+# The deal.II plate. Only this directory (and tests/fem) includes deal.II.
+add_library(softimpact_fem
+  laminate.cc
+  plate_parameters.cc
+  material_tensors.cc
+  plate_solver_setup.cc
+  plate_solver_points.cc
+  plate_solver_dynamics.cc
+  plate_output.cc
+  plate_target.cc
+  plate_command.cc)
+target_include_directories(softimpact_fem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..
+                                                 ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(softimpact_fem PRIVATE ${SOFTIMPACT_WARNINGS})
+deal_ii_setup_target(softimpact_fem)
+
+if(SOFTIMPACT_FEM_ONLY)
+  add_executable(softimpact_plate_dev plate_dev_main.cc)
+  target_link_libraries(softimpact_plate_dev softimpact_fem)
+  deal_ii_setup_target(softimpact_plate_dev)
+endif()

@@ -1,0 +1,218 @@
+#include "plate_command.h"
+
+#include <deal.II/base/data_out_base.h>
+#include <deal.II/base/mpi.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "plate_solver.h"
+
+namespace softimpact::fem {
+namespace {
+namespace fs = std::filesystem;
+using dealii::Utilities::MPI::this_mpi_process;
+
+const char* usage = "usage: softimpact plate FILE.prm      run the analysis the file describes\n"
+                    "       softimpact plate --print-parameters   print the documented defaults\n";
+
+// Files are written under a temporary name and renamed when complete (rank 0 only).
+void write_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << text;
+    if (!out)
+      throw std::runtime_error("cannot write " + tmp);
+  }
+  fs::rename(tmp, path);
+}
+
+Point3 top_centre(const PlateParameters& p) {
+  return Point3(0.5 * p.length_x, 0.5 * p.length_y, 0.0);
+}
+
+double gaussian_pulse(const PlateParameters& p, double t) {
+  const double s = (t - p.pulse_centre) / p.pulse_width;
+  return p.pulse_force * std::exp(-0.5 * s * s);
+}
+
+void run_static(PlateSolver& plate, bool root) {
+  const auto& p = plate.parameters();
+  plate.set_load_pattern(plate.assemble_static_load());
+  plate.set_pattern_scale(1.0);
+  plate.solve_static();
+  std::vector<Point3> pts;
+  if (root)
+    pts = {top_centre(p), Point3(0.5 * p.length_x, 0.5 * p.length_y, -0.5 * p.thickness)};
+  const auto w = plate.displacement_at(pts);
+  const std::string vtu = plate.write_vtu(p.output_directory, 0);
+  const double energy = plate.strain_energy(); // collective: before the root-only part
+  if (!root)
+    return;
+  std::ostringstream csv;
+  csv << std::setprecision(10) << "quantity,value\n"
+      << "centre_deflection_top," << w[0][2] << "\ncentre_deflection_mid," << w[1][2]
+      << "\nstrain_energy," << energy << "\n";
+  write_atomically(p.output_directory + "/static.csv", csv.str());
+  std::cout << std::setprecision(8) << "static: centre deflection (mid-plane) " << w[1][2]
+            << " m, top " << w[0][2] << " m; strain energy " << energy << " J\n  wrote "
+            << p.output_directory << "/static.csv and " << vtu << "\n";
+}
+
+void run_modal(PlateSolver& plate, bool root) {
+  const auto& p = plate.parameters();
+  const auto hz = plate.compute_modes(p.n_modes);
+  if (!root)
+    return;
+  std::ostringstream csv;
+  csv << std::setprecision(10) << "mode,frequency_hz\n";
+  for (unsigned int i = 0; i < hz.size(); ++i) {
+    csv << i + 1 << "," << hz[i] << "\n";
+    std::cout << "mode " << i + 1 << ": " << hz[i] << " Hz\n";
+  }
+  write_atomically(p.output_directory + "/modes.csv", csv.str());
+}
+
+void run_transient(PlateSolver& plate, bool root) {
+  const auto& p = plate.parameters();
+  const double dt_crit = plate.critical_time_step();
+  const double dt = p.time_step > 0 ? p.time_step : 0.9 * dt_crit;
+  std::string why;
+  const TimeMethod method = choose_time_method(p, dt, dt_crit, &why);
+  if (root)
+    std::cout << "transient: " << plate.n_dofs() << " dofs, explicit critical step " << dt_crit
+              << " s, dt " << dt << " s\n  method: " << to_string(method) << " -- " << why << "\n";
+  // Observed at the mid-plane centre: the top-face point under a point force sits on the
+  // 3D point-load singularity (Boussinesq), which no mesh converges.
+  std::vector<Point3> centre, load_point;
+  std::vector<Vec3> down;
+  if (root) {
+    load_point = {top_centre(p)};
+    centre = {top_centre(p) + Point3(0, 0, -0.5 * p.thickness)};
+    Vec3 unit_down;
+    unit_down[2] = -1.0;
+    down = {unit_down};
+  }
+  plate.set_load_pattern(plate.assemble_point_forces(load_point, down));
+  const auto t_prepare = std::chrono::steady_clock::now();
+  plate.start_dynamics(method, dt);
+  const auto t_start = std::chrono::steady_clock::now();
+  if (root && method == TimeMethod::modal)
+    std::cout << "  modal: " << plate.n_modes() << " modes below " << p.frequency_cutoff << " Hz\n";
+
+  const unsigned int n_steps = static_cast<unsigned int>(std::ceil(p.end_time / dt - 1e-9));
+  std::ostringstream csv;
+  csv << std::setprecision(12)
+      << "time,force,centre_deflection_mid,kinetic_energy,strain_energy,work\n";
+  std::vector<std::pair<double, std::string>> pvd;
+  auto record = [&](double force) {
+    const auto w = plate.displacement_at(centre);
+    const double ke = plate.kinetic_energy(), se = plate.strain_energy();
+    if (root)
+      csv << plate.time() << "," << force << "," << w[0][2] << "," << ke << "," << se << ","
+          << plate.work_received() << "\n";
+  };
+  auto output = [&]() {
+    pvd.emplace_back(plate.time(), plate.write_vtu(p.output_directory, plate.step_number()));
+    if (root) {
+      std::ostringstream s;
+      dealii::DataOutBase::write_pvd_record(s, pvd);
+      write_atomically(p.output_directory + "/plate.pvd", s.str());
+    }
+  };
+  record(0.0);
+  if (p.output_every > 0)
+    output();
+  for (unsigned int n = 0; n < n_steps; ++n) {
+    const double force = gaussian_pulse(p, plate.time() + 0.5 * dt); // mid-step load
+    plate.set_pattern_scale(force);
+    plate.advance();
+    record(force);
+    if (!std::isfinite(plate.strain_energy()))
+      throw std::runtime_error("transient diverged at step " + std::to_string(n + 1));
+    if (p.output_every > 0 && (n + 1) % p.output_every == 0)
+      output();
+  }
+  const auto t_end = std::chrono::steady_clock::now();
+  if (p.output_every == 0)
+    output();
+  if (root) {
+    const auto seconds = [](auto a, auto b) {
+      return std::chrono::duration<double>(b - a).count();
+    };
+    std::cout << "  wall time: prepare " << seconds(t_prepare, t_start) << " s, stepping "
+              << seconds(t_start, t_end) << " s\n";
+    write_atomically(p.output_directory + "/transient.csv", csv.str());
+    std::cout << "  " << n_steps << " steps to t = " << plate.time() << " s; wrote "
+              << p.output_directory << "/transient.csv and plate.pvd\n";
+  }
+}
+
+} // namespace
+
+int plate_command(int argc, char** argv) {
+  // Initialise MPI (and PETSc/SLEPc) unless a caller, e.g. a test main, already did.
+  int mpi_ready = 0;
+  MPI_Initialized(&mpi_ready);
+  std::unique_ptr<dealii::Utilities::MPI::MPI_InitFinalize> mpi;
+  if (!mpi_ready)
+    mpi = std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(argc, argv, 1);
+  const bool root = this_mpi_process(MPI_COMM_WORLD) == 0;
+  try {
+    if (argc < 3) {
+      if (root)
+        std::cerr << usage;
+      return 2;
+    }
+    const std::string arg = argv[2];
+    if (arg == "--print-parameters") {
+      if (root)
+        std::cout << default_plate_parameters_text();
+      return 0;
+    }
+    if (arg == "--help" || arg == "-h") {
+      if (root)
+        std::cout << usage;
+      return 0;
+    }
+    // Everything is checked before anything is written.
+    const PlateParameters p = read_plate_parameters(arg);
+    PlateSolver plate(p, MPI_COMM_WORLD);
+    if (root) {
+      fs::create_directories(p.output_directory);
+      std::cout << "plate: " << p.length_x << " x " << p.length_y << " x " << p.thickness << " m, "
+                << plate.n_cells() << " Q2 cells, " << plate.n_dofs() << " dofs, mass "
+                << plate.mass() << " kg, "
+                << dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) << " rank(s)\n";
+    } else {
+      plate.mass(); // collective
+    }
+    MPI_Barrier(MPI_COMM_WORLD);
+    switch (p.analysis) {
+    case AnalysisType::static_load:
+      run_static(plate, root);
+      break;
+    case AnalysisType::modal:
+      run_modal(plate, root);
+      break;
+    case AnalysisType::transient:
+      run_transient(plate, root);
+      break;
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    if (root)
+      std::cerr << "softimpact plate: error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+} // namespace softimpact::fem

@@ -1,0 +1,41 @@
+# Plate tests (GoogleTest). One executable, several ctest entries; the MPI ones run on 2 ranks.
+add_executable(fem_tests
+  fem_test_main.cc
+  test_fem_units.cc
+  test_fem_static.cc
+  test_fem_modes.cc
+  test_fem_mapping.cc
+  test_fem_dynamics.cc
+  test_fem_command.cc)
+target_link_libraries(fem_tests softimpact_fem GTest::gtest)
+target_include_directories(fem_tests PRIVATE ${CMAKE_SOURCE_DIR})
+deal_ii_setup_target(fem_tests)
+
+set(_mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+if(NOT MPIEXEC_EXECUTABLE)
+  find_program(MPIEXEC_EXECUTABLE NAMES mpiexec mpirun)
+endif()
+
+# name filter ranks
+function(softimpact_fem_test name filter ranks)
+  if(ranks EQUAL 1)
+    add_test(NAME ${name} COMMAND fem_tests --gtest_filter=${filter})
+  else()
+    add_test(NAME ${name}
+             COMMAND ${MPIEXEC_EXECUTABLE} -np ${ranks} --oversubscribe $<TARGET_FILE:fem_tests>
+                     --gtest_filter=${filter})
+  endif()
+  # Serial runs initialise MPI too (singleton), which also needs the root permission.
+  set_tests_properties(${name} PROPERTIES LABELS fem ENVIRONMENT "${_mpi_env}" PROCESSORS ${ranks}
+                                          TIMEOUT 600)
+endfunction()
+
+softimpact_fem_test(fem_units "Laminate.*:Material.*:Parameters.*" 1)
+softimpact_fem_test(fem_static "StaticPlate.*" 1)
+softimpact_fem_test(fem_modes "Modes.*:Modes/*" 1)
+softimpact_fem_test(fem_mapping_np1 "Mapping.*" 1)
+softimpact_fem_test(fem_mapping_np2 "Mapping.*" 2)
+softimpact_fem_test(fem_dynamics "Dynamics.*:-Dynamics.SameTransientOnOneAndTwoRanks" 1)
+softimpact_fem_test(fem_transient_np2 "Dynamics.SameTransientOnOneAndTwoRanks" 2)
+softimpact_fem_test(fem_command_np1 "Command.*" 1)
+softimpact_fem_test(fem_command_np2 "Command.*" 2)

@@ -1,0 +1,112 @@
+// Static closed forms of oracles.md: Kirchhoff plates and the thick-laminate (FSDT) table.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "fem/plate_solver.h"
+#include "plate_test_util.h"
+
+using namespace softimpact::fem;
+
+namespace {
+// Mid-plane centre deflection under the parameter file's static load (along -z, so w < 0).
+double centre_deflection(const PlateParameters& p) {
+  PlateSolver plate(p, MPI_COMM_WORLD);
+  plate.set_load_pattern(plate.assemble_static_load());
+  plate.set_pattern_scale(1.0);
+  plate.solve_static();
+  const auto w =
+      plate.displacement_at({Point3(0.5 * p.length_x, 0.5 * p.length_y, -0.5 * p.thickness)});
+  return -w[0][2];
+}
+} // namespace
+
+// a/h = 50: thin enough for Kirchhoff (the shear correction is ~0.1 % for simple support).
+TEST(StaticPlate, SimplySupportedUniformLoadMatchesKirchhoff) {
+  PlateParameters p = test::isotropic_square(1.0, 0.02, 8, SupportType::simply_supported);
+  p.static_load = StaticLoadType::uniform;
+  p.load_magnitude = 1e3;
+  const double expected = 0.0040624 * p.load_magnitude / test::flexural_rigidity(p);
+  const double w = centre_deflection(p);
+  std::printf("SS uniform a/h=50 8x8x1 Q2: w = %.6e, Kirchhoff %.6e, error %+.3f %%\n", w, expected,
+              100 * (w / expected - 1));
+  EXPECT_NEAR(w / expected, 1.0, 0.01);
+}
+
+// Clamped: the fully fixed side face and the steeper curvature need a finer in-plane mesh;
+// a/h = 50 keeps the FSDT shear correction (+0.7 %) inside the 1 % band.
+TEST(StaticPlate, ClampedUniformLoadMatchesKirchhoff) {
+  PlateParameters p = test::isotropic_square(1.0, 0.02, 24, SupportType::clamped);
+  p.static_load = StaticLoadType::uniform;
+  p.load_magnitude = 1e3;
+  const double expected = 0.001265 * p.load_magnitude / test::flexural_rigidity(p);
+  const double w = centre_deflection(p);
+  std::printf("clamped uniform a/h=50 24x24x1 Q2: w = %.6e, Kirchhoff %.6e, error %+.3f %%\n", w,
+              expected, 100 * (w / expected - 1));
+  EXPECT_NEAR(w / expected, 1.0, 0.01);
+}
+
+// Table of oracles.md (FSDT, Navier, sinusoidal load): the 3D solid sits above FSDT at small
+// a/h (Pagano) and meets it in the thin limit.
+TEST(StaticPlate, ThickCrossPlyLaminatesFollowTheFsdtTable) {
+  struct Row {
+    double a_over_h, fsdt_090_0, fsdt_0_90_90_0;
+  };
+  const Row table[] = {
+      {4, 1.7758, 1.7095}, {10, 0.6693, 0.6627}, {20, 0.4921, 0.4912}, {100, 0.4337, 0.4337}};
+  for (const char* layup : {"[0/90/0]", "[0/90]_s"}) {
+    const bool three = std::string(layup) == "[0/90/0]";
+    double previous = 1e30;
+    for (const Row& r : table) {
+      PlateParameters p = test::pagano_laminate(r.a_over_h, layup, 8);
+      p.static_load = StaticLoadType::sinusoidal;
+      p.load_magnitude = 1.0;
+      const double w = centre_deflection(p);
+      const double wbar = 100 * p.E22 * std::pow(p.thickness, 3) * w / (p.load_magnitude * 1.0);
+      const double fsdt = three ? r.fsdt_090_0 : r.fsdt_0_90_90_0;
+      std::printf("%s a/h=%5.0f 8x8 Q2, 1 layer/ply group: wbar = %.4f, FSDT %.4f (%+.2f %%)\n",
+                  layup, r.a_over_h, wbar, fsdt, 100 * (wbar / fsdt - 1));
+      EXPECT_LT(wbar, previous) << "w-bar must fall as the plate gets thinner";
+      previous = wbar;
+      if (r.a_over_h >= 100)
+        EXPECT_NEAR(wbar / fsdt, 1.0, 0.02);
+      else
+        EXPECT_GT(wbar, 0.99 * fsdt) << "3D sits above FSDT at small a/h";
+    }
+  }
+}
+
+// Plies integrated inside the elements (Mesh/Element layers): one Q2 layer for the whole
+// laminate still meets the thin limit of the table.
+TEST(StaticPlate, PlyByPlyIntegratedLayerMeetsTheThinLimit) {
+  for (const char* layup : {"[0/90/0]", "[0/90]_s"}) {
+    PlateParameters p = test::pagano_laminate(100, layup, 8);
+    p.element_layers = 1;
+    p.static_load = StaticLoadType::sinusoidal;
+    p.load_magnitude = 1.0;
+    const double wbar = 100 * p.E22 * std::pow(p.thickness, 3) * centre_deflection(p);
+    std::printf("%s a/h=100 8x8, 1 element layer integrated ply by ply: wbar = %.4f, FSDT 0.4337 "
+                "(%+.2f %%)\n",
+                layup, wbar, 100 * (wbar / 0.4337 - 1));
+    EXPECT_NEAR(wbar / 0.4337, 1.0, 0.02);
+  }
+}
+
+// Ply rotation inside the solver: a [0]_2 plate a x b and a [90]_2 plate b x a are mirror
+// images (x <-> y), so their centre deflections agree to round-off.
+TEST(StaticPlate, NinetyDegreePlyIsTheMirrorImageOfZero) {
+  double w[2];
+  for (int k = 0; k < 2; ++k) {
+    PlateParameters p = test::pagano_laminate(50, k == 0 ? "[0]_2" : "[90]_2", 8);
+    p.length_x = k == 0 ? 1.0 : 0.5;
+    p.length_y = k == 0 ? 0.5 : 1.0;
+    p.thickness = 0.02;
+    p.cells_x = k == 0 ? 8 : 4;
+    p.cells_y = k == 0 ? 4 : 8;
+    p.static_load = StaticLoadType::uniform;
+    w[k] = centre_deflection(p);
+  }
+  EXPECT_GT(w[0], 0.0);
+  EXPECT_NEAR(w[1] / w[0], 1.0, 1e-9);
+}
