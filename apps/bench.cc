@@ -116,7 +116,7 @@ LammpsRun run_lammps(const dem::Impactor& bag, const Scene& s, long steps, const
   {
     std::ofstream in(dir + "/in.bag");
     in << std::setprecision(17) << "units lj\natom_style hybrid sphere bond\n"
-       << "boundary f f f\ncomm_modify vel yes\nnewton on\n"
+       << "boundary m m m\ncomm_modify vel yes\nnewton on\n"
        << "read_data bag.data\n"
        << "pair_style gran/hooke " << K / 2 << " 0 " << gamma_pair << " 0 0 0\n"
        << "pair_coeff * *\n"
@@ -130,7 +130,7 @@ LammpsRun run_lammps(const dem::Impactor& bag, const Scene& s, long steps, const
        << "timestep " << s.impact.dt << "\n"
        << "variable pz equal mass(all)*vcm(all,z)\n"
        << "thermo_style custom step v_pz\nthermo " << every
-       << "\nthermo_modify format float %.17g\n"
+       << "\nthermo_modify format float %.17g lost ignore\n"
        << "run " << steps << "\n";
   }
   const std::string cmd = "cd '" + dir + "' && lmp -in in.bag -log log.lammps -screen none";
@@ -194,9 +194,6 @@ int bench_command(const Args& args) {
   // Cubes compact with every thread asked for (their bits do not depend on it).
   base.threads = *std::max_element(threads.begin(), threads.end());
   make_directory(dir);
-  static const double R[] = {23, 23, 23, 9, 17, 23, 9},
-                      V[] = {0.005, 0.013, 0.02, 0.02, 0.02, 0.005, 0.02},
-                      A[] = {0.01, 0.01, 0.01, 0.01, 0.01, 0.9, 0.9};
   std::ostringstream md;
   md << std::setprecision(4);
   md << "## Side by side with LAMMPS (whole impact run, same bag, laws, dt, steps)\n\n"
@@ -210,10 +207,7 @@ int bench_command(const Args& args) {
   md << "\n";
   const dem::CompactedCube cube = obtain_cube(base, 23.0, true);
   for (int test : tests) {
-    Scene s = base;
-    s.carve.radius = R[test - 1];
-    s.impact.speed = V[test - 1];
-    s.contact.alpha = A[test - 1];
+    Scene s = paper_scene(base, test);
     const dem::Impactor bag = obtain_impactor(s, &cube);
     std::map<int, coupling::ImpactResult> ours;
     for (int th : threads) {

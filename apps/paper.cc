@@ -16,17 +16,6 @@ namespace softimpact::app {
 
 namespace {
 
-struct PaperTest {
-  int id;
-  double speed, radius, alpha, mass, energy; // Table 1 (mass of test 2: 9301.3, see model.md)
-};
-
-const PaperTest table1[] = {
-    {1, 0.005, 23, 0.01, 9301.3, 0.116}, {2, 0.013, 23, 0.01, 9301.3, 0.786},
-    {3, 0.02, 23, 0.01, 9301.3, 1.86},   {4, 0.02, 9, 0.01, 714.8, 0.143},
-    {5, 0.02, 17, 0.01, 4111.7, 0.82},   {6, 0.005, 23, 0.9, 9301.3, 0.116},
-    {7, 0.02, 9, 0.9, 714.8, 0.143}};
-
 // Shape measures of one force history, read off the windowed curve.
 struct Shape {
   double pulse = 0; // first contact to the end of the last window above 2 % of the peak
@@ -80,13 +69,14 @@ std::string report(const std::map<int, SummaryRow>& rows, const std::map<int, Sh
        "t_max | contact | pulse | maxima | rebound v | stop | wall s |\n"
        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [id, w] : rows) {
-    const PaperTest& t = table1[id - 1];
+    const PaperTest& t = paper_test(id);
     const auto& r = w.result;
     o << "| " << id << " | " << t.radius << " | " << t.speed << " | " << t.alpha << " | "
       << w.particles << " | " << r.total_mass << " | " << t.mass << " | " << std::showpos
       << 100 * (r.total_mass / t.mass - 1) << std::noshowpos << " % | " << r.incident_energy
       << " | " << r.peak_force << " | " << r.t_max << " | " << r.contact_time << " | "
       << shape.at(id).pulse << " | " << shape.at(id).maxima << " | " << r.rebound_velocity << " | "
+      << (r.stop == coupling::StopReason::released ? "released" : "step cap") << " | "
       << r.wall_seconds << " |\n";
   }
   o << "\nDefinitions: *peak* is the largest window force; *t_max* runs from the first contact "
@@ -182,7 +172,10 @@ std::string report(const std::map<int, SummaryRow>& rows, const std::map<int, Sh
 } // namespace
 
 int paper_command(const Args& args) {
-  const Options o(args, {"--out", "--tests", "--cache-dir", "--dt"}, {}, 0);
+  const Options o(
+      args,
+      {"--out", "--tests", "--cache-dir", "--dt", "--threads", "--max-steps", "--target-overlap"},
+      {"--repulsive-only"}, 0);
   if (!o.has("--out"))
     throw UsageError("--out DIR is required (softimpact paper --out DIR)");
   const std::string dir = o.get("--out");
@@ -211,7 +204,7 @@ int paper_command(const Args& args) {
   for (int id : tests) {
     if (rows.count(id))
       continue;
-    const PaperTest& t = table1[id - 1];
+    const PaperTest& t = paper_test(id);
     Scene s = base;
     s.carve.radius = t.radius;
     s.impact.speed = t.speed;

@@ -10,6 +10,16 @@
 
 namespace softimpact::app {
 
+// One row of the paper's Table 1 (the mass of test 2 is read as 9301.3: model.md).
+struct PaperTest {
+  int id;
+  double speed, radius, alpha, mass, energy;
+};
+// Test id 1..7.
+const PaperTest& paper_test(int id);
+// The scene of a paper test: the defaults with its radius, speed and damping.
+Scene paper_scene(const Scene& base, int id);
+
 // Grains per side of the cube a scene uses: as set, or sized for max(R, 23) so that every bag
 // up to the paper's size is carved from the paper's cube.
 int cube_grains_per_side(const Scene& s, double largest_radius);

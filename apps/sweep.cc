@@ -51,12 +51,7 @@ int sweep_command(const Args& args) {
   Scene s = default_scene();
   if (o.has("--cache-dir"))
     s.cache_directory = o.get("--cache-dir");
-  static const double R[] = {23, 23, 23, 9, 17, 23, 9},
-                      V[] = {0.005, 0.013, 0.02, 0.02, 0.02, 0.005, 0.02},
-                      A[] = {0.01, 0.01, 0.01, 0.01, 0.01, 0.9, 0.9};
-  s.carve.radius = R[test - 1];
-  s.impact.speed = V[test - 1];
-  s.contact.alpha = A[test - 1];
+  s = paper_scene(s, test);
   s.impact.allow_unstable_dt = true; // the point is to find where it fails
   s.threads = static_cast<int>(o.get_double("--threads", s.threads, 1, 256));
   for (double dt : dts)

@@ -32,6 +32,7 @@ def main(folder):
     for name, tests, title in FIGURES:
         fig, ax = plt.subplots(figsize=(7, 4.2))
         drawn = 0
+        t_end = 0.0
         for n in tests:
             path = os.path.join(folder, "test%d_force.csv" % n)
             if not os.path.exists(path):
@@ -39,10 +40,14 @@ def main(folder):
             t, f = read_force(path)
             ax.step(t, f, where="pre", label=LABELS[n])
             drawn += 1
+            # Show the pulse, not the long tail of grains that linger on the target.
+            peak = max(f)
+            t_end = max(t_end, max(ti for ti, fi in zip(t, f) if fi > 0.01 * peak))
         if not drawn:
             plt.close(fig)
             continue
-        ax.set_xlabel("t (T_c)")
+        ax.set_xlim(0, 1.15 * t_end)
+        ax.set_xlabel("t (T_c); curves drawn until 1 % of their peak, the CSV holds the rest")
         ax.set_ylabel("contact force F (K_moy r_moy), window-averaged")
         ax.set_title(title)
         ax.grid(alpha=0.3)
