@@ -8,8 +8,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <numeric>
 #include <stdexcept>
 
@@ -142,10 +140,6 @@ CompactedCube compact(const GrainParameters& g, const CompactionParameters& c,
       const bool at_rest = kinetic_energy(p) < 0.02 * t.elastic_energy;
       if (progress)
         progress(step + 1, static_cast<double>(step + 1) / c.max_steps);
-      if (std::getenv("SOFTIMPACT_DEBUG_COMPACTION") && step % 5000 == 4999)
-        std::fprintf(stderr, "step %ld scale %.6f contacts/n %.3f overlap %.3g ke/el %.3g\n",
-                     step + 1, scale, double(t.active) / n, per_contact,
-                     kinetic_energy(p) / t.elastic_energy);
       if (jammed && at_target && at_rest) {
         out.report.converged = true;
         ++step;
@@ -248,8 +242,7 @@ Impactor carve(const CompactedCube& cube, const CarveParameters& cp) {
         continue;
       const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
       const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
-      if (d < p.radius[i] + p.radius[j] + cp.joint_tolerance ||
-          (cp.joint_tolerance == 0 && d < p.radius[i] + p.radius[j])) {
+      if (d < p.radius[i] + p.radius[j] + cp.joint_tolerance) {
         imp.joints.add(static_cast<std::uint32_t>(i), j, d,
                        series_stiffness(p.stiffness[i], p.stiffness[j]));
         p.envelope[i] = p.envelope[j] = 1;
