@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -234,8 +235,12 @@ int paper_command(const Args& args) {
     run_plot("plot_loads.py",
              {dir + "/test" + std::to_string(id) + "_rings.csv",
               dir + "/test" + std::to_string(id) + "_loads.png", "test " + std::to_string(id)});
+  std::string figures;
+  for (const char* f : {"fig3a.png", "fig3b.png", "fig4.png"})
+    if (std::filesystem::exists(dir + "/" + f))
+      figures += std::string(", ") + f; // a figure needs at least one of its tests
   std::cout << "paper study: " << rows.size() << " tests in " << std::setprecision(3) << total
-            << " s; wrote " << dir << "/summary.csv, report.md, fig3a.png, fig3b.png, fig4.png\n";
+            << " s; wrote " << dir << "/summary.csv, report.md" << figures << "\n";
   return 0;
 }
 
