@@ -35,7 +35,7 @@ Shape shape_of(const std::vector<double>& t, const std::vector<double>& f, doubl
     s.peak = std::max(s.peak, v);
   double first = -1, last = -1;
   for (std::size_t k = 0; k < f.size(); ++k)
-    if (f[k] > 0.02 * s.peak) {
+    if (f[k] > pulse_fraction * s.peak) {
       if (first < 0)
         first = t[k] - window;
       last = t[k];

@@ -26,7 +26,7 @@ struct Shape {
 Shape shape_of(const coupling::ImpactResult& r) {
   Shape s;
   const auto& F = r.window_force;
-  const double floor = 0.02 * r.peak_force;
+  const double floor = pulse_fraction * r.peak_force;
   for (std::size_t k = 0; k < F.size(); ++k) {
     if (F[k] > floor)
       s.pulse = r.window_time[k] - r.first_contact;

@@ -1,5 +1,7 @@
 #include "apps/parameters.h"
 
+#include "coupling/window_average.h"
+
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/parameter_handler.h>
 
@@ -193,10 +195,12 @@ Scene extract(ParameterHandler& prm) {
 // Checks that tie several entries together, which the patterns cannot express.
 void cross_check(const Scene& s, const std::string& where) {
   auto fail = [&](const std::string& m) { throw UsageError(where + ": " + m); };
-  const double q = s.impact.window / s.impact.dt;
-  if (std::abs(q - std::round(q)) > 1e-9 * q)
+  try {
+    coupling::steps_per_window(s.impact.window, s.impact.dt);
+  } catch (const std::invalid_argument&) {
     fail("Run/Force window = " + std::to_string(s.impact.window) +
          " must be a whole multiple of Run/Time step = " + std::to_string(s.impact.dt));
+  }
   if (s.carve.shell_half_width >= s.carve.radius)
     fail("Impactor/Shell half width = " + std::to_string(s.carve.shell_half_width) +
          " must be smaller than Impactor/Radius = " + std::to_string(s.carve.radius));

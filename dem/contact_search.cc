@@ -7,21 +7,25 @@
 
 namespace softimpact::dem {
 
+bool NeighborList::skin_used_up(const ParticleSet& p, double max_displacement) const {
+  // Two particles that each moved by d_max and grew by growth_ have closed their gap by at
+  // most 2 (d_max + growth_): the list is safe while that stays below the skin.
+  return x0_.size() != p.size() || 2.0 * (max_displacement + growth_) >= skin_;
+}
+
 bool NeighborList::needs_rebuild(const ParticleSet& p) const {
   if (x0_.size() != p.size())
     return true;
-  // Two particles that each moved by d_max and grew by growth_ have closed their gap by at
-  // most 2 (d_max + growth_): the list is safe while that stays below the skin.
   double d2max = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double dx = p.x[i] - x0_[i], dy = p.y[i] - y0_[i], dz = p.z[i] - z0_[i];
     d2max = std::max(d2max, dx * dx + dy * dy + dz * dz);
   }
-  return 2.0 * (std::sqrt(d2max) + growth_) >= skin_;
+  return skin_used_up(p, std::sqrt(d2max));
 }
 
 bool NeighborList::update_after_move(const ParticleSet& p, double max_displacement) {
-  if (x0_.size() == p.size() && 2.0 * (max_displacement + growth_) < skin_)
+  if (!skin_used_up(p, max_displacement))
     return false;
   build(p);
   return true;

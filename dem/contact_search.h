@@ -43,6 +43,7 @@ public:
 
 private:
   void build(const ParticleSet& p);
+  bool skin_used_up(const ParticleSet& p, double max_displacement) const;
 
   double skin_;
   double growth_ = 0;

@@ -33,40 +33,6 @@ void ParticleSet::zero_forces() {
   std::fill(fz.begin(), fz.end(), 0.0);
 }
 
-std::vector<long> ParticleSet::keep(const std::vector<bool>& flag) {
-  std::vector<long> map(size(), -1);
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < size(); ++i) {
-    if (!flag[i])
-      continue;
-    map[i] = static_cast<long>(n);
-    for (auto* v :
-         {&x, &y, &z, &vx, &vy, &vz, &fx, &fy, &fz, &radius, &mass, &inv_mass, &stiffness})
-      (*v)[n] = (*v)[i];
-    envelope[n] = envelope[i];
-    ++n;
-  }
-  resize(n);
-  return map;
-}
-
-Vec3 centre_of_mass(const ParticleSet& p) {
-  Vec3 c;
-  double m = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    c.x += p.mass[i] * p.x[i];
-    c.y += p.mass[i] * p.y[i];
-    c.z += p.mass[i] * p.z[i];
-    m += p.mass[i];
-  }
-  if (m > 0) {
-    c.x /= m;
-    c.y /= m;
-    c.z /= m;
-  }
-  return c;
-}
-
 Vec3 momentum(const ParticleSet& p) {
   Vec3 q;
   for (std::size_t i = 0; i < p.size(); ++i) {

@@ -21,16 +21,12 @@ struct ParticleSet {
   // Appends a particle at rest; returns its index.
   std::size_t add(double px, double py, double pz, double r, double m, double k);
   void zero_forces();
-  // Keeps only the particles whose flag is set, in their order; returns old->new index map
-  // (-1 for removed particles).
-  std::vector<long> keep(const std::vector<bool>& flag);
 };
 
 struct Vec3 {
   double x = 0, y = 0, z = 0;
 };
 
-Vec3 centre_of_mass(const ParticleSet& p);
 Vec3 momentum(const ParticleSet& p);
 double total_mass(const ParticleSet& p);
 double kinetic_energy(const ParticleSet& p);
