@@ -5,7 +5,7 @@ namespace softimpact::coupling {
 void RigidPlane::add_contact_forces(dem::ParticleSet& p, dem::VelocityView v,
                                     const dem::ContactModel& model, TargetStep& out) {
   scratch_.clear();
-  out.tally = dem::add_wall_forces(p, v, dem::PlaneWall{0, 0, 1, 0}, model, &scratch_);
+  out.tally = near_.add_forces(p, v, dem::PlaneWall{0, 0, 1, 0}, model, &scratch_);
   out.contacts.clear();
   out.normal_force = 0;
   for (const dem::WallContact& c : scratch_) {

@@ -12,6 +12,7 @@ public:
 
 private:
   std::vector<dem::WallContact> scratch_;
+  dem::WallContacts near_; // grains near the plane, refreshed at neighbour builds
 };
 
 } // namespace softimpact::coupling

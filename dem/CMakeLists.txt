@@ -3,6 +3,10 @@ add_library(softimpact_dem STATIC
   particles.cc contact_search.cc forces.cc system.cc stability.cc impactor_builder.cc io.cc)
 target_include_directories(softimpact_dem PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(softimpact_dem PRIVATE ${SOFTIMPACT_WARNINGS})
+# The force loops compute every candidate pair and select results without branches; the
+# compiler vectorises such selections only when floating-point operations may not trap.
+# Neither flag changes a result (no trap handler is ever installed; errno is never read).
+target_compile_options(softimpact_dem PRIVATE -fno-math-errno -fno-trapping-math)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(softimpact_dem PUBLIC OpenMP::OpenMP_CXX)
 endif()

@@ -1,11 +1,16 @@
 #include "dem/contact_search.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
 namespace softimpact::dem {
+
+namespace {
+std::atomic<std::size_t> next_generation{1};
+}
 
 bool NeighborList::skin_used_up(const ParticleSet& p, double max_displacement) const {
   // Two particles that each moved by d_max and grew by growth_ have closed their gap by at
@@ -43,11 +48,14 @@ void NeighborList::build(const ParticleSet& p) {
   if (n >= std::numeric_limits<std::uint32_t>::max())
     throw std::length_error("NeighborList: too many particles for 32-bit indices");
   ++rebuilds_;
+  generation_ = next_generation++;
   growth_ = 0;
   x0_ = p.x;
   y0_ = p.y;
   z0_ = p.z;
   offsets_.assign(n + 1, 0);
+  // Start from the last build's pair count (the packing changes little between builds).
+  const std::size_t expected_pairs = neighbors_.size() + neighbors_.size() / 4 + 64;
   neighbors_.clear();
   if (n == 0)
     return;
@@ -92,7 +100,9 @@ void NeighborList::build(const ParticleSet& p) {
     return (k[2] * dims[1] + k[1]) * dims[0] + k[0];
   };
 
-  // Counting sort of the particles by cell, stable so the build is deterministic.
+  // Counting sort of the particles by cell, stable so the build is deterministic; the
+  // positions and cut-off radii are copied in that order, so that the scan of a cell reads
+  // contiguous memory.
   cell_of_.resize(n);
   cell_start_.assign(ncell + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -101,18 +111,82 @@ void NeighborList::build(const ParticleSet& p) {
   }
   for (long c = 0; c < ncell; ++c)
     cell_start_[c + 1] += cell_start_[c];
+  // Positions relative to the grid's corner, in single precision: the scan only decides which
+  // pairs to list, so each cut-off is widened by more than the rounding of the differences,
+  // which lists every pair within the cut-off (and perhaps a few just beyond, harmlessly).
+  const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  const float margin = static_cast<float>(8.0 * extent * std::numeric_limits<float>::epsilon() +
+                                          1e-6 * (2.0 * rmax + skin_));
+  const Grid grid{
+      {dims[0], dims[1], dims[2]}, {lo[0], lo[1], lo[2]}, static_cast<float>(skin_), margin};
   sorted_.resize(n);
+  for (auto* v : {&px_, &py_, &pz_, &pr_})
+    v->resize(n);
   {
     std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i)
-      sorted_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t slot = fill[cell_of_[i]]++;
+      sorted_[slot] = static_cast<std::uint32_t>(i);
+      const Packed q = grid.packed(p, i);
+      px_[slot] = q.x;
+      py_[slot] = q.y;
+      pz_[slot] = q.z;
+      pr_[slot] = q.r;
+    }
   }
 
-  neighbors_.reserve(8 * n);
-  for (std::size_t i = 0; i < n; ++i) {
+  // Below a few thousand grains a build is too short to share.
+  const int chunks = threads_ > 1 && n >= parallel_from_ ? 4 * threads_ : 1;
+  if (chunks == 1) {
+    neighbors_.resize(expected_pairs);
+    const std::size_t used = build_rows(p, grid, 0, n, neighbors_);
+    neighbors_.resize(used);
+    return;
+  }
+  // Rows of consecutive chunks of grains, built concurrently into buffers of their own and
+  // joined in order: the same list as one thread builds.
+  chunk_rows_.resize(chunks);
+  std::vector<std::size_t> used(chunks);
+#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
+  for (int c = 0; c < chunks; ++c) {
+    const std::size_t begin = n * c / chunks, end = n * (c + 1) / chunks;
+    chunk_rows_[c].resize(expected_pairs / chunks + 64);
+    used[c] = build_rows(p, grid, begin, end, chunk_rows_[c]);
+  }
+  std::size_t total = 0;
+  for (int c = 0; c < chunks; ++c) {
+    const std::size_t begin = n * c / chunks, end = n * (c + 1) / chunks;
+    for (std::size_t i = begin; i < end; ++i)
+      offsets_[i + 1] += static_cast<std::uint32_t>(total);
+    total += used[c];
+  }
+  neighbors_.resize(total);
+  for (int c = 0; c < chunks; ++c) {
+    const std::size_t begin = n * c / chunks;
+    std::copy(chunk_rows_[c].begin(), chunk_rows_[c].begin() + used[c],
+              neighbors_.begin() + offsets_[begin]);
+  }
+}
+
+// The rows of grains [begin, end) into out (resized as needed); offsets_[i + 1] receives the
+// end of row i counted from the start of out. Returns the number of entries written.
+std::size_t NeighborList::build_rows(const ParticleSet& p, const Grid& g, std::size_t begin,
+                                     std::size_t end, std::vector<std::uint32_t>& out) {
+  // Rows are written in place; out must hold the accepted pairs plus one scan's candidates
+  // beyond them.
+  std::size_t used = 0;
+  auto ensure = [&](std::size_t extra) {
+    if (out.size() < used + extra)
+      out.resize(std::max(out.size() + out.size() / 2, used + extra));
+  };
+  const long* dims = g.dims;
+  for (std::size_t i = begin; i < end; ++i) {
     const long c = cell_of_[i];
     const long cx = c % dims[0], cy = (c / dims[0]) % dims[1], cz = c / (dims[0] * dims[1]);
-    const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i] + skin_;
+    const Packed pi = g.packed(p, i);
+    const float ri = pi.r + g.skin;
+    const std::uint32_t self = static_cast<std::uint32_t>(i);
+    const std::size_t row = used;
     for (long dz = -1; dz <= 1; ++dz) {
       const long kz = cz + dz;
       if (kz < 0 || kz >= dims[2])
@@ -121,34 +195,43 @@ void NeighborList::build(const ParticleSet& p) {
         const long ky = cy + dy;
         if (ky < 0 || ky >= dims[1])
           continue;
-        for (long dx = -1; dx <= 1; ++dx) {
-          const long kx = cx + dx;
-          if (kx < 0 || kx >= dims[0])
-            continue;
-          const long nc = (kz * dims[1] + ky) * dims[0] + kx;
-          for (std::uint32_t s = cell_start_[nc]; s < cell_start_[nc + 1]; ++s) {
-            const std::uint32_t j = sorted_[s];
-            if (j <= i)
-              continue;
-            const double ddx = p.x[j] - xi, ddy = p.y[j] - yi, ddz = p.z[j] - zi;
-            const double cut = ri + p.radius[j];
-            if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut)
-              neighbors_.push_back(j);
-          }
+        // The three cells along x are contiguous in the sorted order: one range.
+        const long row_start = (kz * dims[1] + ky) * dims[0];
+        const long kx0 = std::max<long>(cx - 1, 0), kx1 = std::min<long>(cx + 1, dims[0] - 1);
+        const std::uint32_t s0 = cell_start_[row_start + kx0];
+        const std::uint32_t s1 = cell_start_[row_start + kx1 + 1];
+        ensure(s1 - s0);
+        std::uint32_t* dst = out.data();
+        // Accepted without a branch (a few per cent of the candidates are partners): each
+        // candidate is stored, and kept by advancing the end of the row.
+        for (std::uint32_t s = s0; s < s1; ++s) {
+          const float dx = px_[s] - pi.x, dy = py_[s] - pi.y, dz = pz_[s] - pi.z;
+          const float cut = ri + pr_[s];
+          const std::uint32_t j = sorted_[s];
+          dst[used] = j;
+          used += (j > self) & (dx * dx + dy * dy + dz * dz < cut * cut);
         }
       }
     }
     // Sorted partners make the force loop walk memory forwards and keep the order of the
     // floating-point sums independent of the cell layout.
-    std::sort(neighbors_.begin() + offsets_[i], neighbors_.end());
-    offsets_[i + 1] = static_cast<std::uint32_t>(neighbors_.size());
+    std::sort(out.begin() + row, out.begin() + used);
+    offsets_[i + 1] = static_cast<std::uint32_t>(used);
   }
+  return used;
 }
 
 std::size_t NeighborList::memory_bytes() const {
   return sizeof(std::uint32_t) *
              (offsets_.capacity() + neighbors_.capacity() + cell_start_.capacity() +
               cell_of_.capacity() + sorted_.capacity()) +
+         sizeof(float) * (px_.capacity() + py_.capacity() + pz_.capacity() + pr_.capacity()) +
+         [&] {
+           std::size_t b = 0;
+           for (const auto& c : chunk_rows_)
+             b += sizeof(std::uint32_t) * c.capacity();
+           return b;
+         }() +
          sizeof(double) * (x0_.capacity() + y0_.capacity() + z0_.capacity());
 }
 

@@ -15,6 +15,11 @@ public:
   explicit NeighborList(double skin = 0.3) : skin_(skin) {}
 
   double skin() const { return skin_; }
+  // Threads for the build (the list is the same for any number), used from min_grains on.
+  void set_threads(int n, std::size_t min_grains = 4000) {
+    threads_ = n < 1 ? 1 : n;
+    parallel_from_ = min_grains;
+  }
   void set_skin(double s) { skin_ = s; }
 
   // Rebuilds the list when needed (or always with force); returns true when it rebuilt.
@@ -31,12 +36,16 @@ public:
   // Radii that grow between rebuilds (compaction) shrink the remaining skin: report the
   // largest growth since the last build.
   void add_radius_growth(double dr) { growth_ += dr; }
+  double radius_growth() const { return growth_; }
 
   // CSR layout: the neighbours of i are neighbors()[offsets()[i] .. offsets()[i+1]).
   const std::vector<std::uint32_t>& offsets() const { return offsets_; }
   const std::vector<std::uint32_t>& neighbors() const { return neighbors_; }
   std::size_t pair_count() const { return neighbors_.size(); }
   std::size_t rebuild_count() const { return rebuilds_; }
+  // Identifies the last build among all lists of the process (0 before the first), so that
+  // lists kept elsewhere on the same terms (walls, targets) know when to refresh.
+  std::size_t generation() const { return generation_; }
 
   // Bytes held, for the memory report.
   std::size_t memory_bytes() const;
@@ -47,11 +56,29 @@ private:
 
   double skin_;
   double growth_ = 0;
-  std::size_t rebuilds_ = 0;
+  std::size_t rebuilds_ = 0, generation_ = 0;
   std::vector<std::uint32_t> offsets_, neighbors_;
   std::vector<double> x0_, y0_, z0_;
   // Cell list scratch, kept between builds to avoid reallocations.
   std::vector<std::uint32_t> cell_start_, cell_of_, sorted_;
+  struct Packed {
+    float x, y, z, r;
+  };
+  struct Grid {
+    long dims[3];
+    double lo[3];
+    float skin, margin;
+    Packed packed(const ParticleSet& p, std::size_t i) const {
+      return {static_cast<float>(p.x[i] - lo[0]), static_cast<float>(p.y[i] - lo[1]),
+              static_cast<float>(p.z[i] - lo[2]), static_cast<float>(p.radius[i]) + 0.5f * margin};
+    }
+  };
+  std::size_t build_rows(const ParticleSet& p, const Grid& g, std::size_t begin, std::size_t end,
+                         std::vector<std::uint32_t>& out);
+  std::vector<float> px_, py_, pz_, pr_; // positions and radii in cell order, for the scan
+  std::vector<std::vector<std::uint32_t>> chunk_rows_; // per-thread rows (threads > 1)
+  int threads_ = 1;
+  std::size_t parallel_from_ = 4000;
 };
 
 } // namespace softimpact::dem

@@ -2,7 +2,9 @@
 
 #include "dem/contact_law.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace softimpact::dem {
 
@@ -38,150 +40,330 @@ inline EventImpulse opening_correction(double c, double delta, double delta_dot,
 
 } // namespace
 
+namespace {
+
+// Candidates of the neighbour list that touch, or are close enough to have touched during the
+// step, are first gathered without a branch (most candidates only sit inside the skin). The
+// contact law then runs over that buffer in two passes: one without branches or stores to
+// shared arrays, which the compiler vectorises (square roots and divisions of several
+// contacts at once), and one that scatters the forces and sums the tallies in buffer order.
+// Both passes do per contact exactly the operations of a plain loop, in the same order.
+constexpr std::size_t close_buffer = 256;
+
+struct CloseBuffer {
+  std::uint32_t i[close_buffer], j[close_buffer];
+  // Force on j (minus: on i), elastic energy, dashpot power, overlap; zero when separated.
+  double fx[close_buffer], fy[close_buffer], fz[close_buffer];
+  double energy[close_buffer], power[close_buffer], delta[close_buffer];
+  // 1 or 0, as doubles: flags of the width of the data vectorise on every x86-64.
+  double touching[close_buffer], event[close_buffer];
+  std::size_t count = 0;
+};
+
+struct PairData {
+  const double *x, *y, *z, *r, *m, *K, *vx, *vy, *vz;
+  double alpha, min_force, dt;
+};
+
+// The contact law of every buffered pair, without branches: everything is computed for
+// every pair and the results of separated pairs are multiplied by zero (exact for the others).
+void evaluate_close_pairs(const PairData& d, CloseBuffer& b) {
+  const std::size_t n = b.count;
+  const double* __restrict x = d.x;
+  const double* __restrict y = d.y;
+  const double* __restrict z = d.z;
+  const double* __restrict r = d.r;
+  const double* __restrict m = d.m;
+  const double* __restrict K = d.K;
+  const double* __restrict vx = d.vx;
+  const double* __restrict vy = d.vy;
+  const double* __restrict vz = d.vz;
+  const std::uint32_t* __restrict bi = b.i;
+  const std::uint32_t* __restrict bj = b.j;
+  double* __restrict bfx = b.fx;
+  double* __restrict bfy = b.fy;
+  double* __restrict bfz = b.fz;
+  double* __restrict energy = b.energy;
+  double* __restrict power = b.power;
+  double* __restrict overlap = b.delta;
+  double* __restrict touching_of = b.touching;
+  double* __restrict event_of = b.event;
+  const double alpha = d.alpha, min_force = d.min_force, dt = d.dt;
+  // The buffers written here are never read in the loop.
+#pragma GCC ivdep
+  for (std::size_t c = 0; c < n; ++c) {
+    const std::uint32_t i = bi[c], j = bj[c];
+    const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i];
+    const double rsum = r[i] + r[j];
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    const double dist = std::sqrt(d2);
+    const double inv_d = 1.0 / dist;
+    const double ex = dx * inv_d, ey = dy * inv_d, ez = dz * inv_d; // from i towards j
+    const double delta = rsum - dist;
+    // The overlap grows when j moves towards i along the line of centres.
+    const double delta_dot = -((vx[j] - vx[i]) * ex + (vy[j] - vy[i]) * ey + (vz[j] - vz[i]) * ez);
+    double k, damping;
+    pair_stiffness_and_damping(K[i], K[j], m[i], m[j], alpha, k, damping);
+    const bool touching = d2 < rsum * rsum;
+    const double on = touching ? 1.0 : 0.0;
+    const double f = on * contact_force(k, damping, delta, delta_dot, min_force);
+    // Closed inside the step, or opened inside it (separated now, closed at its start);
+    // bitwise operators keep the loop free of branches.
+    const bool closed = touching & (delta_dot > 0) & (delta < dt * delta_dot);
+    const bool opened = !touching & (delta_dot < 0) & (delta - dt * delta_dot > 0);
+    bfx[c] = f * ex;
+    bfy[c] = f * ey;
+    bfz[c] = f * ez;
+    energy[c] = on * (0.5 * k * delta * delta);
+    power[c] = on * ((f - k * delta) * delta_dot);
+    overlap[c] = on * delta;
+    touching_of[c] = on;
+    event_of[c] = closed | opened ? 1.0 : 0.0;
+  }
+}
+
+// The impulse correction of one buffered pair that opened or closed inside the step.
+void record_event(const PairData& d, std::uint32_t i, std::uint32_t j, EventCorrections& events) {
+  const double dx = d.x[j] - d.x[i], dy = d.y[j] - d.y[i], dz = d.z[j] - d.z[i];
+  const double rsum = d.r[i] + d.r[j];
+  const double d2 = dx * dx + dy * dy + dz * dz;
+  const double dist = std::sqrt(d2);
+  const double inv_d = 1.0 / dist;
+  const double ex = dx * inv_d, ey = dy * inv_d, ez = dz * inv_d;
+  const double delta = rsum - dist;
+  const double delta_dot =
+      -((d.vx[j] - d.vx[i]) * ex + (d.vy[j] - d.vy[i]) * ey + (d.vz[j] - d.vz[i]) * ez);
+  double k, c;
+  pair_stiffness_and_damping(d.K[i], d.K[j], d.m[i], d.m[j], d.alpha, k, c);
+  const EventImpulse e = d2 < rsum * rsum
+                             ? closing_correction(c, delta, delta_dot, d.min_force, d.dt)
+                             : opening_correction(c, delta, delta_dot, d.min_force, d.dt);
+  events.impulses.push_back({i, j, -e.impulse * ex, -e.impulse * ey, -e.impulse * ez});
+  events.dissipated_energy += e.work;
+}
+
+// Separated pairs carry zeros, so the scatter runs without a branch (adding zero leaves a
+// force unchanged, up to the sign of a zero).
+void apply_close_pairs(const PairData& d, CloseBuffer& b, EventCorrections* events,
+                       const ForceArrays& out, ForceTally& t) {
+  evaluate_close_pairs(d, b);
+  double* fx = out.fx;
+  double* fy = out.fy;
+  double* fz = out.fz;
+  double active = 0;
+  for (std::size_t c = 0; c < b.count; ++c) {
+    const std::uint32_t i = b.i[c], j = b.j[c];
+    if (events && b.event[c] != 0)
+      record_event(d, i, j, *events);
+    fx[i] -= b.fx[c];
+    fy[i] -= b.fy[c];
+    fz[i] -= b.fz[c];
+    if (j < out.owned_end) {
+      fx[j] += b.fx[c];
+      fy[j] += b.fy[c];
+      fz[j] += b.fz[c];
+    } else {
+      out.halo->push_back({j, b.fx[c], b.fy[c], b.fz[c]});
+    }
+    t.elastic_energy += b.energy[c];
+    t.dissipated_power += b.power[c];
+    t.overlap_sum += b.delta[c];
+    active += b.touching[c];
+  }
+  t.active += static_cast<std::size_t>(active);
+  b.count = 0;
+}
+
+} // namespace
+
 ForceTally add_pair_forces(const ParticleSet& p, VelocityView v, const NeighborList& nl,
                            const ContactModel& model, std::size_t begin, std::size_t end,
-                           double* fx, double* fy, double* fz) {
+                           const ForceArrays& out) {
   ForceTally t;
   const auto& off = nl.offsets();
-  const auto& nb = nl.neighbors();
-  const double* x = p.x.data();
-  const double* y = p.y.data();
-  const double* z = p.z.data();
-  const double* r = p.radius.data();
-  const double* m = p.mass.data();
-  const double* K = p.stiffness.data();
-  EventCorrections* events = v.events;
+  const std::uint32_t* nb = nl.neighbors().data();
+  const PairData d{
+      p.x.data(), p.y.data(), p.z.data(), p.radius.data(), p.mass.data(),   p.stiffness.data(),
+      v.x,        v.y,        v.z,        model.alpha,     model.min_force, v.dt};
+  const double* x = d.x;
+  const double* y = d.y;
+  const double* z = d.z;
   // A separated pair can only have been in contact at the start of the step if its gap is
-  // below the distance two grains close in one step.
-  const double reach = 2.0 * v.max_speed * v.dt;
-  for (std::size_t i = begin; i < end; ++i) {
-    double fxi = 0, fyi = 0, fzi = 0;
-    for (std::uint32_t s = off[i]; s < off[i + 1]; ++s) {
-      const std::uint32_t j = nb[s];
-      const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i];
-      const double rsum = r[i] + r[j];
-      const double d2 = dx * dx + dy * dy + dz * dz;
-      if (d2 >= rsum * rsum) {
-        if (events && d2 < (rsum + reach) * (rsum + reach)) {
-          const double d = std::sqrt(d2);
-          const double ex = dx / d, ey = dy / d, ez = dz / d;
-          const double delta = rsum - d;
-          const double delta_dot =
-              -((v.x[j] - v.x[i]) * ex + (v.y[j] - v.y[i]) * ey + (v.z[j] - v.z[i]) * ez);
-          if (delta_dot < 0 && delta - v.dt * delta_dot > 0) {
-            double k, c;
-            pair_stiffness_and_damping(K[i], K[j], m[i], m[j], model.alpha, k, c);
-            const EventImpulse e = opening_correction(c, delta, delta_dot, model.min_force, v.dt);
-            events->impulses.push_back({static_cast<std::uint32_t>(i), j, -e.impulse * ex,
-                                        -e.impulse * ey, -e.impulse * ez});
-            events->dissipated_energy += e.work;
-          }
-        }
-        continue;
-      }
-      const double d = std::sqrt(d2);
-      const double inv_d = 1.0 / d;
-      const double ex = dx * inv_d, ey = dy * inv_d, ez = dz * inv_d; // from i towards j
-      const double delta = rsum - d;
-      // The overlap grows when j moves towards i along the line of centres.
-      const double delta_dot =
-          -((v.x[j] - v.x[i]) * ex + (v.y[j] - v.y[i]) * ey + (v.z[j] - v.z[i]) * ez);
-      double k, c;
-      pair_stiffness_and_damping(K[i], K[j], m[i], m[j], model.alpha, k, c);
-      const double f = contact_force(k, c, delta, delta_dot, model.min_force);
-      if (events && delta_dot > 0 && delta < v.dt * delta_dot) {
-        const EventImpulse e = closing_correction(c, delta, delta_dot, model.min_force, v.dt);
-        events->impulses.push_back(
-            {static_cast<std::uint32_t>(i), j, -e.impulse * ex, -e.impulse * ey, -e.impulse * ez});
-        events->dissipated_energy += e.work;
-      }
-      fxi -= f * ex;
-      fyi -= f * ey;
-      fzi -= f * ez;
-      fx[j] += f * ex;
-      fy[j] += f * ey;
-      fz[j] += f * ez;
-      t.elastic_energy += 0.5 * k * delta * delta;
-      t.dissipated_power += (f - k * delta) * delta_dot;
-      t.overlap_sum += delta;
-      ++t.active;
-    }
-    fx[i] += fxi;
-    fy[i] += fyi;
-    fz[i] += fzi;
+  // below the distance both grains cover in one step: each grain's radius is widened by that
+  // distance (by the caller's per-grain bound, or by the largest speed).
+  std::vector<double> widened;
+  const double* cut_radius = p.radius.data();
+  if (v.events && v.reach_radius) {
+    cut_radius = v.reach_radius;
+  } else if (v.events) {
+    widened = p.radius;
+    for (double& ri : widened)
+      ri += v.max_speed * v.dt;
+    cut_radius = widened.data();
   }
+  CloseBuffer b;
+  for (std::size_t i = begin; i < end; ++i) {
+    const std::uint32_t s0 = off[i], s1 = off[i + 1];
+    if (b.count + (s1 - s0) > close_buffer)
+      apply_close_pairs(d, b, v.events, out, t);
+    const double xi = x[i], yi = y[i], zi = z[i], ri = cut_radius[i];
+    for (std::uint32_t s = s0; s < s1; ++s) {
+      const std::uint32_t j = nb[s];
+      const double dx = x[j] - xi, dy = y[j] - yi, dz = z[j] - zi;
+      const double cut = ri + cut_radius[j];
+      b.i[b.count] = static_cast<std::uint32_t>(i);
+      b.j[b.count] = j;
+      b.count += dx * dx + dy * dy + dz * dz < cut * cut;
+      if (b.count == close_buffer) // only when one grain has more candidates than the buffer
+        apply_close_pairs(d, b, v.events, out, t);
+    }
+  }
+  apply_close_pairs(d, b, v.events, out, t);
   return t;
 }
 
 ForceTally add_pair_forces(ParticleSet& p, VelocityView v, const NeighborList& nl,
                            const ContactModel& model) {
-  return add_pair_forces(p, v, nl, model, 0, p.size(), p.fx.data(), p.fy.data(), p.fz.data());
+  return add_pair_forces(p, v, nl, model, 0, p.size(),
+                         ForceArrays{p.fx.data(), p.fy.data(), p.fz.data()});
 }
 
 ForceTally add_joint_forces(ParticleSet& p, const JointSet& joints) {
+  return add_joint_forces(p, joints, 0, joints.size(),
+                          ForceArrays{p.fx.data(), p.fy.data(), p.fz.data()});
+}
+
+// As for the contacts: a vectorised pass computes the force of a chunk of joints (zero for a
+// slack joint, which never pushes), then a scalar pass scatters them in joint order.
+ForceTally add_joint_forces(const ParticleSet& p, const JointSet& joints, std::size_t begin,
+                            std::size_t end, const ForceArrays& out) {
   ForceTally t;
-  for (std::size_t b = 0; b < joints.size(); ++b) {
-    const std::uint32_t i = joints.i[b], j = joints.j[b];
-    const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
-    const double d2 = dx * dx + dy * dy + dz * dz;
-    const double rest = joints.rest_length[b];
-    if (d2 <= rest * rest)
-      continue; // a joint never pushes
-    const double d = std::sqrt(d2);
-    const double stretch = d - rest;
-    const double f = joints.stiffness[b] * stretch / d; // pulls i towards j
-    p.fx[i] += f * dx;
-    p.fy[i] += f * dy;
-    p.fz[i] += f * dz;
-    p.fx[j] -= f * dx;
-    p.fy[j] -= f * dy;
-    p.fz[j] -= f * dz;
-    t.elastic_energy += 0.5 * joints.stiffness[b] * stretch * stretch;
-    ++t.active;
+  double* fx = out.fx;
+  double* fy = out.fy;
+  double* fz = out.fz;
+  constexpr std::size_t chunk = 256;
+  double jfx[chunk], jfy[chunk], jfz[chunk], jenergy[chunk], jactive[chunk];
+  const double* __restrict x = p.x.data();
+  const double* __restrict y = p.y.data();
+  const double* __restrict z = p.z.data();
+  const std::uint32_t* __restrict ji = joints.i.data();
+  const std::uint32_t* __restrict jj = joints.j.data();
+  const double* __restrict rest = joints.rest_length.data();
+  const double* __restrict kj = joints.stiffness.data();
+  double active = 0;
+  for (std::size_t b0 = begin; b0 < end; b0 += chunk) {
+    const std::size_t n = std::min(chunk, end - b0);
+#pragma GCC ivdep
+    for (std::size_t c = 0; c < n; ++c) {
+      const std::size_t b = b0 + c;
+      const std::uint32_t i = ji[b], j = jj[b];
+      const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i];
+      const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double stretch = std::max(d - rest[b], 0.0);
+      const double f = kj[b] * stretch / d; // pulls i towards j
+      jfx[c] = f * dx;
+      jfy[c] = f * dy;
+      jfz[c] = f * dz;
+      jenergy[c] = 0.5 * kj[b] * stretch * stretch;
+      jactive[c] = stretch > 0 ? 1.0 : 0.0;
+    }
+    for (std::size_t c = 0; c < n; ++c) {
+      const std::uint32_t i = ji[b0 + c], j = jj[b0 + c];
+      fx[i] += jfx[c];
+      fy[i] += jfy[c];
+      fz[i] += jfz[c];
+      if (j < out.owned_end) {
+        fx[j] -= jfx[c];
+        fy[j] -= jfy[c];
+        fz[j] -= jfz[c];
+      } else {
+        out.halo->push_back({j, -jfx[c], -jfy[c], -jfz[c]});
+      }
+      t.elastic_energy += jenergy[c];
+      active += jactive[c];
+    }
   }
+  t.active = static_cast<std::size_t>(active);
   return t;
 }
 
-ForceTally add_wall_forces(ParticleSet& p, VelocityView v, const PlaneWall& w,
-                           const ContactModel& model, std::vector<WallContact>* contacts) {
-  ForceTally t;
+namespace {
+
+// Contact of grain i with the wall (eqs. 2, 5, 8), with its event correction.
+inline void wall_contact(ParticleSet& p, const VelocityView& v, const PlaneWall& w,
+                         const ContactModel& model, std::size_t i, double reach, ForceTally& t,
+                         std::vector<WallContact>* contacts) {
   EventCorrections* events = v.events;
-  const double reach = v.max_speed * v.dt;
-  auto record = [&](std::size_t i, const EventImpulse& e) {
+  auto record = [&](const EventImpulse& e) {
     events->impulses.push_back({static_cast<std::uint32_t>(i), wall_index, e.impulse * w.nx,
                                 e.impulse * w.ny, e.impulse * w.nz});
     events->dissipated_energy += e.work;
   };
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double gap = w.nx * p.x[i] + w.ny * p.y[i] + w.nz * p.z[i] - w.offset;
-    const double delta = p.radius[i] - gap;
-    if (delta <= 0) {
-      if (events && delta > -reach) {
-        const double delta_dot = -(w.nx * v.x[i] + w.ny * v.y[i] + w.nz * v.z[i]);
-        if (delta_dot < 0 && delta - v.dt * delta_dot > 0) {
-          const double k = p.stiffness[i];
-          const double c = damping_coefficient(model.alpha, k, p.mass[i]);
-          record(i, opening_correction(c, delta, delta_dot, model.min_force, v.dt));
-        }
+  const double gap = w.nx * p.x[i] + w.ny * p.y[i] + w.nz * p.z[i] - w.offset;
+  const double delta = p.radius[i] - gap;
+  if (delta <= 0) {
+    if (events && delta > -reach) {
+      const double delta_dot = -(w.nx * v.x[i] + w.ny * v.y[i] + w.nz * v.z[i]);
+      if (delta_dot < 0 && delta - v.dt * delta_dot > 0) {
+        const double k = p.stiffness[i];
+        const double c = damping_coefficient(model.alpha, k, p.mass[i]);
+        record(opening_correction(c, delta, delta_dot, model.min_force, v.dt));
       }
-      continue;
     }
-    const double delta_dot = -(w.nx * v.x[i] + w.ny * v.y[i] + w.nz * v.z[i]);
-    const double k = p.stiffness[i];
-    const double c = damping_coefficient(model.alpha, k, p.mass[i]);
-    const double f = contact_force(k, c, delta, delta_dot, model.min_force);
-    if (events && delta_dot > 0 && delta < v.dt * delta_dot)
-      record(i, closing_correction(c, delta, delta_dot, model.min_force, v.dt));
-    p.fx[i] += f * w.nx;
-    p.fy[i] += f * w.ny;
-    p.fz[i] += f * w.nz;
-    if (contacts)
-      contacts->push_back({static_cast<std::uint32_t>(i), f});
-    t.elastic_energy += 0.5 * k * delta * delta;
-    t.dissipated_power += (f - k * delta) * delta_dot;
-    t.overlap_sum += delta;
-    ++t.active;
+    return;
   }
+  const double delta_dot = -(w.nx * v.x[i] + w.ny * v.y[i] + w.nz * v.z[i]);
+  const double k = p.stiffness[i];
+  const double c = damping_coefficient(model.alpha, k, p.mass[i]);
+  const double f = contact_force(k, c, delta, delta_dot, model.min_force);
+  if (events && delta_dot > 0 && delta < v.dt * delta_dot)
+    record(closing_correction(c, delta, delta_dot, model.min_force, v.dt));
+  p.fx[i] += f * w.nx;
+  p.fy[i] += f * w.ny;
+  p.fz[i] += f * w.nz;
+  if (contacts)
+    contacts->push_back({static_cast<std::uint32_t>(i), f});
+  t.elastic_energy += 0.5 * k * delta * delta;
+  t.dissipated_power += (f - k * delta) * delta_dot;
+  t.overlap_sum += delta;
+  ++t.active;
+}
+
+} // namespace
+
+ForceTally add_wall_forces(ParticleSet& p, VelocityView v, const PlaneWall& w,
+                           const ContactModel& model, std::vector<WallContact>* contacts) {
+  ForceTally t;
+  const double reach = v.max_speed * v.dt;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    wall_contact(p, v, w, model, i, reach, t, contacts);
+  return t;
+}
+
+ForceTally WallContacts::add_forces(ParticleSet& p, VelocityView v, const PlaneWall& w,
+                                    const ContactModel& model, std::vector<WallContact>* contacts) {
+  const double reach = v.max_speed * v.dt;
+  // Grains left out of the list were farther than the band from the wall at the last
+  // neighbour build and have moved by at most v.moved since: they stay out of reach while
+  // band - moved exceeds the reach. Otherwise (no list, or a fast step) every grain is looked at.
+  const bool fresh = v.generation != 0 && v.generation == generation_ && w.nx == wall_.nx &&
+                     w.ny == wall_.ny && w.nz == wall_.nz && w.offset == wall_.offset;
+  if (!fresh && v.generation != 0) {
+    generation_ = v.generation;
+    wall_ = w;
+    band_ = v.band;
+    near_.clear();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double gap = w.nx * p.x[i] + w.ny * p.y[i] + w.nz * p.z[i] - w.offset;
+      if (gap - p.radius[i] < band_)
+        near_.push_back(static_cast<std::uint32_t>(i));
+    }
+  }
+  if (v.generation == 0 || band_ - v.moved <= reach)
+    return add_wall_forces(p, v, w, model, contacts);
+  ForceTally t;
+  for (std::uint32_t i : near_)
+    wall_contact(p, v, w, model, i, reach, t, contacts);
   return t;
 }
 

@@ -49,6 +49,30 @@ struct VelocityView {
   double dt = 0;
   double max_speed = 0;
   EventCorrections* events = nullptr;
+  // Optional, per grain: r_i + |v_i| dt, the radius widened by the distance the grain covers
+  // in the step (a tighter bound than the largest speed for which pairs may have touched).
+  const double* reach_radius = nullptr;
+  // The neighbour list behind these velocities: its number of builds (0: unknown), its skin
+  // and the largest displacement of a grain since its last build. Walls and targets may keep
+  // lists of the grains near them on the same terms.
+  std::size_t generation = 0;
+  double band = 0, moved = 0;
+};
+
+// A force on a grain owned by another block of grains, applied after all blocks.
+struct HaloForce {
+  std::uint32_t grain;
+  double fx, fy, fz;
+};
+
+// Where forces go: grains below owned_end directly into the arrays, the others (the partners
+// of a block's grains that belong to a later block) as records into halo.
+struct ForceArrays {
+  double* fx;
+  double* fy;
+  double* fz;
+  std::size_t owned_end = std::numeric_limits<std::size_t>::max();
+  std::vector<HaloForce>* halo = nullptr;
 };
 
 struct ForceTally {
@@ -67,11 +91,11 @@ struct ForceTally {
 
 ForceTally add_pair_forces(ParticleSet& p, VelocityView v, const NeighborList& nl,
                            const ContactModel& model);
-// The pairs whose first grain is in [begin, end), into the given force arrays (threads give
-// each block its own arrays, summed afterwards in a fixed order).
+// The pairs whose first grain is in [begin, end). Threads give each block of grains its own
+// range; forces on partners beyond it go to the halo, applied afterwards in a fixed order.
 ForceTally add_pair_forces(const ParticleSet& p, VelocityView v, const NeighborList& nl,
                            const ContactModel& model, std::size_t begin, std::size_t end,
-                           double* fx, double* fy, double* fz);
+                           const ForceArrays& out);
 
 // Joints of the envelope: springs between centres that work in tension only, no damping.
 struct JointSet {
@@ -87,6 +111,10 @@ struct JointSet {
 };
 
 ForceTally add_joint_forces(ParticleSet& p, const JointSet& joints);
+// Joints [begin, end), with the same split between owned grains and halo (joints ordered so
+// that i < j).
+ForceTally add_joint_forces(const ParticleSet& p, const JointSet& joints, std::size_t begin,
+                            std::size_t end, const ForceArrays& out);
 
 // A rigid plane n.x = offset; the particles live on the side n.x > offset (n unit).
 struct PlaneWall {
@@ -103,5 +131,21 @@ struct WallContact {
 // is given, it receives one record per active contact (appended).
 ForceTally add_wall_forces(ParticleSet& p, VelocityView v, const PlaneWall& wall,
                            const ContactModel& model, std::vector<WallContact>* contacts = nullptr);
+
+// The same forces, looking only at the grains that were within a skin of the wall at the last
+// neighbour build (refreshed at each build): a pass over all grains once per build instead of
+// once per step. The contacts come in the same order as from add_wall_forces.
+class WallContacts {
+public:
+  ForceTally add_forces(ParticleSet& p, VelocityView v, const PlaneWall& wall,
+                        const ContactModel& model, std::vector<WallContact>* contacts = nullptr);
+  std::size_t size() const { return near_.size(); }
+
+private:
+  std::size_t generation_ = 0;
+  PlaneWall wall_;
+  double band_ = 0;
+  std::vector<std::uint32_t> near_;
+};
 
 } // namespace softimpact::dem

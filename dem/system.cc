@@ -9,9 +9,6 @@
 
 namespace softimpact::dem {
 
-// Below this many grains a step is too short to pay for waking a second thread.
-constexpr long parallel_threshold = 4000;
-
 void DemSystem::set_threads(int n) {
 #ifdef _OPENMP
   threads_ = std::max(1, n);
@@ -19,12 +16,15 @@ void DemSystem::set_threads(int n) {
   (void)n;
   threads_ = 1;
 #endif
+  neighbors.set_threads(threads_, parallel_threshold);
 }
 
 ForceTally DemSystem::initialise_forces() {
   vpx_ = particles.vx;
   vpy_ = particles.vy;
   vpz_ = particles.vz;
+  reach_ = particles.radius;
+  moved_ = 0;
   dt_ = 0; // no step has been taken: nothing opened or closed inside one
   events_.clear();
   neighbors.update(particles, true);
@@ -37,94 +37,278 @@ void DemSystem::begin_step(double dt) {
   vpx_.resize(n);
   vpy_.resize(n);
   vpz_.resize(n);
+  reach_.resize(n);
   const double h = 0.5 * dt;
   double v2max = 0, d2max = 0;
   dt_ = dt;
   events_.clear();
-  const long nn = static_cast<long>(n);
   // The largest displacement since the last neighbour build is measured here, in the same
   // pass as the drift, instead of in a pass of its own.
   const bool built = neighbors.built_x().size() == n;
   const double* x0 = neighbors.built_x().data();
   const double* y0 = neighbors.built_y().data();
   const double* z0 = neighbors.built_z().data();
-  // clang-format off
-#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : v2max, d2max) if (nn >= parallel_threshold)
-  // clang-format on
-  for (long i = 0; i < nn; ++i) {
-    const double a = h * p.inv_mass[i];
-    const double ax = a * p.fx[i], ay = a * p.fy[i], az = a * p.fz[i];
-    p.vx[i] += ax;
-    p.vy[i] += ay;
-    p.vz[i] += az;
-    p.x[i] += dt * p.vx[i];
-    p.y[i] += dt * p.vy[i];
-    p.z[i] += dt * p.vz[i];
-    vpx_[i] = p.vx[i] + ax;
-    vpy_[i] = p.vy[i] + ay;
-    vpz_[i] = p.vz[i] + az;
-    v2max = std::max(v2max, vpx_[i] * vpx_[i] + vpy_[i] * vpy_[i] + vpz_[i] * vpz_[i]);
-    if (built) {
-      const double ex = p.x[i] - x0[i], ey = p.y[i] - y0[i], ez = p.z[i] - z0[i];
-      d2max = std::max(d2max, ex * ex + ey * ey + ez * ez);
+  auto drift = [&](std::size_t begin, std::size_t end, double& v2m, double& d2m) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const double a = h * p.inv_mass[i];
+      const double ax = a * p.fx[i], ay = a * p.fy[i], az = a * p.fz[i];
+      p.vx[i] += ax;
+      p.vy[i] += ay;
+      p.vz[i] += az;
+      p.x[i] += dt * p.vx[i];
+      p.y[i] += dt * p.vy[i];
+      p.z[i] += dt * p.vz[i];
+      vpx_[i] = p.vx[i] + ax;
+      vpy_[i] = p.vy[i] + ay;
+      vpz_[i] = p.vz[i] + az;
+      const double v2 = vpx_[i] * vpx_[i] + vpy_[i] * vpy_[i] + vpz_[i] * vpz_[i];
+      v2m = std::max(v2m, v2);
+      reach_[i] = p.radius[i] + dt * std::sqrt(v2);
+      if (built) {
+        const double ex = p.x[i] - x0[i], ey = p.y[i] - y0[i], ez = p.z[i] - z0[i];
+        d2m = std::max(d2m, ex * ex + ey * ey + ez * ez);
+      }
+    }
+  };
+  const int threads = active_threads(n);
+  if (threads == 1) {
+    drift(0, n, v2max, d2max);
+  } else {
+    // Maxima are exact whatever the order, so threads may reduce them in any order.
+#pragma omp parallel num_threads(threads) reduction(max : v2max, d2max)
+    {
+      const Range r = thread_range(thread_id(), threads, n);
+      drift(r.begin, r.end, v2max, d2max);
     }
   }
   max_speed_ = std::sqrt(v2max);
-  if (built)
-    neighbors.update_after_move(p, std::sqrt(d2max));
-  else
-    neighbors.update(p, true);
+  neighbors.set_threads(threads_, parallel_threshold);
+  const bool rebuilt =
+      built ? neighbors.update_after_move(p, std::sqrt(d2max)) : neighbors.update(p, true);
+  moved_ = rebuilt ? 0.0 : std::sqrt(d2max) + neighbors.radius_growth();
+}
+
+void DemSystem::order_joints() {
+  // Each joint as (lower, higher) grain, sorted: the joints of force block 1 (both grains at
+  // or after its first grain) are then a contiguous tail.
+  const std::size_t m = joints.size();
+  for (std::size_t b = 0; b < m; ++b)
+    if (joints.i[b] > joints.j[b])
+      std::swap(joints.i[b], joints.j[b]);
+  std::vector<std::size_t> order(m);
+  for (std::size_t b = 0; b < m; ++b)
+    order[b] = b;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return joints.i[a] != joints.i[b] ? joints.i[a] < joints.i[b] : joints.j[a] < joints.j[b];
+  });
+  JointSet sorted;
+  for (std::size_t b : order)
+    sorted.add(joints.i[b], joints.j[b], joints.rest_length[b], joints.stiffness[b]);
+  joints = std::move(sorted);
+}
+
+bool DemSystem::joints_ordered() const {
+  for (std::size_t b = 0; b < joints.size(); ++b)
+    if (joints.i[b] > joints.j[b] || (b > 0 && joints.i[b] < joints.i[b - 1]))
+      return false;
+  return true;
+}
+
+int DemSystem::force_blocks_for(std::size_t n) const {
+  return static_cast<int>(
+      std::clamp<std::size_t>(n / std::max<std::size_t>(grains_per_block, 1), 1, max_force_blocks));
+}
+
+int DemSystem::active_threads(std::size_t n) const {
+  return n >= parallel_threshold ? std::min<int>(threads_, force_blocks_for(n)) : 1;
+}
+
+int DemSystem::thread_id() {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+
+double DemSystem::wall_time() {
+#ifdef _OPENMP
+  return omp_get_wtime();
+#else
+  return 0;
+#endif
+}
+
+// The grains of thread t: those of its run of blocks (an even split before the first force
+// evaluation).
+DemSystem::Range DemSystem::thread_range(int t, int threads, std::size_t n) const {
+  if (block_of_thread_.size() == std::size_t(threads) + 1 && block_start_.size() > 1 &&
+      block_start_.back() == n)
+    return {block_start_[block_of_thread_[t]], block_start_[block_of_thread_[t + 1]]};
+  return {n * t / threads, n * (t + 1) / threads};
+}
+
+// Orders a block's halo records by the block of their grain (stable: each block's records keep
+// their order), as indices, so that each thread finds the records meant for its blocks.
+void DemSystem::index_halo_by_block(BlockState& state) const {
+  const std::size_t nb = block_start_.size() - 1;
+  auto block_of = [&](std::uint32_t grain) {
+    return static_cast<std::size_t>(
+        std::upper_bound(block_start_.begin(), block_start_.end(), grain) - block_start_.begin() -
+        1);
+  };
+  state.halo_start.assign(nb + 2, 0);
+  for (const HaloForce& h : state.halo)
+    ++state.halo_start[block_of(h.grain) + 2];
+  for (std::size_t b = 2; b < nb + 2; ++b)
+    state.halo_start[b] += state.halo_start[b - 1];
+  state.halo_order.resize(state.halo.size());
+  for (std::uint32_t k = 0; k < state.halo.size(); ++k)
+    state.halo_order[state.halo_start[block_of(state.halo[k].grain) + 1]++] = k;
+}
+
+void DemSystem::share_blocks(int threads) {
+  const int nb = static_cast<int>(block_start_.size()) - 1;
+  if (thread_speed_.size() != std::size_t(threads)) {
+    thread_speed_.assign(threads, 1.0);
+    thread_seconds_.assign(threads, 0.0);
+    thread_work_.assign(threads, 0.0);
+    steps_measured_ = 0;
+  }
+  // Work of a block: its listed pairs plus its grains.
+  const auto& off = neighbors.offsets();
+  auto work = [&](int b) {
+    return double(off[block_start_[b + 1]] - off[block_start_[b]]) +
+           double(block_start_[b + 1] - block_start_[b]);
+  };
+  if (block_of_thread_.size() == std::size_t(threads) + 1 && block_of_thread_.back() == nb) {
+    for (int t = 0; t < threads; ++t)
+      for (int b = block_of_thread_[t]; b < block_of_thread_[t + 1]; ++b)
+        thread_work_[t] += work(b);
+    // Every 64 steps, each thread's speed (work per second) from what it did.
+    if (++steps_measured_ == 64) {
+      for (int t = 0; t < threads; ++t)
+        if (thread_seconds_[t] > 0 && thread_work_[t] > 0)
+          thread_speed_[t] = 0.5 * thread_speed_[t] + 0.5 * thread_work_[t] / thread_seconds_[t];
+      std::fill(thread_seconds_.begin(), thread_seconds_.end(), 0.0);
+      std::fill(thread_work_.begin(), thread_work_.end(), 0.0);
+      steps_measured_ = 0;
+    } else {
+      return; // keep the runs between measurements
+    }
+  }
+  // Runs of blocks with work in proportion to the speeds, each thread at least one block.
+  double total = 0, speed = 0;
+  for (int b = 0; b < nb; ++b)
+    total += work(b);
+  for (double v : thread_speed_)
+    speed += v;
+  block_of_thread_.assign(threads + 1, nb);
+  block_of_thread_[0] = 0;
+  double done = 0, goal = 0;
+  int b = 0;
+  for (int t = 0; t + 1 < threads; ++t) {
+    goal += total * thread_speed_[t] / speed;
+    const int first = b;
+    while (b < nb - (threads - 1 - t) && (b == first || done + 0.5 * work(b) <= goal))
+      done += work(b++);
+    block_of_thread_[t + 1] = b;
+  }
 }
 
 ForceTally DemSystem::compute_internal_forces() {
   ParticleSet& p = particles;
   const std::size_t n = p.size();
-  bx_.resize(n);
-  by_.resize(n);
-  bz_.resize(n);
-  // Blocks split the half list's pairs in two about equal halves.
+  if (joints.size() != ordered_joints_ || neighbors.rebuild_count() != checked_at_rebuild_) {
+    // Checked again at each neighbour rebuild, in case a caller edited the joints.
+    if (!joints_ordered())
+      order_joints();
+    ordered_joints_ = joints.size();
+    checked_at_rebuild_ = neighbors.rebuild_count();
+  }
+  // Fixed blocks of consecutive grains with about equal numbers of listed pairs. A block
+  // writes the forces of its own grains, and records those on later grains as halo forces,
+  // added after all blocks in block order: the sums never depend on which thread ran which
+  // block, so any schedule (a dynamic one balances unequal cores) gives the same bits.
+  const int nb = force_blocks_for(n);
   const auto& off = neighbors.offsets();
-  const std::size_t split =
-      n == 0 ? 0
-             : static_cast<std::size_t>(std::lower_bound(off.begin(), off.end(), off[n] / 2) -
-                                        off.begin());
-  const std::size_t lo[force_blocks] = {0, std::min(split, n)};
-  const std::size_t hi[force_blocks] = {std::min(split, n), n};
-  double* fx[force_blocks] = {p.fx.data(), bx_.data()};
-  double* fy[force_blocks] = {p.fy.data(), by_.data()};
-  double* fz[force_blocks] = {p.fz.data(), bz_.data()};
-  ForceTally tally[force_blocks];
-  const VelocityView v = dashpot_velocities();
-  // clang-format off
-#pragma omp parallel for num_threads(std::min(threads_, int(force_blocks))) schedule(static, 1) if (n >= parallel_threshold)
-  // clang-format on
-  for (int b = 0; b < force_blocks; ++b) {
-    // The pairs (i, j > i) of block b touch grains from lo[b] on only; block 0 writes the
-    // force arrays themselves, so it clears them whole.
-    const std::size_t from = b == 0 ? 0 : lo[b];
-    std::fill(fx[b] + from, fx[b] + n, 0.0);
-    std::fill(fy[b] + from, fy[b] + n, 0.0);
-    std::fill(fz[b] + from, fz[b] + n, 0.0);
+  block_start_.assign(nb + 1, n);
+  block_start_[0] = 0;
+  for (int b = 1; b < nb; ++b)
+    block_start_[b] = static_cast<std::size_t>(
+        std::lower_bound(off.begin(), off.end(), off[n] / nb * b) - off.begin());
+  if (blocks_.size() != std::size_t(nb))
+    blocks_.assign(nb, {});
+  VelocityView v = dashpot_velocities();
+  v.reach_radius = reach_.size() == n ? reach_.data() : nullptr;
+  const auto first_joint = [&](std::size_t grain) {
+    return static_cast<std::size_t>(
+        std::lower_bound(joints.i.begin(), joints.i.end(), static_cast<std::uint32_t>(grain)) -
+        joints.i.begin());
+  };
+  auto force_block = [&](int b) {
+    const std::size_t lo = block_start_[b], hi = block_start_[b + 1];
+    std::fill(p.fx.begin() + lo, p.fx.begin() + hi, 0.0);
+    std::fill(p.fy.begin() + lo, p.fy.begin() + hi, 0.0);
+    std::fill(p.fz.begin() + lo, p.fz.begin() + hi, 0.0);
+    BlockState& state = blocks_[b];
+    state.halo.clear();
+    state.events.clear();
+    const ForceArrays out{p.fx.data(), p.fy.data(), p.fz.data(), hi, &state.halo};
     VelocityView vb = v;
-    block_events_[b].clear();
-    vb.events = v.events ? &block_events_[b] : nullptr;
-    tally[b] = add_pair_forces(p, vb, neighbors, model, lo[b], hi[b], fx[b], fy[b], fz[b]);
+    vb.events = v.events ? &state.events : nullptr;
+    state.contacts = add_pair_forces(p, vb, neighbors, model, lo, hi, out);
+    state.joints = add_joint_forces(p, joints, first_joint(lo), first_joint(hi), out);
+  };
+  // Halo forces of every block, in block order, onto their grains.
+  auto apply_halo = [&](const HaloForce& h) {
+    p.fx[h.grain] += h.fx;
+    p.fy[h.grain] += h.fy;
+    p.fz[h.grain] += h.fz;
+  };
+  const int threads = active_threads(n);
+  threads_used_ = threads;
+  if (threads == 1) {
+    for (int b = 0; b < nb; ++b)
+      force_block(b);
+    for (const BlockState& state : blocks_)
+      for (const HaloForce& h : state.halo)
+        apply_halo(h);
+  } else {
+    // Each thread takes a contiguous run of blocks, the same grains as in the drift and kick
+    // loops, so that the data stays in its core's caches; runs are resized from the measured
+    // speed of each thread (unequal cores), which moves work, never changes a sum.
+    share_blocks(threads);
+#pragma omp parallel num_threads(threads)
+    {
+      const int t = thread_id();
+      const double start = wall_time();
+      for (int b = block_of_thread_[t]; b < block_of_thread_[t + 1]; ++b) {
+        force_block(b);
+        index_halo_by_block(blocks_[b]);
+      }
+      thread_seconds_[t] += wall_time() - start;
+#pragma omp barrier
+      // A thread adds the halo forces on its own blocks, reading only the records meant for
+      // them, in the same order as one thread adds them all.
+      for (int target = block_of_thread_[t]; target < block_of_thread_[t + 1]; ++target)
+        for (int b = 0; b < target; ++b) {
+          const BlockState& state = blocks_[b];
+          for (std::uint32_t k = state.halo_start[target]; k < state.halo_start[target + 1]; ++k)
+            apply_halo(state.halo[state.halo_order[k]]);
+        }
+    }
   }
-  const long nn = static_cast<long>(n), first = static_cast<long>(lo[1]);
-#pragma omp parallel for num_threads(threads_) schedule(static) if (nn >= parallel_threshold)
-  for (long i = first; i < nn; ++i) {
-    p.fx[i] += bx_[i];
-    p.fy[i] += by_[i];
-    p.fz[i] += bz_[i];
-  }
-  last_contacts_ = tally[0];
-  last_contacts_ += tally[1];
+  last_contacts_ = {};
+  last_joints_ = {};
   events_.clear();
-  for (const EventCorrections& e : block_events_) {
+  for (const BlockState& state : blocks_) {
+    last_contacts_ += state.contacts;
+    last_joints_ += state.joints;
+    const EventCorrections& e = state.events;
     events_.impulses.insert(events_.impulses.end(), e.impulses.begin(), e.impulses.end());
     events_.dissipated_energy += e.dissipated_energy;
   }
-  last_joints_ = add_joint_forces(particles, joints);
   ForceTally t = last_contacts_;
   t += last_joints_;
   return t;
@@ -133,13 +317,24 @@ ForceTally DemSystem::compute_internal_forces() {
 void DemSystem::end_step(double dt) {
   ParticleSet& p = particles;
   const double h = 0.5 * dt;
-  const long nn = static_cast<long>(p.size());
-#pragma omp parallel for num_threads(threads_) schedule(static) if (nn >= parallel_threshold)
-  for (long i = 0; i < nn; ++i) {
-    const double a = h * p.inv_mass[i];
-    p.vx[i] += a * p.fx[i];
-    p.vy[i] += a * p.fy[i];
-    p.vz[i] += a * p.fz[i];
+  auto kick = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const double a = h * p.inv_mass[i];
+      p.vx[i] += a * p.fx[i];
+      p.vy[i] += a * p.fy[i];
+      p.vz[i] += a * p.fz[i];
+    }
+  };
+  const std::size_t n = p.size();
+  const int threads = active_threads(n);
+  if (threads == 1) {
+    kick(0, n);
+  } else {
+#pragma omp parallel num_threads(threads)
+    {
+      const Range r = thread_range(thread_id(), threads, n);
+      kick(r.begin, r.end);
+    }
   }
   for (const ImpulseCorrection& c : events_.impulses) {
     p.vx[c.i] += c.jx * p.inv_mass[c.i];
@@ -156,8 +351,9 @@ void DemSystem::end_step(double dt) {
 std::size_t DemSystem::memory_bytes() const {
   const ParticleSet& p = particles;
   std::size_t b = sizeof(double) * 13 * p.x.capacity() + p.envelope.capacity();
-  b += sizeof(double) * (vpx_.capacity() + vpy_.capacity() + vpz_.capacity() + bx_.capacity() +
-                         by_.capacity() + bz_.capacity());
+  b += sizeof(double) * (vpx_.capacity() + vpy_.capacity() + vpz_.capacity() + reach_.capacity());
+  for (const BlockState& s : blocks_)
+    b += sizeof(BlockState) + sizeof(HaloForce) * s.halo.capacity();
   b += (2 * sizeof(std::uint32_t) + 2 * sizeof(double)) * joints.i.capacity();
   return b + neighbors.memory_bytes();
 }

@@ -32,8 +32,12 @@ public:
 
   // What dashpots (here and in walls or targets) need, with the event-correction sink.
   VelocityView dashpot_velocities() {
-    return {vpx_.data(), vpy_.data(), vpz_.data(),
-            dt_,         max_speed_,  correct_events ? &events_ : nullptr};
+    VelocityView v{vpx_.data(), vpy_.data(), vpz_.data(),
+                   dt_,         max_speed_,  correct_events ? &events_ : nullptr};
+    v.generation = neighbors.generation();
+    v.band = neighbors.skin();
+    v.moved = moved_;
+    return v;
   }
   // Impulse corrections of contacts that opened or closed inside the step (forces.h); on by
   // default, off to study the plain scheme.
@@ -46,19 +50,59 @@ public:
 
   std::size_t memory_bytes() const;
 
-  // Threads for the force and integration loops (OpenMP; 1 without it). The pair forces are
-  // always computed in `force_blocks` fixed blocks of grains, each into its own force arrays,
-  // summed in block order: the bits do not depend on the number of threads.
-  static constexpr int force_blocks = 2;
+  // Threads for the force and integration loops (OpenMP; 1 without it). The forces are always
+  // computed in the same fixed blocks of grains (their number depends on the grain count
+  // only), each writing its own grains and recording the forces on later grains, which are
+  // added in block order: the bits do not depend on the number of threads.
+  // The joints are kept ordered by their lower grain (reordered if a caller breaks that),
+  // so that each block also owns a contiguous range of them.
+  std::size_t grains_per_block = 512;
+  static constexpr std::size_t max_force_blocks = 32;
+  int force_blocks_for(std::size_t n) const;
+  // Below this many grains a step is too short to pay for waking a second thread.
+  std::size_t parallel_threshold = 4000;
   void set_threads(int n);
   int threads() const { return threads_; }
+  // Threads that computed the last forces (1 below the threshold or without OpenMP).
+  int threads_used() const { return threads_used_; }
 
 private:
+  struct Range {
+    std::size_t begin, end;
+  };
+  int active_threads(std::size_t n) const;
+  static int thread_id();
+  static double wall_time();
+  Range thread_range(int t, int threads, std::size_t n) const;
+  void share_blocks(int threads);
+  void order_joints();
+  bool joints_ordered() const;
+
   std::vector<double> vpx_, vpy_, vpz_;
-  std::vector<double> bx_, by_, bz_; // force arrays of block 1 (block 0 writes particles.f*)
+  std::vector<double> reach_; // r_i + |v_i| dt, for the event corrections
+  // What one block of grains produces; a cache line of its own each, since blocks on
+  // different threads append to them concurrently.
+  struct alignas(64) BlockState {
+    ForceTally contacts, joints;
+    std::vector<HaloForce> halo;
+    // With threads: the records of halo by block of their grain, halo_order[halo_start[b]
+    // .. halo_start[b + 1]) for block b.
+    std::vector<std::uint32_t> halo_start, halo_order;
+    EventCorrections events;
+  };
+  void index_halo_by_block(BlockState& state) const;
+  std::vector<std::size_t> block_start_;
+  std::vector<BlockState> blocks_;
+  // Threads: the run of blocks of each (thread t: [block_of_thread_[t], [t + 1])), and the
+  // measured speeds that size the runs.
+  std::vector<int> block_of_thread_;
+  std::vector<double> thread_speed_, thread_seconds_, thread_work_;
+  int steps_measured_ = 0;
+  std::size_t ordered_joints_ = 0, checked_at_rebuild_ = ~std::size_t(0);
   double dt_ = 0, max_speed_ = 0;
-  EventCorrections events_, block_events_[force_blocks];
-  int threads_ = 1;
+  double moved_ = 0; // largest displacement since the last neighbour build
+  EventCorrections events_;
+  int threads_ = 1, threads_used_ = 1;
   ForceTally last_contacts_, last_joints_;
 };
 

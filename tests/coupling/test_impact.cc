@@ -203,16 +203,23 @@ TEST(ImpactRun, SmallBagEndToEndLoadMapMatchesTheForce) {
 }
 
 TEST(ImpactRun, OneAndTwoThreadsGiveBitIdenticalForces) {
-  // The pair forces go through fixed blocks summed in a fixed order (system.h): the number of
-  // threads must not change a single bit.
+  // The forces go through fixed blocks, with the forces on other blocks' grains added in a
+  // fixed order (system.h): the number of threads must not change a single bit. The bag is
+  // small, so the thread threshold and the block size are lowered to make threads run (each
+  // a share of 12 blocks, resized as they go) and the neighbour list be built by both.
   std::vector<double> history[2];
   for (int threads : {1, 2}) {
     dem::DemSystem s = small_bag(0.01, 5.0);
+    s.parallel_threshold = 0;
+    s.grains_per_block = s.particles.size() / 12;
     s.set_threads(threads);
     coupling::RigidPlane plane;
     coupling::ImpactParameters p;
     coupling::ImpactRun run(s, plane, p, 5.0);
     history[threads - 1] = run.run().step_force;
+#ifdef _OPENMP
+    EXPECT_EQ(s.threads_used(), threads);
+#endif
   }
   ASSERT_EQ(history[0].size(), history[1].size());
   for (std::size_t n = 0; n < history[0].size(); ++n)

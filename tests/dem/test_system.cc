@@ -94,6 +94,83 @@ TEST(Conservation, MomentumOfAFreeCollidingGas) {
   EXPECT_NEAR(q.z, q0.z, 1e-12 * scale);
 }
 
+TEST(NeighborList, TwoThreadsBuildTheSameList) {
+  DemSystem s = random_gas(600, 22, 0.0, 13);
+  NeighborList one(0.3), two(0.3);
+  two.set_threads(2, 0);
+  one.update(s.particles, true);
+  two.update(s.particles, true);
+  EXPECT_EQ(one.offsets(), two.offsets());
+  EXPECT_EQ(one.neighbors(), two.neighbors());
+  EXPECT_GT(one.pair_count(), 200u); // a dense gas: the comparison is not empty
+}
+
+TEST(DemSystem, ForceBlocksChangeOnlyTheRoundingOfTheForces) {
+  // Blocks split the work and add the forces on other blocks' grains afterwards: the same
+  // forces as one block, up to the rounding of the sums, and still equal and opposite.
+  DemSystem one = random_gas(500, 20, 0.05, 17);
+  for (double& r : one.particles.radius)
+    r *= 1.15; // grown in place: many overlaps
+  DemSystem many = one;
+  many.grains_per_block = 40; // 12 blocks
+  one.initialise_forces();
+  many.initialise_forces();
+  ASSERT_GT(one.last_contacts().active, 100u);
+  double fx = 0, fy = 0, fz = 0, scale = 0;
+  for (std::size_t i = 0; i < one.particles.size(); ++i) {
+    scale = std::max(scale, std::abs(one.particles.fx[i]));
+    EXPECT_NEAR(many.particles.fx[i], one.particles.fx[i],
+                1e-12 * (1 + std::abs(one.particles.fx[i])));
+    EXPECT_NEAR(many.particles.fy[i], one.particles.fy[i],
+                1e-12 * (1 + std::abs(one.particles.fy[i])));
+    EXPECT_NEAR(many.particles.fz[i], one.particles.fz[i],
+                1e-12 * (1 + std::abs(one.particles.fz[i])));
+    fx += many.particles.fx[i];
+    fy += many.particles.fy[i];
+    fz += many.particles.fz[i];
+  }
+  EXPECT_NEAR(fx, 0, 1e-12 * scale * one.particles.size());
+  EXPECT_NEAR(fy, 0, 1e-12 * scale * one.particles.size());
+  EXPECT_NEAR(fz, 0, 1e-12 * scale * one.particles.size());
+}
+
+TEST(WallContacts, SameForcesAsThePassOverAllGrains) {
+  // The list of grains near the wall, kept between neighbour builds, must give exactly the
+  // contacts and forces of a pass over every grain: two copies of a falling gas, one with
+  // each, stay bit-identical over many builds.
+  DemSystem a = random_gas(300, 20, 0.05, 23);
+  for (std::size_t i = 0; i < a.particles.size(); ++i)
+    a.particles.vz[i] -= 0.1; // towards the floor z = 0
+  DemSystem b = a;
+  const PlaneWall floor{0, 0, 1, 0};
+  WallContacts near;
+  a.initialise_forces();
+  b.initialise_forces();
+  std::size_t contacts = 0;
+  for (int n = 0; n < 3000; ++n) {
+    a.begin_step(0.05);
+    b.begin_step(0.05);
+    a.compute_internal_forces();
+    b.compute_internal_forces();
+    std::vector<WallContact> ca, cb;
+    add_wall_forces(a.particles, a.dashpot_velocities(), floor, a.model, &ca);
+    near.add_forces(b.particles, b.dashpot_velocities(), floor, b.model, &cb);
+    ASSERT_EQ(ca.size(), cb.size()) << "step " << n;
+    for (std::size_t k = 0; k < ca.size(); ++k) {
+      ASSERT_EQ(ca[k].particle, cb[k].particle);
+      ASSERT_EQ(ca[k].force, cb[k].force);
+    }
+    contacts += ca.size();
+    a.end_step(0.05);
+    b.end_step(0.05);
+  }
+  EXPECT_GT(contacts, 1000u);
+  EXPECT_GT(a.neighbors.rebuild_count(), 20u);
+  EXPECT_LT(near.size(), a.particles.size() / 2); // the list is shorter than all grains
+  for (std::size_t i = 0; i < a.particles.size(); ++i)
+    ASSERT_EQ(a.particles.z[i], b.particles.z[i]);
+}
+
 TEST(Conservation, EnergyErrorIsBoundedAndDoesNotDriftWithoutDamping) {
   // alpha = 0, no joints: kinetic + contact energy is conserved up to a bounded oscillating
   // error of order (w dt)^2 (oracles.md). A dense gas in a box of six walls keeps colliding.
