@@ -6,12 +6,16 @@
 #include "dem/io.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 namespace softimpact::app {
 
@@ -46,7 +50,8 @@ double rel(double a, double b) {
 }
 
 std::string report(const std::map<int, SummaryRow>& rows, const std::map<int, Shape>& shape,
-                   double window, const dem::CompactionReport& cube, double wall_total) {
+                   double window, const dem::CompactionReport& cube, double wall_total,
+                   const coupling::ImpactParameters& stop, int jobs) {
   std::ostringstream o;
   o << std::setprecision(4);
   auto has = [&](std::initializer_list<int> ids) {
@@ -77,7 +82,7 @@ std::string report(const std::map<int, SummaryRow>& rows, const std::map<int, Sh
       << 100 * (r.total_mass / t.mass - 1) << std::noshowpos << " % | " << r.incident_energy
       << " | " << r.peak_force << " | " << r.t_max << " | " << r.contact_time << " | "
       << shape.at(id).pulse << " | " << shape.at(id).maxima << " | " << r.rebound_velocity << " | "
-      << (r.stop == coupling::StopReason::released ? "released" : "step cap") << " | "
+      << (r.stop == coupling::StopReason::max_steps ? "step cap" : to_string(r.stop)) << " | "
       << r.wall_seconds << " |\n";
   }
   o << "\nDefinitions: *peak* is the largest window force; *t_max* runs from the first contact "
@@ -85,9 +90,15 @@ std::string report(const std::map<int, SummaryRow>& rows, const std::map<int, Sh
        "grain on the target; *pulse* from the first contact to the end of the last window above "
        "2 % of the peak (grains that linger or bounce back after the bag has left make "
        "*contact* long without load); *maxima* counts the local maxima of the windowed curve "
-       "above 2 % of the peak; *stop* says whether the contact ended by itself (no force for "
-       "Delta T_arret) or the run reached its step cap. Whole study: "
-    << wall_total << " s of wall time.\n\n";
+       "above 2 % of the peak; *stop* says how the run ended: *released* (no force at all for "
+       "Delta T_arret = "
+    << stop.stop_after_release << " T_c), *unloaded* (every window of Delta T_arret at most "
+    << 100 * stop.stop_force_fraction
+    << " % of the peak; 0 % means the paper's rule alone) or *step cap*. A run that stops "
+       "unloaded is the same run, bit for bit, as with the paper's rule up to that point: peak, "
+       "t_max, pulse and maxima do not depend on the choice; *contact*, impulse and rebound "
+       "velocity stop counting there. Whole study: "
+    << wall_total << " s of wall time, " << jobs << " test(s) at a time.\n\n";
 
   o << "## The paper's statements\n\n";
   // 1. Oscillations, more with longer contact.
@@ -173,23 +184,33 @@ std::string report(const std::map<int, SummaryRow>& rows, const std::map<int, Sh
 } // namespace
 
 int paper_command(const Args& args) {
-  const Options o(
-      args,
-      {"--out", "--tests", "--cache-dir", "--dt", "--threads", "--max-steps", "--target-overlap"},
-      {"--repulsive-only"}, 0);
+  const Options o(args,
+                  {"--out", "--tests", "--cache-dir", "--dt", "--threads", "--jobs", "--max-steps",
+                   "--target-overlap", "--stop-fraction"},
+                  {"--repulsive-only"}, 0);
   if (!o.has("--out"))
     throw UsageError("--out DIR is required (softimpact paper --out DIR)");
   const std::string dir = o.get("--out");
-  const std::vector<int> tests = o.get_int_list("--tests", {1, 2, 3, 4, 5, 6, 7}, 1, 7);
+  std::vector<int> tests = o.get_int_list("--tests", {1, 2, 3, 4, 5, 6, 7}, 1, 7);
+  std::sort(tests.begin(), tests.end());
+  tests.erase(std::unique(tests.begin(), tests.end()), tests.end());
   Scene base = default_scene();
   if (o.has("--cache-dir"))
     base.cache_directory = o.get("--cache-dir");
   base.impact.dt = o.get_double("--dt", base.impact.dt, 1e-4, 10);
   base.threads = static_cast<int>(o.get_double("--threads", base.threads, 1, 256));
-  // The paper stops "after a maximal number of iterations" too. 250000 steps (25000 T_c) is
-  // 1.5 times the longest contact that ends by itself in the study (test 1); with alpha = 0.9
-  // the law as written keeps grains stuck to the target (docs/reproduction.md).
+  // Tests run side by side, one thread each by default: independent runs share nothing, so
+  // each keeps its core's speed and its bits.
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs = std::min<int>(static_cast<int>(o.get_double("--jobs", cores, 1, 64)),
+                                 static_cast<int>(tests.size()));
+  // The paper stops "after a maximal number of iterations" too: with the paper's rule alone
+  // (--stop-fraction 0), alpha = 0.9 keeps grains stuck to the target for ever
+  // (docs/reproduction.md); 250000 steps is 1.5 times the longest contact that ends by itself.
   base.impact.max_steps = static_cast<long>(o.get_double("--max-steps", 250000, 1, 1e9));
+  // A run also stops once its load has died out: windows at or below 1 % of the peak for
+  // Delta T_arret (half the 2 % that bounds the pulse, so the pulse is never cut short).
+  base.impact.stop_force_fraction = o.get_double("--stop-fraction", 0.01, 0, 0.5);
   if (o.has("--repulsive-only"))
     base.contact.min_force = 0.0;
   // How much compaction pressure the carved bag keeps (docs/reproduction.md).
@@ -200,27 +221,73 @@ int paper_command(const Args& args) {
 
   const double t0 = wall_clock();
   const dem::CompactedCube cube = obtain_cube(base, 23.0, true);
-  std::map<int, SummaryRow> rows;
-  std::map<int, Shape> shapes;
+  struct Job {
+    int id;
+    Scene scene;
+    dem::Impactor bag;
+    SummaryRow row;
+    std::exception_ptr error;
+  };
+  std::vector<Job> work;
   for (int id : tests) {
-    if (rows.count(id))
-      continue;
     const PaperTest& t = paper_test(id);
     Scene s = base;
     s.carve.radius = t.radius;
     s.impact.speed = t.speed;
     s.contact.alpha = t.alpha;
-    const dem::Impactor bag = obtain_impactor(s, &cube);
+    dem::Impactor bag = obtain_impactor(s, &cube);
     std::cerr << "test " << id << ": R = " << t.radius << ", v0 = " << t.speed
               << ", alpha = " << t.alpha << ", " << bag.particles.size() << " grains\n";
     SummaryRow row{
         id, t.radius, t.speed, t.alpha, bag.particles.size(), bag.envelope_count, bag.joints.size(),
         {}};
-    row.result = run_impact(s, bag, dir, RunFiles{true, true, "test" + std::to_string(id) + "_"},
-                            "test " + std::to_string(id));
-    shapes[id] = shape_of(row.result);
-    print_summary(row, s.units);
-    rows[id] = std::move(row);
+    work.push_back({id, s, std::move(bag), std::move(row), nullptr});
+  }
+  // Longest first (grains over speed: slow impacts last longest), so that the short ones
+  // fill in behind.
+  std::vector<std::size_t> order(work.size());
+  for (std::size_t k = 0; k < order.size(); ++k)
+    order[k] = k;
+  auto cost = [&](std::size_t k) {
+    return work[k].bag.particles.size() / work[k].scene.impact.speed;
+  };
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return cost(a) > cost(b); });
+  std::atomic<std::size_t> next{0};
+  std::mutex log;
+  auto worker = [&] {
+    for (std::size_t k; (k = next++) < order.size();) {
+      Job& j = work[order[k]];
+      try {
+        const std::string label = "test " + std::to_string(j.id);
+        j.row.result = run_impact(
+            j.scene, j.bag, dir,
+            RunFiles{true, true, "test" + std::to_string(j.id) + "_", /*progress=*/jobs == 1},
+            label);
+        if (jobs > 1) {
+          std::lock_guard<std::mutex> lock(log);
+          std::cerr << label << ": " << j.row.result.steps << " steps, "
+                    << j.row.result.wall_seconds << " s\n";
+        }
+      } catch (...) {
+        j.error = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < jobs; ++t)
+    pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool)
+    t.join();
+  std::map<int, SummaryRow> rows;
+  std::map<int, Shape> shapes;
+  for (Job& j : work) {
+    if (j.error)
+      std::rethrow_exception(j.error);
+    shapes[j.id] = shape_of(j.row.result);
+    print_summary(j.row, j.scene.units);
+    rows[j.id] = std::move(j.row);
   }
   std::vector<SummaryRow> list;
   for (auto& [id, w] : rows)
@@ -228,7 +295,7 @@ int paper_command(const Args& args) {
   write_summary_csv(dir + "/summary.csv", list);
   const double total = wall_clock() - t0;
   dem::write_atomically(dir + "/report.md", [&](std::ostream& f) {
-    f << report(rows, shapes, base.impact.window, cube.report, total);
+    f << report(rows, shapes, base.impact.window, cube.report, total, base.impact, jobs);
   });
   run_plot("plot_paper.py", {dir});
   for (int id : tests)
@@ -240,7 +307,8 @@ int paper_command(const Args& args) {
     if (std::filesystem::exists(dir + "/" + f))
       figures += std::string(", ") + f; // a figure needs at least one of its tests
   std::cout << "paper study: " << rows.size() << " tests in " << std::setprecision(3) << total
-            << " s; wrote " << dir << "/summary.csv, report.md" << figures << "\n";
+            << " s (" << jobs << " at a time); wrote " << dir << "/summary.csv, report.md"
+            << figures << "\n";
   return 0;
 }
 

@@ -103,6 +103,10 @@ void declare(ParameterHandler& prm) {
   prm.declare_entry("Stop time after release", num(d.impact.stop_after_release),
                     Patterns::Double(1e-6, 1e9),
                     "Delta T_arret: stop once the target felt no force for this long");
+  prm.declare_entry("Stop force fraction", num(d.impact.stop_force_fraction),
+                    Patterns::Double(0, 0.999999),
+                    "0: the paper's rule (no force at all for Delta T_arret); f > 0: also stop "
+                    "once the windows of a span Delta T_arret carry at most f times the peak");
   prm.declare_entry("Max steps", std::to_string(d.impact.max_steps), Patterns::Integer(1),
                     "cap on the impact steps");
   prm.declare_entry("Output directory", d.output_directory, Patterns::Anything(),
@@ -174,6 +178,7 @@ Scene extract(ParameterHandler& prm) {
   s.impact.allow_unstable_dt = prm.get_bool("Allow unstable time step");
   s.impact.window = prm.get_double("Force window");
   s.impact.stop_after_release = prm.get_double("Stop time after release");
+  s.impact.stop_force_fraction = prm.get_double("Stop force fraction");
   s.impact.max_steps = prm.get_integer("Max steps");
   s.output_directory = prm.get("Output directory");
   s.target = prm.get("Target");

@@ -17,10 +17,13 @@ namespace {
 
 const char* usage =
     "usage: softimpact COMMAND [options]\n"
-    "  paper --out DIR [--tests 1,..,7] [--cache-dir D] [--dt DT] [--max-steps N]\n"
-    "        [--repulsive-only]\n"
+    "  paper --out DIR [--tests 1,..,7] [--jobs N] [--cache-dir D] [--dt DT]\n"
+    "        [--max-steps N] [--stop-fraction F] [--repulsive-only] [--target-overlap D]\n"
     "        the paper's seven rigid-target runs (Table 1): summary.csv, test<N>_force.csv,\n"
-    "        fig3a.png, fig3b.png, fig4.png, report.md and per-test load maps\n"
+    "        fig3a.png, fig3b.png, fig4.png, report.md and per-test load maps; --jobs tests\n"
+    "        run side by side (default: one per core); a run also stops once its windows\n"
+    "        stay at or below F (default 0.01) of the peak for Delta T_arret (0: the\n"
+    "        paper's no-force rule alone)\n"
     "  run FILE.prm|FILE.json [--out DIR]\n"
     "        one scene described by a parameter file\n"
     "  build [FILE.prm] --out DIR\n"

@@ -256,11 +256,12 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
     run.set_load_map(&map);
 
   ProgressLine line(label);
-  run.set_progress([&](const coupling::Progress& p) {
-    std::ostringstream o;
-    o << "t = " << std::setprecision(5) << p.t << ", F = " << std::setprecision(3) << p.force;
-    line.update(std::min(0.99, p.step / p.expected_steps), o.str());
-  });
+  if (files.progress)
+    run.set_progress([&](const coupling::Progress& p) {
+      std::ostringstream o;
+      o << "t = " << std::setprecision(5) << p.t << ", F = " << std::setprecision(3) << p.force;
+      line.update(std::min(0.99, p.step / p.expected_steps), o.str());
+    });
   coupling::ImpactResult r = run.run();
   line.finish();
   if (files.force)

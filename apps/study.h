@@ -37,7 +37,8 @@ dem::Impactor obtain_impactor(const Scene& s, const dem::CompactedCube* cube);
 
 struct RunFiles {
   bool force = true, loads = true;
-  std::string prefix; // e.g. "test3_" in the paper study
+  std::string prefix;   // e.g. "test3_" in the paper study
+  bool progress = true; // the progress line (off when runs go side by side)
 };
 
 // Runs the scene's impact with its bag; writes <prefix>force.csv, <prefix>rings.csv,

@@ -7,7 +7,15 @@
 namespace softimpact::coupling {
 
 const char* to_string(StopReason r) {
-  return r == StopReason::released ? "released" : "max_steps";
+  switch (r) {
+  case StopReason::released:
+    return "released";
+  case StopReason::unloaded:
+    return "unloaded";
+  case StopReason::max_steps:
+    break;
+  }
+  return "max_steps";
 }
 
 ImpactRun::ImpactRun(dem::DemSystem& system, Target& target, const ImpactParameters& p,
@@ -20,6 +28,8 @@ ImpactRun::ImpactRun(dem::DemSystem& system, Target& target, const ImpactParamet
   need(p.dt > 0 && std::isfinite(p.dt), "time step must be > 0");
   need(p.speed >= 0, "impact speed must be >= 0");
   need(p.stop_after_release > 0, "stop time after release must be > 0");
+  need(p.stop_force_fraction >= 0 && p.stop_force_fraction < 1,
+       "stop force fraction must be in [0, 1)");
   need(p.max_steps > 0, "max steps must be > 0");
   need(p.check_every > 0, "check interval must be > 0");
   need(sys_.particles.size() > 0, "the impactor has no particle");
@@ -93,6 +103,11 @@ ImpactResult ImpactRun::run() {
   double expected =
       std::min<double>(p_.max_steps, (approach + contact_guess + p_.stop_after_release) / dt);
 
+  // The unloaded rule looks at whole windows: this many quiet ones in a row span Delta T_arret.
+  const long quiet_needed =
+      static_cast<long>(std::ceil(p_.stop_after_release / windows.window() - 1e-9));
+  long quiet_windows = 0;
+  double peak_window = 0;
   long n = 0;
   for (n = 1; n <= p_.max_steps; ++n) {
     try {
@@ -153,11 +168,18 @@ ImpactResult ImpactRun::run() {
         progress_({n, t, f, r.first_contact >= 0 && t - r.last_contact < p_.stop_after_release,
                    expected});
     }
+    bool unloaded = false;
+    if (p_.stop_force_fraction > 0 && n % windows.per_window() == 0 && r.first_contact >= 0) {
+      const double F = windows.force(windows.size() - 1);
+      peak_window = std::max(peak_window, F);
+      quiet_windows = F <= p_.stop_force_fraction * peak_window ? quiet_windows + 1 : 0;
+      unloaded = peak_window > 0 && quiet_windows >= quiet_needed;
+    }
     const bool released = r.first_contact >= 0 && t - r.last_contact >= p_.stop_after_release;
     if (r.first_contact >= 0 && target_step_.contacts.empty() && t - r.last_contact < dt * 1.5)
       expected = std::min<double>(p_.max_steps, n + p_.stop_after_release / dt);
-    if (released) {
-      r.stop = StopReason::released;
+    if (released || unloaded) {
+      r.stop = released ? StopReason::released : StopReason::unloaded;
       break;
     }
   }

@@ -22,6 +22,11 @@ struct ImpactParameters {
   double dt = 0.1;                   // in T_c
   double window = 100.0;             // Delta T of the force average, in T_c
   double stop_after_release = 200.0; // Delta T_arret, in T_c
+  // 0: the paper's rule, stop once the target felt no force at all for Delta T_arret. f > 0:
+  // also stop once every window of a span Delta T_arret carried at most f times the peak
+  // window so far (grains that linger on the target, at a thousandth of the peak, would keep
+  // a run going for tens of thousands of steps after the load is over).
+  double stop_force_fraction = 0.0;
   long max_steps = 500000;
   bool allow_unstable_dt = false;   // run even if dt exceeds the estimated critical step
   double energy_growth_limit = 0.1; // blow-up when the ledger total exceeds E0 by this fraction
@@ -37,7 +42,7 @@ struct LedgerSample {
   }
 };
 
-enum class StopReason { released, max_steps };
+enum class StopReason { released, unloaded, max_steps };
 
 struct ImpactResult {
   double total_mass = 0, incident_energy = 0;
