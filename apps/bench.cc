@@ -17,6 +17,7 @@
 #include <map>
 #include <sstream>
 #include <sys/resource.h>
+#include <thread>
 
 namespace softimpact::app {
 
@@ -170,6 +171,14 @@ LammpsRun run_lammps(const dem::Impactor& bag, const Scene& s, long steps, const
   return out;
 }
 
+std::string cpu_model() {
+  std::ifstream f("/proc/cpuinfo");
+  for (std::string line; std::getline(f, line);)
+    if (line.rfind("model name", 0) == 0)
+      return line.substr(line.find(':') + 2);
+  return "unknown CPU";
+}
+
 double peak_rss_mb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -196,6 +205,8 @@ int bench_command(const Args& args) {
   make_directory(dir);
   std::ostringstream md;
   md << std::setprecision(4);
+  md << "Machine: " << cpu_model() << ", " << std::thread::hardware_concurrency()
+     << " logical CPUs; every figure below is from this one run of `softimpact bench`.\n\n";
   md << "## Side by side with LAMMPS (whole impact run, same bag, laws, dt, steps)\n\n"
      << "| test | grains | steps | ours 1 thread (s) | Mps/s | LAMMPS (s) | Mps/s | ratio | ";
   for (int th : threads)
@@ -206,6 +217,8 @@ int bench_command(const Args& args) {
     md << "---|";
   md << "\n";
   const dem::CompactedCube cube = obtain_cube(base, 23.0, true);
+  std::ostringstream side_by_side;
+  side_by_side << std::setprecision(4);
   for (int test : tests) {
     Scene s = paper_scene(base, test);
     const dem::Impactor bag = obtain_impactor(s, &cube);
@@ -242,7 +255,31 @@ int bench_command(const Args& args) {
       md << a.peak << " / - | " << a.contact << " / - |\n";
     }
     std::cerr << md.str().substr(md.str().rfind("\n| " + std::to_string(test)) + 1);
+    // Two copies of the run at once, one thread each: what a sweep gets from the cores
+    // (independent runs share no data).
+    if (threads.size() > 1 && std::thread::hardware_concurrency() > 1) {
+      s.threads = 1;
+      coupling::ImpactResult side[2];
+      const double t0 = wall_clock();
+      std::thread other([&] {
+        side[1] = run_impact(s, bag, dir, RunFiles{false, false, "", false}, "");
+      });
+      side[0] = run_impact(s, bag, dir, RunFiles{false, false, "", false}, "");
+      other.join();
+      const double both = wall_clock() - t0;
+      side_by_side << "| " << test << " | " << one.wall_seconds << " | " << both << " | "
+                   << 2 * one.wall_seconds / both << " | "
+                   << (side[0].step_force == one.step_force && side[1].step_force == one.step_force
+                           ? "yes"
+                           : "NO")
+                   << " |\n";
+    }
   }
+  if (!side_by_side.str().empty())
+    md << "\n## Two runs side by side, one thread each (a sweep on two cores)\n\n"
+       << "| test | one run alone (s) | two runs at once (s) | throughput, two runs / one | "
+          "same bits as alone |\n|---|---|---|---|---|\n"
+       << side_by_side.str();
 
   md << "\n## Cost per particle-step against bag size (" << size_steps
      << " steps from the start of test 3's scene, v0 = 0.02, alpha = 0.01)\n\n"

@@ -6,7 +6,10 @@ target_compile_options(softimpact_dem PRIVATE ${SOFTIMPACT_WARNINGS})
 # The force loops compute every candidate pair and select results without branches; the
 # compiler vectorises such selections only when floating-point operations may not trap.
 # Neither flag changes a result (no trap handler is ever installed; errno is never read).
-target_compile_options(softimpact_dem PRIVATE -fno-math-errno -fno-trapping-math)
+# No contraction into fused multiply-adds: the AVX2 and baseline versions of the vectorised
+# loops (chosen at run time) then give the same bits, as does any -march.
+target_compile_options(softimpact_dem PRIVATE -fno-math-errno -fno-trapping-math
+                                              -ffp-contract=off)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(softimpact_dem PUBLIC OpenMP::OpenMP_CXX)
 endif()

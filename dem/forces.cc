@@ -67,7 +67,10 @@ struct PairData {
 
 // The contact law of every buffered pair, without branches: everything is computed for
 // every pair and the results of separated pairs are multiplied by zero (exact for the others).
-void evaluate_close_pairs(const PairData& d, CloseBuffer& b) {
+// Vectorised; the AVX2 version (chosen at run time where the processor has it) does the same
+// operations, without contraction into fused multiply-adds: the same bits.
+__attribute__((target_clones("avx2", "default"))) void evaluate_close_pairs(const PairData& d,
+                                                                            CloseBuffer& b) {
   const std::size_t n = b.count;
   const double* __restrict x = d.x;
   const double* __restrict y = d.y;
@@ -188,35 +191,45 @@ ForceTally add_pair_forces(const ParticleSet& p, VelocityView v, const NeighborL
   const double* x = d.x;
   const double* y = d.y;
   const double* z = d.z;
+  CloseBuffer b;
+  // Gathers the candidates of grains [begin, end) that pass `close(i, s)`.
+  auto gather = [&](auto close) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::uint32_t s0 = off[i], s1 = off[i + 1];
+      if (b.count + (s1 - s0) > close_buffer)
+        apply_close_pairs(d, b, v.events, out, t);
+      for (std::uint32_t s = s0; s < s1; ++s) {
+        b.i[b.count] = static_cast<std::uint32_t>(i);
+        b.j[b.count] = nb[s];
+        b.count += close(i, nb[s]);
+        if (b.count == close_buffer) // only when one grain has more candidates than the buffer
+          apply_close_pairs(d, b, v.events, out, t);
+      }
+    }
+  };
   // A separated pair can only have been in contact at the start of the step if its gap is
   // below the distance both grains cover in one step: each grain's radius is widened by that
-  // distance (by the caller's per-grain bound, or by the largest speed).
-  std::vector<double> widened;
-  const double* cut_radius = p.radius.data();
-  if (v.events && v.reach_radius) {
-    cut_radius = v.reach_radius;
-  } else if (v.events) {
-    widened = p.radius;
-    for (double& ri : widened)
-      ri += v.max_speed * v.dt;
-    cut_radius = widened.data();
-  }
-  CloseBuffer b;
-  for (std::size_t i = begin; i < end; ++i) {
-    const std::uint32_t s0 = off[i], s1 = off[i + 1];
-    if (b.count + (s1 - s0) > close_buffer)
-      apply_close_pairs(d, b, v.events, out, t);
-    const double xi = x[i], yi = y[i], zi = z[i], ri = cut_radius[i];
-    for (std::uint32_t s = s0; s < s1; ++s) {
-      const std::uint32_t j = nb[s];
-      const double dx = x[j] - xi, dy = y[j] - yi, dz = z[j] - zi;
-      const double cut = ri + cut_radius[j];
-      b.i[b.count] = static_cast<std::uint32_t>(i);
-      b.j[b.count] = j;
-      b.count += dx * dx + dy * dy + dz * dz < cut * cut;
-      if (b.count == close_buffer) // only when one grain has more candidates than the buffer
-        apply_close_pairs(d, b, v.events, out, t);
-    }
+  // distance (v.filter: per grain; otherwise by the largest speed). The contact law decides
+  // again in double precision, so a filter that lets a few more pairs through changes nothing.
+  if (v.filter) {
+    const FilterPoint* q = v.filter;
+    const float margin = v.filter_margin;
+    gather([&](std::size_t i, std::uint32_t j) {
+      const float dx = q[j].x - q[i].x, dy = q[j].y - q[i].y, dz = q[j].z - q[i].z;
+      const float cut = q[i].reach + q[j].reach + margin;
+      return dx * dx + dy * dy + dz * dz < cut * cut;
+    });
+  } else {
+    std::vector<double> widened = p.radius;
+    if (v.events)
+      for (double& ri : widened)
+        ri += v.max_speed * v.dt;
+    const double* cut_radius = widened.data();
+    gather([&](std::size_t i, std::uint32_t j) {
+      const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i];
+      const double cut = cut_radius[i] + cut_radius[j];
+      return dx * dx + dy * dy + dz * dz < cut * cut;
+    });
   }
   apply_close_pairs(d, b, v.events, out, t);
   return t;
@@ -235,52 +248,74 @@ ForceTally add_joint_forces(ParticleSet& p, const JointSet& joints) {
 
 // As for the contacts: a vectorised pass computes the force of a chunk of joints (zero for a
 // slack joint, which never pushes), then a scalar pass scatters them in joint order.
+namespace {
+
+constexpr std::size_t joint_chunk = 256;
+
+struct JointChunk {
+  double fx[joint_chunk], fy[joint_chunk], fz[joint_chunk], energy[joint_chunk],
+      active[joint_chunk];
+};
+
+// The force of joints [b0, b0 + n) on their first grain (zero for a slack joint, which never
+// pushes), without branches; vectorised (AVX2 where the processor has it: same bits).
+__attribute__((target_clones("avx2", "default"))) void
+evaluate_joints(const ParticleSet& p, const JointSet& joints, std::size_t b0, std::size_t n,
+                JointChunk& out) {
+  const double* __restrict x = p.x.data();
+  const double* __restrict y = p.y.data();
+  const double* __restrict z = p.z.data();
+  const std::uint32_t* __restrict ji = joints.i.data() + b0;
+  const std::uint32_t* __restrict jj = joints.j.data() + b0;
+  const double* __restrict rest = joints.rest_length.data() + b0;
+  const double* __restrict kj = joints.stiffness.data() + b0;
+  double* __restrict jfx = out.fx;
+  double* __restrict jfy = out.fy;
+  double* __restrict jfz = out.fz;
+  double* __restrict energy = out.energy;
+  double* __restrict active = out.active;
+#pragma GCC ivdep
+  for (std::size_t c = 0; c < n; ++c) {
+    const std::uint32_t i = ji[c], j = jj[c];
+    const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i];
+    const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const double stretch = std::max(d - rest[c], 0.0);
+    const double f = kj[c] * stretch / d; // pulls i towards j
+    jfx[c] = f * dx;
+    jfy[c] = f * dy;
+    jfz[c] = f * dz;
+    energy[c] = 0.5 * kj[c] * stretch * stretch;
+    active[c] = stretch > 0 ? 1.0 : 0.0;
+  }
+}
+
+} // namespace
+
 ForceTally add_joint_forces(const ParticleSet& p, const JointSet& joints, std::size_t begin,
                             std::size_t end, const ForceArrays& out) {
   ForceTally t;
   double* fx = out.fx;
   double* fy = out.fy;
   double* fz = out.fz;
-  constexpr std::size_t chunk = 256;
-  double jfx[chunk], jfy[chunk], jfz[chunk], jenergy[chunk], jactive[chunk];
-  const double* __restrict x = p.x.data();
-  const double* __restrict y = p.y.data();
-  const double* __restrict z = p.z.data();
-  const std::uint32_t* __restrict ji = joints.i.data();
-  const std::uint32_t* __restrict jj = joints.j.data();
-  const double* __restrict rest = joints.rest_length.data();
-  const double* __restrict kj = joints.stiffness.data();
+  JointChunk c;
   double active = 0;
-  for (std::size_t b0 = begin; b0 < end; b0 += chunk) {
-    const std::size_t n = std::min(chunk, end - b0);
-#pragma GCC ivdep
-    for (std::size_t c = 0; c < n; ++c) {
-      const std::size_t b = b0 + c;
-      const std::uint32_t i = ji[b], j = jj[b];
-      const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i];
-      const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
-      const double stretch = std::max(d - rest[b], 0.0);
-      const double f = kj[b] * stretch / d; // pulls i towards j
-      jfx[c] = f * dx;
-      jfy[c] = f * dy;
-      jfz[c] = f * dz;
-      jenergy[c] = 0.5 * kj[b] * stretch * stretch;
-      jactive[c] = stretch > 0 ? 1.0 : 0.0;
-    }
-    for (std::size_t c = 0; c < n; ++c) {
-      const std::uint32_t i = ji[b0 + c], j = jj[b0 + c];
-      fx[i] += jfx[c];
-      fy[i] += jfy[c];
-      fz[i] += jfz[c];
+  for (std::size_t b0 = begin; b0 < end; b0 += joint_chunk) {
+    const std::size_t n = std::min(joint_chunk, end - b0);
+    evaluate_joints(p, joints, b0, n, c);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t i = joints.i[b0 + k], j = joints.j[b0 + k];
+      fx[i] += c.fx[k];
+      fy[i] += c.fy[k];
+      fz[i] += c.fz[k];
       if (j < out.owned_end) {
-        fx[j] -= jfx[c];
-        fy[j] -= jfy[c];
-        fz[j] -= jfz[c];
+        fx[j] -= c.fx[k];
+        fy[j] -= c.fy[k];
+        fz[j] -= c.fz[k];
       } else {
-        out.halo->push_back({j, -jfx[c], -jfy[c], -jfz[c]});
+        out.halo->push_back({j, -c.fx[k], -c.fy[k], -c.fz[k]});
       }
-      t.elastic_energy += jenergy[c];
-      active += jactive[c];
+      t.elastic_energy += c.energy[k];
+      active += c.active[k];
     }
   }
   t.active = static_cast<std::size_t>(active);

@@ -39,6 +39,11 @@ struct EventCorrections {
   }
 };
 
+// Single-precision copy of a grain for the candidate filter of the pair loop.
+struct FilterPoint {
+  float x, y, z, reach;
+};
+
 // What the dashpots see: the velocity estimate of v(t + dt) (see system.h), the step, the
 // largest speed (to bound which separated pairs may have touched during the step), and where
 // to record the event corrections (null: none).
@@ -49,9 +54,13 @@ struct VelocityView {
   double dt = 0;
   double max_speed = 0;
   EventCorrections* events = nullptr;
-  // Optional, per grain: r_i + |v_i| dt, the radius widened by the distance the grain covers
-  // in the step (a tighter bound than the largest speed for which pairs may have touched).
-  const double* reach_radius = nullptr;
+  // Optional, per grain, in single precision: the position (from any fixed origin) and
+  // r_i + |v_i| dt, the radius widened by the distance the grain covers in the step (a tighter
+  // bound than the largest speed for which pairs may have touched). filter_margin must exceed
+  // the rounding of these floats; the filter then lets every pair through that the exact test
+  // accepts (and a few more, harmlessly).
+  const FilterPoint* filter = nullptr;
+  float filter_margin = 0;
   // The neighbour list behind these velocities: its number of builds (0: unknown), its skin
   // and the largest displacement of a grain since its last build. Walls and targets may keep
   // lists of the grains near them on the same terms.

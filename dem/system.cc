@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -23,7 +24,21 @@ ForceTally DemSystem::initialise_forces() {
   vpx_ = particles.vx;
   vpy_ = particles.vy;
   vpz_ = particles.vz;
-  reach_ = particles.radius;
+  // The filter's origin: the centre of the grains' box (single precision counts from there).
+  const ParticleSet& q = particles;
+  if (q.size() > 0) {
+    const auto [x0, x1] = std::minmax_element(q.x.begin(), q.x.end());
+    const auto [y0, y1] = std::minmax_element(q.y.begin(), q.y.end());
+    const auto [z0, z1] = std::minmax_element(q.z.begin(), q.z.end());
+    origin_[0] = 0.5 * (*x0 + *x1);
+    origin_[1] = 0.5 * (*y0 + *y1);
+    origin_[2] = 0.5 * (*z0 + *z1);
+  }
+  filter_.resize(q.size());
+  double amax = 0;
+  for (std::size_t i = 0; i < q.size(); ++i)
+    filter_[i] = filter_point(i, q.radius[i], amax);
+  filter_margin_ = filter_margin(amax);
   moved_ = 0;
   dt_ = 0; // no step has been taken: nothing opened or closed inside one
   events_.clear();
@@ -37,18 +52,20 @@ void DemSystem::begin_step(double dt) {
   vpx_.resize(n);
   vpy_.resize(n);
   vpz_.resize(n);
-  reach_.resize(n);
+  filter_.resize(n);
   const double h = 0.5 * dt;
-  double v2max = 0, d2max = 0;
+  double v2max = 0, d2max = 0, amax = 0;
   dt_ = dt;
   events_.clear();
   // The largest displacement since the last neighbour build is measured here, in the same
   // pass as the drift, instead of in a pass of its own.
   const bool built = neighbors.built_x().size() == n;
-  const double* x0 = neighbors.built_x().data();
-  const double* y0 = neighbors.built_y().data();
-  const double* z0 = neighbors.built_z().data();
-  auto drift = [&](std::size_t begin, std::size_t end, double& v2m, double& d2m) {
+  const float* x0 = neighbors.built_x().data();
+  const float* y0 = neighbors.built_y().data();
+  const float* z0 = neighbors.built_z().data();
+  const double ox = neighbors.built_origin()[0], oy = neighbors.built_origin()[1],
+               oz = neighbors.built_origin()[2];
+  auto drift = [&](std::size_t begin, std::size_t end, double& v2m, double& d2m, double& am) {
     for (std::size_t i = begin; i < end; ++i) {
       const double a = h * p.inv_mass[i];
       const double ax = a * p.fx[i], ay = a * p.fy[i], az = a * p.fz[i];
@@ -63,29 +80,30 @@ void DemSystem::begin_step(double dt) {
       vpz_[i] = p.vz[i] + az;
       const double v2 = vpx_[i] * vpx_[i] + vpy_[i] * vpy_[i] + vpz_[i] * vpz_[i];
       v2m = std::max(v2m, v2);
-      reach_[i] = p.radius[i] + dt * std::sqrt(v2);
+      filter_[i] = filter_point(i, p.radius[i] + dt * std::sqrt(v2), am);
       if (built) {
-        const double ex = p.x[i] - x0[i], ey = p.y[i] - y0[i], ez = p.z[i] - z0[i];
+        const double ex = p.x[i] - ox - x0[i], ey = p.y[i] - oy - y0[i], ez = p.z[i] - oz - z0[i];
         d2m = std::max(d2m, ex * ex + ey * ey + ez * ez);
       }
     }
   };
   const int threads = active_threads(n);
   if (threads == 1) {
-    drift(0, n, v2max, d2max);
+    drift(0, n, v2max, d2max, amax);
   } else {
     // Maxima are exact whatever the order, so threads may reduce them in any order.
-#pragma omp parallel num_threads(threads) reduction(max : v2max, d2max)
+#pragma omp parallel num_threads(threads) reduction(max : v2max, d2max, amax)
     {
       const Range r = thread_range(thread_id(), threads, n);
-      drift(r.begin, r.end, v2max, d2max);
+      drift(r.begin, r.end, v2max, d2max, amax);
     }
   }
   max_speed_ = std::sqrt(v2max);
+  filter_margin_ = filter_margin(amax);
   neighbors.set_threads(threads_, parallel_threshold);
   const bool rebuilt =
       built ? neighbors.update_after_move(p, std::sqrt(d2max)) : neighbors.update(p, true);
-  moved_ = rebuilt ? 0.0 : std::sqrt(d2max) + neighbors.radius_growth();
+  moved_ = rebuilt ? 0.0 : std::sqrt(d2max) + neighbors.built_error() + neighbors.radius_growth();
 }
 
 void DemSystem::order_joints() {
@@ -112,6 +130,21 @@ bool DemSystem::joints_ordered() const {
     if (joints.i[b] > joints.j[b] || (b > 0 && joints.i[b] < joints.i[b - 1]))
       return false;
   return true;
+}
+
+FilterPoint DemSystem::filter_point(std::size_t i, double reach, double& amax) const {
+  const ParticleSet& p = particles;
+  const double x = p.x[i] - origin_[0], y = p.y[i] - origin_[1], z = p.z[i] - origin_[2];
+  amax = std::max({amax, std::abs(x), std::abs(y), std::abs(z)});
+  return {static_cast<float>(x), static_cast<float>(y), static_cast<float>(z),
+          static_cast<float>(reach)};
+}
+
+// Rounding to float moves a coordinate by at most amax 2^-24 and a reach by 2^-24 of it; the
+// filter's differences, squares and sums add a few such roundings. Eight times the coordinate
+// bound and 1e-5 r_moy cover them with room.
+float DemSystem::filter_margin(double amax) {
+  return static_cast<float>(8.0 * amax * std::numeric_limits<float>::epsilon() + 1e-5);
 }
 
 int DemSystem::force_blocks_for(std::size_t n) const {
@@ -240,7 +273,10 @@ ForceTally DemSystem::compute_internal_forces() {
   if (blocks_.size() != std::size_t(nb))
     blocks_.assign(nb, {});
   VelocityView v = dashpot_velocities();
-  v.reach_radius = reach_.size() == n ? reach_.data() : nullptr;
+  if (filter_.size() == n) {
+    v.filter = filter_.data();
+    v.filter_margin = filter_margin_;
+  }
   const auto first_joint = [&](std::size_t grain) {
     return static_cast<std::size_t>(
         std::lower_bound(joints.i.begin(), joints.i.end(), static_cast<std::uint32_t>(grain)) -
@@ -351,7 +387,8 @@ void DemSystem::end_step(double dt) {
 std::size_t DemSystem::memory_bytes() const {
   const ParticleSet& p = particles;
   std::size_t b = sizeof(double) * 13 * p.x.capacity() + p.envelope.capacity();
-  b += sizeof(double) * (vpx_.capacity() + vpy_.capacity() + vpz_.capacity() + reach_.capacity());
+  b += sizeof(double) * (vpx_.capacity() + vpy_.capacity() + vpz_.capacity()) +
+       sizeof(FilterPoint) * filter_.capacity();
   for (const BlockState& s : blocks_)
     b += sizeof(BlockState) + sizeof(HaloForce) * s.halo.capacity();
   b += (2 * sizeof(std::uint32_t) + 2 * sizeof(double)) * joints.i.capacity();

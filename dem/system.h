@@ -79,7 +79,12 @@ private:
   bool joints_ordered() const;
 
   std::vector<double> vpx_, vpy_, vpz_;
-  std::vector<double> reach_; // r_i + |v_i| dt, for the event corrections
+  // Positions from origin_ and r_i + |v_i| dt in single precision, for the pair filter.
+  FilterPoint filter_point(std::size_t i, double reach, double& amax) const;
+  static float filter_margin(double amax);
+  std::vector<FilterPoint> filter_;
+  double origin_[3] = {0, 0, 0};
+  float filter_margin_ = 0;
   // What one block of grains produces; a cache line of its own each, since blocks on
   // different threads append to them concurrently.
   struct alignas(64) BlockState {
