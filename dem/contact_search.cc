@@ -15,7 +15,7 @@ std::atomic<std::size_t> next_generation{1};
 bool NeighborList::skin_used_up(const ParticleSet& p, double max_displacement) const {
   // Two particles that each moved by d_max and grew by growth_ have closed their gap by at
   // most 2 (d_max + growth_): the list is safe while that stays below the skin.
-  return x0_.size() != p.size() || 2.0 * (max_displacement + built_error_ + growth_) >= skin_;
+  return x0_.size() != p.size() || 2.0 * (max_displacement + growth_) >= skin_;
 }
 
 bool NeighborList::needs_rebuild(const ParticleSet& p) const {
@@ -23,9 +23,7 @@ bool NeighborList::needs_rebuild(const ParticleSet& p) const {
     return true;
   double d2max = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const double dx = p.x[i] - built_origin_[0] - x0_[i];
-    const double dy = p.y[i] - built_origin_[1] - y0_[i];
-    const double dz = p.z[i] - built_origin_[2] - z0_[i];
+    const double dx = p.x[i] - x0_[i], dy = p.y[i] - y0_[i], dz = p.z[i] - z0_[i];
     d2max = std::max(d2max, dx * dx + dy * dy + dz * dz);
   }
   return skin_used_up(p, std::sqrt(d2max));
@@ -52,9 +50,12 @@ void NeighborList::build(const ParticleSet& p) {
   ++rebuilds_;
   generation_ = next_generation++;
   growth_ = 0;
+  x0_ = p.x;
+  y0_ = p.y;
+  z0_ = p.z;
   offsets_.assign(n + 1, 0);
   // Start from the last build's pair count (the packing changes little between builds).
-  const std::size_t expected_pairs = neighbors_.size() + neighbors_.size() / 4 + 64;
+  const std::size_t expected_pairs = neighbors_.size() + neighbors_.size() / 16 + 64;
   neighbors_.clear();
   if (n == 0)
     return;
@@ -75,20 +76,6 @@ void NeighborList::build(const ParticleSet& p) {
   // A cell at least as wide as the largest cut-off means all partners sit in the 27 cells
   // around a particle. Grains that escape far from the bag would stretch the grid; widen the
   // cells instead so that the grid never holds more than a few cells per particle.
-  // Positions at this build, for the displacement test, in single precision from the grid's
-  // corner; the test adds the bound of their rounding to every displacement.
-  for (int a = 0; a < 3; ++a)
-    built_origin_[a] = lo[a];
-  x0_.resize(n);
-  y0_.resize(n);
-  z0_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    x0_[i] = static_cast<float>(p.x[i] - lo[0]);
-    y0_[i] = static_cast<float>(p.y[i] - lo[1]);
-    z0_[i] = static_cast<float>(p.z[i] - lo[2]);
-  }
-  built_error_ = 2.0 * std::sqrt(3.0) * std::numeric_limits<float>::epsilon() *
-                 std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
   double cell = 2.0 * rmax + skin_;
   // Keep the grid within a few cells per particle, whatever the extent (done in floating
   // point: a diverging run can put grains at 1e200).
@@ -154,6 +141,7 @@ void NeighborList::build(const ParticleSet& p) {
     neighbors_.resize(expected_pairs);
     const std::size_t used = build_rows(p, grid, 0, n, neighbors_);
     neighbors_.resize(used);
+    fit_capacity();
     return;
   }
   // Rows of consecutive chunks of grains, built concurrently into buffers of their own and
@@ -174,6 +162,7 @@ void NeighborList::build(const ParticleSet& p) {
     total += used[c];
   }
   neighbors_.resize(total);
+  fit_capacity();
   for (int c = 0; c < chunks; ++c) {
     const std::size_t begin = n * c / chunks;
     std::copy(chunk_rows_[c].begin(), chunk_rows_[c].begin() + used[c],
@@ -234,6 +223,17 @@ std::size_t NeighborList::build_rows(const ParticleSet& p, const Grid& g, std::s
   return used;
 }
 
+// Growing a list while building it can leave half of it unused: give that back, keeping
+// room for a sixteenth more pairs at the next build.
+void NeighborList::fit_capacity() {
+  if (neighbors_.capacity() > neighbors_.size() + neighbors_.size() / 8 + 64) {
+    std::vector<std::uint32_t> fitted;
+    fitted.reserve(neighbors_.size() + neighbors_.size() / 16 + 64);
+    fitted.assign(neighbors_.begin(), neighbors_.end());
+    neighbors_.swap(fitted);
+  }
+}
+
 std::size_t NeighborList::memory_bytes() const {
   return sizeof(std::uint32_t) *
              (offsets_.capacity() + neighbors_.capacity() + cell_start_.capacity() +
@@ -245,7 +245,7 @@ std::size_t NeighborList::memory_bytes() const {
              b += sizeof(std::uint32_t) * c.capacity();
            return b;
          }() +
-         sizeof(float) * (x0_.capacity() + y0_.capacity() + z0_.capacity());
+         sizeof(double) * (x0_.capacity() + y0_.capacity() + z0_.capacity());
 }
 
 } // namespace softimpact::dem

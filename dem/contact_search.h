@@ -28,13 +28,10 @@ public:
   // The same decision when the caller already knows the largest displacement since the last
   // build (the integrator measures it while it moves the grains).
   bool update_after_move(const ParticleSet& p, double max_displacement);
-  // Positions at the last build (empty before the first), in single precision, counted from
-  // built_origin(); built_error() bounds their rounding (add it to a displacement).
-  const std::vector<float>& built_x() const { return x0_; }
-  const std::vector<float>& built_y() const { return y0_; }
-  const std::vector<float>& built_z() const { return z0_; }
-  const double* built_origin() const { return built_origin_; }
-  double built_error() const { return built_error_; }
+  // Positions at the last build (empty before the first).
+  const std::vector<double>& built_x() const { return x0_; }
+  const std::vector<double>& built_y() const { return y0_; }
+  const std::vector<double>& built_z() const { return z0_; }
 
   // Radii that grow between rebuilds (compaction) shrink the remaining skin: report the
   // largest growth since the last build.
@@ -55,14 +52,14 @@ public:
 
 private:
   void build(const ParticleSet& p);
+  void fit_capacity();
   bool skin_used_up(const ParticleSet& p, double max_displacement) const;
 
   double skin_;
   double growth_ = 0;
   std::size_t rebuilds_ = 0, generation_ = 0;
   std::vector<std::uint32_t> offsets_, neighbors_;
-  std::vector<float> x0_, y0_, z0_;
-  double built_origin_[3] = {0, 0, 0}, built_error_ = 0;
+  std::vector<double> x0_, y0_, z0_;
   // Cell list scratch, kept between builds to avoid reallocations.
   std::vector<std::uint32_t> cell_start_, cell_of_, sorted_;
   struct Packed {

@@ -60,11 +60,9 @@ void DemSystem::begin_step(double dt) {
   // The largest displacement since the last neighbour build is measured here, in the same
   // pass as the drift, instead of in a pass of its own.
   const bool built = neighbors.built_x().size() == n;
-  const float* x0 = neighbors.built_x().data();
-  const float* y0 = neighbors.built_y().data();
-  const float* z0 = neighbors.built_z().data();
-  const double ox = neighbors.built_origin()[0], oy = neighbors.built_origin()[1],
-               oz = neighbors.built_origin()[2];
+  const double* x0 = neighbors.built_x().data();
+  const double* y0 = neighbors.built_y().data();
+  const double* z0 = neighbors.built_z().data();
   auto drift = [&](std::size_t begin, std::size_t end, double& v2m, double& d2m, double& am) {
     for (std::size_t i = begin; i < end; ++i) {
       const double a = h * p.inv_mass[i];
@@ -82,7 +80,7 @@ void DemSystem::begin_step(double dt) {
       v2m = std::max(v2m, v2);
       filter_[i] = filter_point(i, p.radius[i] + dt * std::sqrt(v2), am);
       if (built) {
-        const double ex = p.x[i] - ox - x0[i], ey = p.y[i] - oy - y0[i], ez = p.z[i] - oz - z0[i];
+        const double ex = p.x[i] - x0[i], ey = p.y[i] - y0[i], ez = p.z[i] - z0[i];
         d2m = std::max(d2m, ex * ex + ey * ey + ez * ez);
       }
     }
@@ -103,7 +101,7 @@ void DemSystem::begin_step(double dt) {
   neighbors.set_threads(threads_, parallel_threshold);
   const bool rebuilt =
       built ? neighbors.update_after_move(p, std::sqrt(d2max)) : neighbors.update(p, true);
-  moved_ = rebuilt ? 0.0 : std::sqrt(d2max) + neighbors.built_error() + neighbors.radius_growth();
+  moved_ = rebuilt ? 0.0 : std::sqrt(d2max) + neighbors.radius_growth();
 }
 
 void DemSystem::order_joints() {
