@@ -9,7 +9,7 @@ target_compile_options(softimpact_dem PRIVATE ${SOFTIMPACT_WARNINGS})
 # No contraction into fused multiply-adds: the AVX2 and baseline versions of the vectorised
 # loops (chosen at run time) then give the same bits, as does any -march.
 target_compile_options(softimpact_dem PRIVATE -fno-math-errno -fno-trapping-math
-                                              -ffp-contract=off)
+                                              -ffp-contract=off -fopenmp-simd)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(softimpact_dem PUBLIC OpenMP::OpenMP_CXX)
 endif()

@@ -46,6 +46,77 @@ ForceTally DemSystem::initialise_forces() {
   return compute_internal_forces();
 }
 
+namespace {
+
+struct DriftArrays {
+  double *x, *y, *z, *vx, *vy, *vz;
+  const double *fx, *fy, *fz, *inv_mass, *radius;
+  double *vpx, *vpy, *vpz;
+  FilterPoint* filter;
+  const double *x0, *y0, *z0; // positions at the last neighbour build
+  double ox, oy, oz;          // origin of the filter's single-precision positions
+};
+
+struct DriftMaxima {
+  double v2 = 0, d2 = 0, coordinate = 0;
+};
+
+// Half kick and drift of grains [begin, end), the dashpot velocity estimate and the filter
+// copy; returns the largest squared speed, squared displacement since the last build and
+// filter coordinate. Vectorised (maxima are exact in any order; AVX2 where available, the
+// same bits).
+__attribute__((target_clones("avx2", "default"))) DriftMaxima
+drift_grains(const DriftArrays& g, std::size_t begin, std::size_t end, double dt) {
+  const double h = 0.5 * dt;
+  double* __restrict x = g.x;
+  double* __restrict y = g.y;
+  double* __restrict z = g.z;
+  double* __restrict vx = g.vx;
+  double* __restrict vy = g.vy;
+  double* __restrict vz = g.vz;
+  const double* __restrict fx = g.fx;
+  const double* __restrict fy = g.fy;
+  const double* __restrict fz = g.fz;
+  const double* __restrict inv_mass = g.inv_mass;
+  const double* __restrict radius = g.radius;
+  double* __restrict vpx = g.vpx;
+  double* __restrict vpy = g.vpy;
+  double* __restrict vpz = g.vpz;
+  FilterPoint* __restrict filter = g.filter;
+  const double* __restrict x0 = g.x0;
+  const double* __restrict y0 = g.y0;
+  const double* __restrict z0 = g.z0;
+  double v2m = 0, d2m = 0, am = 0;
+#pragma omp simd reduction(max : v2m, d2m, am)
+  for (std::size_t i = begin; i < end; ++i) {
+    const double a = h * inv_mass[i];
+    const double ax = a * fx[i], ay = a * fy[i], az = a * fz[i];
+    const double ux = vx[i] + ax, uy = vy[i] + ay, uz = vz[i] + az;
+    vx[i] = ux;
+    vy[i] = uy;
+    vz[i] = uz;
+    const double px = x[i] + dt * ux, py = y[i] + dt * uy, pz = z[i] + dt * uz;
+    x[i] = px;
+    y[i] = py;
+    z[i] = pz;
+    const double wx = ux + ax, wy = uy + ay, wz = uz + az;
+    vpx[i] = wx;
+    vpy[i] = wy;
+    vpz[i] = wz;
+    const double v2 = wx * wx + wy * wy + wz * wz;
+    v2m = std::max(v2m, v2);
+    const double rx = px - g.ox, ry = py - g.oy, rz = pz - g.oz;
+    am = std::max(am, std::max(std::abs(rx), std::max(std::abs(ry), std::abs(rz))));
+    filter[i] = {static_cast<float>(rx), static_cast<float>(ry), static_cast<float>(rz),
+                 static_cast<float>(radius[i] + dt * std::sqrt(v2))};
+    const double ex = px - x0[i], ey = py - y0[i], ez = pz - z0[i];
+    d2m = std::max(d2m, ex * ex + ey * ey + ez * ez);
+  }
+  return {v2m, d2m, am};
+}
+
+} // namespace
+
 void DemSystem::begin_step(double dt) {
   ParticleSet& p = particles;
   const std::size_t n = p.size();
@@ -53,7 +124,6 @@ void DemSystem::begin_step(double dt) {
   vpy_.resize(n);
   vpz_.resize(n);
   filter_.resize(n);
-  const double h = 0.5 * dt;
   double v2max = 0, d2max = 0, amax = 0;
   dt_ = dt;
   events_.clear();
@@ -63,27 +133,18 @@ void DemSystem::begin_step(double dt) {
   const double* x0 = neighbors.built_x().data();
   const double* y0 = neighbors.built_y().data();
   const double* z0 = neighbors.built_z().data();
+  const DriftArrays arrays{p.x.data(), p.y.data(), p.z.data(), p.vx.data(), p.vy.data(),
+                           p.vz.data(), p.fx.data(), p.fy.data(), p.fz.data(), p.inv_mass.data(),
+                           p.radius.data(), vpx_.data(), vpy_.data(), vpz_.data(), filter_.data(),
+                           // Before the first build there is no reference: any read-only array
+                           // stands in (the displacement is then unused).
+                           built ? x0 : p.fx.data(), built ? y0 : p.fy.data(),
+                           built ? z0 : p.fz.data(), origin_[0], origin_[1], origin_[2]};
   auto drift = [&](std::size_t begin, std::size_t end, double& v2m, double& d2m, double& am) {
-    for (std::size_t i = begin; i < end; ++i) {
-      const double a = h * p.inv_mass[i];
-      const double ax = a * p.fx[i], ay = a * p.fy[i], az = a * p.fz[i];
-      p.vx[i] += ax;
-      p.vy[i] += ay;
-      p.vz[i] += az;
-      p.x[i] += dt * p.vx[i];
-      p.y[i] += dt * p.vy[i];
-      p.z[i] += dt * p.vz[i];
-      vpx_[i] = p.vx[i] + ax;
-      vpy_[i] = p.vy[i] + ay;
-      vpz_[i] = p.vz[i] + az;
-      const double v2 = vpx_[i] * vpx_[i] + vpy_[i] * vpy_[i] + vpz_[i] * vpz_[i];
-      v2m = std::max(v2m, v2);
-      filter_[i] = filter_point(i, p.radius[i] + dt * std::sqrt(v2), am);
-      if (built) {
-        const double ex = p.x[i] - x0[i], ey = p.y[i] - y0[i], ez = p.z[i] - z0[i];
-        d2m = std::max(d2m, ex * ex + ey * ey + ez * ez);
-      }
-    }
+    DriftMaxima m = drift_grains(arrays, begin, end, dt);
+    v2m = std::max(v2m, m.v2);
+    d2m = std::max(d2m, m.d2);
+    am = std::max(am, m.coordinate);
   };
   const int threads = active_threads(n);
   if (threads == 1) {
