@@ -125,7 +125,7 @@ LammpsRun run_lammps(const dem::Impactor& bag, const Scene& s, long steps, const
     for (int b = 0; b < rest_bins; ++b)
       in << "bond_coeff " << b + 1 << " joints.table J" << b << "\n";
     in << "special_bonds lj/coul 1 1 1\n"
-       << "neighbor " << 0.3 << " bin\nneigh_modify delay 0 every 1 check yes\n"
+       << "neighbor " << dem::default_skin << " bin\nneigh_modify delay 0 every 1 check yes\n"
        << "fix integrate all nve/sphere\n"
        << "fix plane all wall/gran hooke " << K << " 0 " << gamma_wall << " 0 0 0 zplane 0 NULL\n"
        << "timestep " << s.impact.dt << "\n"

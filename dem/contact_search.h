@@ -10,6 +10,10 @@
 
 namespace softimpact::dem {
 
+// The skin of the impact runs, in r_moy: measured fastest among 0.3 to 0.6 on test 3
+// (docs/performance.md); the LAMMPS side of the benchmark uses the same.
+constexpr double default_skin = 0.5;
+
 class NeighborList {
 public:
   explicit NeighborList(double skin = 0.3) : skin_(skin) {}

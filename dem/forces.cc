@@ -192,18 +192,24 @@ ForceTally add_pair_forces(const ParticleSet& p, VelocityView v, const NeighborL
   const double* y = d.y;
   const double* z = d.z;
   CloseBuffer b;
-  // Gathers the candidates of grains [begin, end) that pass `close(i, s)`.
+  // Gathers the candidates of grains [begin, end) that pass `close(i, j)`; the buffer is
+  // applied whenever it is full (where does not matter: pairs keep their order).
   auto gather = [&](auto close) {
     for (std::size_t i = begin; i < end; ++i) {
-      const std::uint32_t s0 = off[i], s1 = off[i + 1];
-      if (b.count + (s1 - s0) > close_buffer)
-        apply_close_pairs(d, b, v.events, out, t);
-      for (std::uint32_t s = s0; s < s1; ++s) {
-        b.i[b.count] = static_cast<std::uint32_t>(i);
-        b.j[b.count] = nb[s];
-        b.count += close(i, nb[s]);
-        if (b.count == close_buffer) // only when one grain has more candidates than the buffer
+      const std::uint32_t gi = static_cast<std::uint32_t>(i);
+      for (std::uint32_t s = off[i], s1 = off[i + 1]; s < s1;) {
+        if (b.count == close_buffer)
           apply_close_pairs(d, b, v.events, out, t);
+        const std::uint32_t piece =
+            std::min<std::uint32_t>(s1, s + static_cast<std::uint32_t>(close_buffer - b.count));
+        std::size_t count = b.count;
+        for (; s < piece; ++s) {
+          const std::uint32_t j = nb[s];
+          b.i[count] = gi;
+          b.j[count] = j;
+          count += close(i, j);
+        }
+        b.count = count;
       }
     }
   };
@@ -215,8 +221,9 @@ ForceTally add_pair_forces(const ParticleSet& p, VelocityView v, const NeighborL
     const FilterPoint* q = v.filter;
     const float margin = v.filter_margin;
     gather([&](std::size_t i, std::uint32_t j) {
-      const float dx = q[j].x - q[i].x, dy = q[j].y - q[i].y, dz = q[j].z - q[i].z;
-      const float cut = q[i].reach + q[j].reach + margin;
+      const FilterPoint qi = q[i], qj = q[j];
+      const float dx = qj.x - qi.x, dy = qj.y - qi.y, dz = qj.z - qi.z;
+      const float cut = qi.reach + qj.reach + margin;
       return dx * dx + dy * dy + dz * dz < cut * cut;
     });
   } else {

@@ -21,7 +21,7 @@ public:
   ParticleSet particles;
   JointSet joints;
   ContactModel model;
-  NeighborList neighbors{0.3};
+  NeighborList neighbors{default_skin};
 
   // Forces at the current state, with the current velocities; call before the first step.
   ForceTally initialise_forces();
