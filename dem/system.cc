@@ -87,30 +87,41 @@ drift_grains(const DriftArrays& g, std::size_t begin, std::size_t end, double dt
   const double* __restrict y0 = g.y0;
   const double* __restrict z0 = g.z0;
   double v2m = 0, d2m = 0, am = 0;
-#pragma omp simd reduction(max : v2m, d2m, am)
-  for (std::size_t i = begin; i < end; ++i) {
-    const double a = h * inv_mass[i];
-    const double ax = a * fx[i], ay = a * fy[i], az = a * fz[i];
-    const double ux = vx[i] + ax, uy = vy[i] + ay, uz = vz[i] + az;
-    vx[i] = ux;
-    vy[i] = uy;
-    vz[i] = uz;
-    const double px = x[i] + dt * ux, py = y[i] + dt * uy, pz = z[i] + dt * uz;
-    x[i] = px;
-    y[i] = py;
-    z[i] = pz;
-    const double wx = ux + ax, wy = uy + ay, wz = uz + az;
-    vpx[i] = wx;
-    vpy[i] = wy;
-    vpz[i] = wz;
-    const double v2 = wx * wx + wy * wy + wz * wz;
-    v2m = std::max(v2m, v2);
-    const double rx = px - g.ox, ry = py - g.oy, rz = pz - g.oz;
-    am = std::max(am, std::max(std::abs(rx), std::max(std::abs(ry), std::abs(rz))));
-    filter[i] = {static_cast<float>(rx), static_cast<float>(ry), static_cast<float>(rz),
-                 static_cast<float>(radius[i] + dt * std::sqrt(v2))};
-    const double ex = px - x0[i], ey = py - y0[i], ez = pz - z0[i];
-    d2m = std::max(d2m, ex * ex + ey * ey + ez * ez);
+  // In chunks that stay in the first-level cache: the kick and drift, then the filter copy
+  // from what was just written (a loop of its own vectorises better).
+  constexpr std::size_t chunk = 512;
+  double speed2[chunk];
+  for (std::size_t c0 = begin; c0 < end; c0 += chunk) {
+    const std::size_t c1 = std::min(end, c0 + chunk);
+#pragma omp simd reduction(max : v2m, d2m)
+    for (std::size_t i = c0; i < c1; ++i) {
+      const double a = h * inv_mass[i];
+      const double ax = a * fx[i], ay = a * fy[i], az = a * fz[i];
+      const double ux = vx[i] + ax, uy = vy[i] + ay, uz = vz[i] + az;
+      vx[i] = ux;
+      vy[i] = uy;
+      vz[i] = uz;
+      const double px = x[i] + dt * ux, py = y[i] + dt * uy, pz = z[i] + dt * uz;
+      x[i] = px;
+      y[i] = py;
+      z[i] = pz;
+      const double wx = ux + ax, wy = uy + ay, wz = uz + az;
+      vpx[i] = wx;
+      vpy[i] = wy;
+      vpz[i] = wz;
+      const double v2 = wx * wx + wy * wy + wz * wz;
+      speed2[i - c0] = v2;
+      v2m = std::max(v2m, v2);
+      const double ex = px - x0[i], ey = py - y0[i], ez = pz - z0[i];
+      d2m = std::max(d2m, ex * ex + ey * ey + ez * ez);
+    }
+#pragma omp simd reduction(max : am)
+    for (std::size_t i = c0; i < c1; ++i) {
+      const double rx = x[i] - g.ox, ry = y[i] - g.oy, rz = z[i] - g.oz;
+      am = std::max(am, std::max(std::abs(rx), std::max(std::abs(ry), std::abs(rz))));
+      filter[i] = {static_cast<float>(rx), static_cast<float>(ry), static_cast<float>(rz),
+                   static_cast<float>(radius[i] + dt * std::sqrt(speed2[i - c0]))};
+    }
   }
   return {v2m, d2m, am};
 }
