@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -261,11 +262,23 @@ int bench_command(const Args& args) {
       s.threads = 1;
       coupling::ImpactResult side[2];
       const double t0 = wall_clock();
+      std::exception_ptr failed;
       std::thread other([&] {
-        side[1] = run_impact(s, bag, dir, RunFiles{false, false, "", false}, "");
+        try {
+          side[1] = run_impact(s, bag, dir, RunFiles{false, false, "", false}, "");
+        } catch (...) {
+          failed = std::current_exception();
+        }
       });
-      side[0] = run_impact(s, bag, dir, RunFiles{false, false, "", false}, "");
+      try {
+        side[0] = run_impact(s, bag, dir, RunFiles{false, false, "", false}, "");
+      } catch (...) {
+        other.join();
+        throw;
+      }
       other.join();
+      if (failed)
+        std::rethrow_exception(failed);
       const double both = wall_clock() - t0;
       side_by_side << "| " << test << " | " << one.wall_seconds << " | " << both << " | "
                    << 2 * one.wall_seconds / both << " | "

@@ -95,9 +95,10 @@ std::string report(const std::map<int, SummaryRow>& rows, const std::map<int, Sh
     << stop.stop_after_release << " T_c), *unloaded* (every window of Delta T_arret at most "
     << 100 * stop.stop_force_fraction
     << " % of the peak; 0 % means the paper's rule alone) or *step cap*. A run that stops "
-       "unloaded is the same run, bit for bit, as with the paper's rule up to that point: peak, "
-       "t_max, pulse and maxima do not depend on the choice; *contact*, impulse and rebound "
-       "velocity stop counting there. Whole study: "
+       "unloaded is the same run, bit for bit, as with the paper's rule up to that point, so "
+       "peak, t_max, pulse and maxima are those of the paper's rule unless the load rises "
+       "above 2 % of the peak again after the stop (docs/reproduction.md compares both rules); "
+       "*contact*, impulse and rebound velocity stop counting there. Whole study: "
     << wall_total << " s of wall time, " << jobs << " test(s) at a time.\n\n";
 
   o << "## The paper's statements\n\n";
@@ -202,15 +203,16 @@ int paper_command(const Args& args) {
   // Tests run side by side, one thread each by default: independent runs share nothing, so
   // each keeps its core's speed and its bits.
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int jobs = std::min<int>(static_cast<int>(o.get_double("--jobs", cores, 1, 64)),
-                                 static_cast<int>(tests.size()));
+  const int jobs = std::min<int>(
+      static_cast<int>(o.get_double("--jobs", std::max(1, cores / base.threads), 1, 64)),
+      static_cast<int>(tests.size()));
   // The paper stops "after a maximal number of iterations" too: with the paper's rule alone
   // (--stop-fraction 0), alpha = 0.9 keeps grains stuck to the target for ever
   // (docs/reproduction.md); 250000 steps is 1.5 times the longest contact that ends by itself.
   base.impact.max_steps = static_cast<long>(o.get_double("--max-steps", 250000, 1, 1e9));
   // A run also stops once its load has died out: windows at or below 1 % of the peak for
-  // Delta T_arret (half the 2 % that bounds the pulse, so the pulse is never cut short).
-  base.impact.stop_force_fraction = o.get_double("--stop-fraction", 0.01, 0, 0.5);
+  // Delta T_arret. Below the 2 % that bounds the pulse, so the stop cannot fall inside it.
+  base.impact.stop_force_fraction = o.get_double("--stop-fraction", 0.01, 0, 0.019);
   if (o.has("--repulsive-only"))
     base.contact.min_force = 0.0;
   // How much compaction pressure the carved bag keeps (docs/reproduction.md).
@@ -275,8 +277,11 @@ int paper_command(const Args& args) {
     }
   };
   std::vector<std::thread> pool;
-  for (int t = 1; t < jobs; ++t)
-    pool.emplace_back(worker);
+  try {
+    for (int t = 1; t < jobs; ++t)
+      pool.emplace_back(worker);
+  } catch (...) { // no more threads: the ones started and this one finish the work
+  }
   worker();
   for (std::thread& t : pool)
     t.join();

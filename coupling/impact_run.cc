@@ -105,7 +105,7 @@ ImpactResult ImpactRun::run() {
 
   // The unloaded rule looks at whole windows: this many quiet ones in a row span Delta T_arret.
   const long quiet_needed =
-      static_cast<long>(std::ceil(p_.stop_after_release / windows.window() - 1e-9));
+      std::max(1L, static_cast<long>(std::ceil(p_.stop_after_release / windows.window() - 1e-9)));
   long quiet_windows = 0;
   double peak_window = 0;
   long n = 0;
@@ -172,7 +172,8 @@ ImpactResult ImpactRun::run() {
     if (p_.stop_force_fraction > 0 && n % windows.per_window() == 0 && r.first_contact >= 0) {
       const double F = windows.force(windows.size() - 1);
       peak_window = std::max(peak_window, F);
-      quiet_windows = F <= p_.stop_force_fraction * peak_window ? quiet_windows + 1 : 0;
+      // A pulling target load (the law as written lets the dashpot pull) is load too.
+      quiet_windows = std::abs(F) <= p_.stop_force_fraction * peak_window ? quiet_windows + 1 : 0;
       unloaded = peak_window > 0 && quiet_windows >= quiet_needed;
     }
     const bool released = r.first_contact >= 0 && t - r.last_contact >= p_.stop_after_release;

@@ -24,8 +24,8 @@ struct ImpactParameters {
   double stop_after_release = 200.0; // Delta T_arret, in T_c
   // 0: the paper's rule, stop once the target felt no force at all for Delta T_arret. f > 0:
   // also stop once every window of a span Delta T_arret carried at most f times the peak
-  // window so far (grains that linger on the target, at a thousandth of the peak, would keep
-  // a run going for tens of thousands of steps after the load is over).
+  // window so far, in absolute value (grains that linger on the target, at a thousandth of the
+  // peak, would keep a run going for tens of thousands of steps after the load is over).
   double stop_force_fraction = 0.0;
   long max_steps = 500000;
   bool allow_unstable_dt = false;   // run even if dt exceeds the estimated critical step

@@ -12,6 +12,21 @@ namespace {
 std::atomic<std::size_t> next_generation{1};
 }
 
+NeighborList::NeighborList(const NeighborList& o)
+    : skin_(o.skin_), growth_(o.growth_), rebuilds_(o.rebuilds_),
+      generation_(o.generation_ == 0 ? 0 : next_generation++), offsets_(o.offsets_),
+      neighbors_(o.neighbors_), x0_(o.x0_), y0_(o.y0_), z0_(o.z0_), cell_start_(o.cell_start_),
+      cell_of_(o.cell_of_), sorted_(o.sorted_), px_(o.px_), py_(o.py_), pz_(o.pz_), pr_(o.pr_),
+      chunk_rows_(o.chunk_rows_), threads_(o.threads_), parallel_from_(o.parallel_from_) {}
+
+NeighborList& NeighborList::operator=(const NeighborList& o) {
+  if (this != &o) {
+    NeighborList copy(o);
+    *this = std::move(copy);
+  }
+  return *this;
+}
+
 bool NeighborList::skin_used_up(const ParticleSet& p, double max_displacement) const {
   // Two particles that each moved by d_max and grew by growth_ have closed their gap by at
   // most 2 (d_max + growth_): the list is safe while that stays below the skin.

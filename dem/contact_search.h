@@ -17,6 +17,12 @@ constexpr double default_skin = 0.5;
 class NeighborList {
 public:
   explicit NeighborList(double skin = 0.3) : skin_(skin) {}
+  // A copy is a list of its own: it gets a generation of its own, so that a list kept on
+  // the terms of the original (a wall's) is not taken for the copy's.
+  NeighborList(const NeighborList& o);
+  NeighborList& operator=(const NeighborList& o);
+  NeighborList(NeighborList&&) = default;
+  NeighborList& operator=(NeighborList&&) = default;
 
   double skin() const { return skin_; }
   // Threads for the build (the list is the same for any number), used from min_grains on.

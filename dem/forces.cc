@@ -287,7 +287,8 @@ evaluate_joints(const ParticleSet& p, const JointSet& joints, std::size_t b0, st
     const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i];
     const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
     const double stretch = std::max(d - rest[c], 0.0);
-    const double f = kj[c] * stretch / d; // pulls i towards j
+    // Pulls i towards j; a slack joint gives exactly zero, even at d = 0.
+    const double f = stretch > 0 ? kj[c] * stretch / d : 0.0;
     jfx[c] = f * dx;
     jfy[c] = f * dy;
     jfz[c] = f * dz;
@@ -388,12 +389,17 @@ ForceTally WallContacts::add_forces(ParticleSet& p, VelocityView v, const PlaneW
   // Grains left out of the list were farther than the band from the wall at the last
   // neighbour build and have moved by at most v.moved since: they stay out of reach while
   // band - moved exceeds the reach. Otherwise (no list, or a fast step) every grain is looked at.
-  const bool fresh = v.generation != 0 && v.generation == generation_ && w.nx == wall_.nx &&
-                     w.ny == wall_.ny && w.nz == wall_.nz && w.offset == wall_.offset;
+  const bool fresh = v.generation != 0 && v.generation == generation_ && p.size() == grains_ &&
+                     w.nx == wall_.nx && w.ny == wall_.ny && w.nz == wall_.nz &&
+                     w.offset == wall_.offset;
   if (!fresh && v.generation != 0) {
     generation_ = v.generation;
+    grains_ = p.size();
     wall_ = w;
     band_ = v.band;
+    // A list made between builds: grains may have moved by v.moved before it and by up to
+    // v.moved since the build after it, so both count against the band.
+    moved_at_refresh_ = v.moved;
     near_.clear();
     for (std::size_t i = 0; i < p.size(); ++i) {
       const double gap = w.nx * p.x[i] + w.ny * p.y[i] + w.nz * p.z[i] - w.offset;
@@ -401,7 +407,7 @@ ForceTally WallContacts::add_forces(ParticleSet& p, VelocityView v, const PlaneW
         near_.push_back(static_cast<std::uint32_t>(i));
     }
   }
-  if (v.generation == 0 || band_ - v.moved <= reach)
+  if (v.generation == 0 || band_ - v.moved - moved_at_refresh_ <= reach)
     return add_wall_forces(p, v, w, model, contacts);
   ForceTally t;
   for (std::uint32_t i : near_)

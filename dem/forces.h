@@ -151,9 +151,9 @@ public:
   std::size_t size() const { return near_.size(); }
 
 private:
-  std::size_t generation_ = 0;
+  std::size_t generation_ = 0, grains_ = 0;
   PlaneWall wall_;
-  double band_ = 0;
+  double band_ = 0, moved_at_refresh_ = 0;
   std::vector<std::uint32_t> near_;
 };
 

@@ -163,8 +163,8 @@ void DemSystem::begin_step(double dt) {
   } else {
     // Maxima are exact whatever the order, so threads may reduce them in any order.
 #pragma omp parallel num_threads(threads) reduction(max : v2max, d2max, amax)
-    {
-      const Range r = thread_range(thread_id(), threads, n);
+    for (int t = thread_id(); t < threads; t += team_size()) {
+      const Range r = thread_range(t, threads, n);
       drift(r.begin, r.end, v2max, d2max, amax);
     }
   }
@@ -177,8 +177,8 @@ void DemSystem::begin_step(double dt) {
 }
 
 void DemSystem::order_joints() {
-  // Each joint as (lower, higher) grain, sorted: the joints of force block 1 (both grains at
-  // or after its first grain) are then a contiguous tail.
+  // Each joint as (lower, higher) grain, sorted by the lower: the joints whose lower grain
+  // belongs to a block are then a contiguous range.
   const std::size_t m = joints.size();
   for (std::size_t b = 0; b < m; ++b)
     if (joints.i[b] > joints.j[b])
@@ -231,6 +231,14 @@ int DemSystem::thread_id() {
   return omp_get_thread_num();
 #else
   return 0;
+#endif
+}
+
+int DemSystem::team_size() {
+#ifdef _OPENMP
+  return omp_get_num_threads();
+#else
+  return 1;
 #endif
 }
 
@@ -322,13 +330,9 @@ void DemSystem::share_blocks(int threads) {
 ForceTally DemSystem::compute_internal_forces() {
   ParticleSet& p = particles;
   const std::size_t n = p.size();
-  if (joints.size() != ordered_joints_ || neighbors.rebuild_count() != checked_at_rebuild_) {
-    // Checked again at each neighbour rebuild, in case a caller edited the joints.
-    if (!joints_ordered())
-      order_joints();
-    ordered_joints_ = joints.size();
-    checked_at_rebuild_ = neighbors.rebuild_count();
-  }
+  // Checked at every call (one pass over the joints), in case a caller edited them.
+  if (!joints_ordered())
+    order_joints();
   // Fixed blocks of consecutive grains with about equal numbers of listed pairs. A block
   // writes the forces of its own grains, and records those on later grains as halo forces,
   // added after all blocks in block order: the sums never depend on which thread ran which
@@ -373,7 +377,7 @@ ForceTally DemSystem::compute_internal_forces() {
     p.fz[h.grain] += h.fz;
   };
   const int threads = active_threads(n);
-  threads_used_ = threads;
+  threads_used_ = 1;
   if (threads == 1) {
     for (int b = 0; b < nb; ++b)
       force_block(b);
@@ -385,24 +389,30 @@ ForceTally DemSystem::compute_internal_forces() {
     // loops, so that the data stays in its core's caches; runs are resized from the measured
     // speed of each thread (unequal cores), which moves work, never changes a sum.
     share_blocks(threads);
+    // OpenMP may give a smaller team than asked for (OMP_THREAD_LIMIT, OMP_DYNAMIC): each
+    // member then takes the shares of the missing ones, so every block is still done.
 #pragma omp parallel num_threads(threads)
     {
-      const int t = thread_id();
-      const double start = wall_time();
-      for (int b = block_of_thread_[t]; b < block_of_thread_[t + 1]; ++b) {
-        force_block(b);
-        index_halo_by_block(blocks_[b]);
+      if (thread_id() == 0)
+        threads_used_ = team_size();
+      for (int t = thread_id(); t < threads; t += team_size()) {
+        const double start = wall_time();
+        for (int b = block_of_thread_[t]; b < block_of_thread_[t + 1]; ++b) {
+          force_block(b);
+          index_halo_by_block(blocks_[b]);
+        }
+        thread_seconds_[t] += wall_time() - start;
       }
-      thread_seconds_[t] += wall_time() - start;
 #pragma omp barrier
       // A thread adds the halo forces on its own blocks, reading only the records meant for
       // them, in the same order as one thread adds them all.
-      for (int target = block_of_thread_[t]; target < block_of_thread_[t + 1]; ++target)
-        for (int b = 0; b < target; ++b) {
-          const BlockState& state = blocks_[b];
-          for (std::uint32_t k = state.halo_start[target]; k < state.halo_start[target + 1]; ++k)
-            apply_halo(state.halo[state.halo_order[k]]);
-        }
+      for (int t = thread_id(); t < threads; t += team_size())
+        for (int target = block_of_thread_[t]; target < block_of_thread_[t + 1]; ++target)
+          for (int b = 0; b < target; ++b) {
+            const BlockState& state = blocks_[b];
+            for (std::uint32_t k = state.halo_start[target]; k < state.halo_start[target + 1]; ++k)
+              apply_halo(state.halo[state.halo_order[k]]);
+          }
     }
   }
   last_contacts_ = {};
@@ -437,8 +447,8 @@ void DemSystem::end_step(double dt) {
     kick(0, n);
   } else {
 #pragma omp parallel num_threads(threads)
-    {
-      const Range r = thread_range(thread_id(), threads, n);
+    for (int t = thread_id(); t < threads; t += team_size()) {
+      const Range r = thread_range(t, threads, n);
       kick(r.begin, r.end);
     }
   }

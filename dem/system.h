@@ -10,6 +10,10 @@
 // Dashpots need the velocity at t(n+1), which velocity Verlet only knows after the forces.
 // Using v(n+1/2) (as LAMMPS does) makes damped runs first order; the estimate
 // v(n+1/2) + dt/2 a(n) is off by O(dt^2), which keeps the scheme second order.
+//
+// begin_step also takes the single-precision copy of the positions that the pair filter
+// reads: positions and radii may change before begin_step (or initialise_forces), not
+// between it and compute_internal_forces.
 #include "dem/contact_search.h"
 #include "dem/forces.h"
 #include "dem/particles.h"
@@ -72,6 +76,7 @@ private:
   };
   int active_threads(std::size_t n) const;
   static int thread_id();
+  static int team_size();
   static double wall_time();
   Range thread_range(int t, int threads, std::size_t n) const;
   void share_blocks(int threads);
@@ -103,7 +108,6 @@ private:
   std::vector<int> block_of_thread_;
   std::vector<double> thread_speed_, thread_seconds_, thread_work_;
   int steps_measured_ = 0;
-  std::size_t ordered_joints_ = 0, checked_at_rebuild_ = ~std::size_t(0);
   double dt_ = 0, max_speed_ = 0;
   double moved_ = 0; // largest displacement since the last neighbour build
   EventCorrections events_;

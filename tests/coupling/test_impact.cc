@@ -8,6 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include <cmath>
 #include <numeric>
 
@@ -207,7 +211,7 @@ TEST(ImpactRun, OneAndTwoThreadsGiveBitIdenticalForces) {
   // fixed order (system.h): the number of threads must not change a single bit. The bag is
   // small, so the thread threshold and the block size are lowered to make threads run (each
   // a share of 12 blocks, resized as they go) and the neighbour list be built by both.
-  std::vector<double> history[2];
+  std::vector<double> history[3];
   for (int threads : {1, 2}) {
     dem::DemSystem s = small_bag(0.01, 5.0);
     s.parallel_threshold = 0;
@@ -221,6 +225,27 @@ TEST(ImpactRun, OneAndTwoThreadsGiveBitIdenticalForces) {
     EXPECT_EQ(s.threads_used(), threads);
 #endif
   }
+  {
+    // Two threads asked for, but run inside an active parallel region with nesting off:
+    // OpenMP gives a team of one, which must then do both threads' shares.
+    dem::DemSystem s = small_bag(0.01, 5.0);
+    s.parallel_threshold = 0;
+    s.grains_per_block = s.particles.size() / 12;
+    s.set_threads(2);
+    coupling::RigidPlane plane;
+    coupling::ImpactParameters p;
+    coupling::ImpactRun run(s, plane, p, 5.0);
+#ifdef _OPENMP
+    omp_set_max_active_levels(1);
+#pragma omp parallel num_threads(2)
+    if (omp_get_thread_num() == 0)
+      history[2] = run.run().step_force;
+    EXPECT_EQ(s.threads_used(), 1);
+#else
+    history[2] = run.run().step_force;
+#endif
+  }
+  ASSERT_EQ(history[0], history[2]);
   ASSERT_EQ(history[0].size(), history[1].size());
   for (std::size_t n = 0; n < history[0].size(); ++n)
     ASSERT_EQ(history[0][n], history[1][n]) << "step " << n;

@@ -134,6 +134,23 @@ TEST(DemSystem, ForceBlocksChangeOnlyTheRoundingOfTheForces) {
   EXPECT_NEAR(fz, 0, 1e-12 * scale * one.particles.size());
 }
 
+TEST(Joints, ASlackJointAtZeroLengthPullsWithZero) {
+  // Two grains on top of each other, joined with a rest length: slack, so no force at all
+  // (and no 0 / 0).
+  ParticleSet p;
+  p.add(1, 2, 3, 1.0, 1.0, 1.0);
+  p.add(1, 2, 3, 1.0, 1.0, 1.0);
+  JointSet j;
+  j.add(0, 1, 2.0, 1.0);
+  const ForceTally t = add_joint_forces(p, j);
+  EXPECT_EQ(t.active, 0u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(p.fx[i], 0.0);
+    EXPECT_EQ(p.fy[i], 0.0);
+    EXPECT_EQ(p.fz[i], 0.0);
+  }
+}
+
 TEST(WallContacts, SameForcesAsThePassOverAllGrains) {
   // The list of grains near the wall, kept between neighbour builds, must give exactly the
   // contacts and forces of a pass over every grain: two copies of a falling gas, one with
