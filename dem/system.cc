@@ -10,6 +10,20 @@
 
 namespace softimpact::dem {
 
+namespace {
+
+// A grain's single-precision copy for the pair filter, from its offset to the filter's origin,
+// and the bound on the offsets that sizes the filter's margin.
+inline FilterPoint filter_copy(double rx, double ry, double rz, double reach) {
+  return {static_cast<float>(rx), static_cast<float>(ry), static_cast<float>(rz),
+          static_cast<float>(reach)};
+}
+inline double offset_bound(double bound, double rx, double ry, double rz) {
+  return std::max(bound, std::max(std::abs(rx), std::max(std::abs(ry), std::abs(rz))));
+}
+
+} // namespace
+
 void DemSystem::set_threads(int n) {
 #ifdef _OPENMP
   threads_ = std::max(1, n);
@@ -36,8 +50,11 @@ ForceTally DemSystem::initialise_forces() {
   }
   filter_.resize(q.size());
   double amax = 0;
-  for (std::size_t i = 0; i < q.size(); ++i)
-    filter_[i] = filter_point(i, q.radius[i], amax);
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const double rx = q.x[i] - origin_[0], ry = q.y[i] - origin_[1], rz = q.z[i] - origin_[2];
+    amax = offset_bound(amax, rx, ry, rz);
+    filter_[i] = filter_copy(rx, ry, rz, q.radius[i]);
+  }
   filter_margin_ = filter_margin(amax);
   moved_ = 0;
   dt_ = 0; // no step has been taken: nothing opened or closed inside one
@@ -118,9 +135,8 @@ drift_grains(const DriftArrays& g, std::size_t begin, std::size_t end, double dt
 #pragma omp simd reduction(max : am)
     for (std::size_t i = c0; i < c1; ++i) {
       const double rx = x[i] - g.ox, ry = y[i] - g.oy, rz = z[i] - g.oz;
-      am = std::max(am, std::max(std::abs(rx), std::max(std::abs(ry), std::abs(rz))));
-      filter[i] = {static_cast<float>(rx), static_cast<float>(ry), static_cast<float>(rz),
-                   static_cast<float>(radius[i] + dt * std::sqrt(speed2[i - c0]))};
+      am = offset_bound(am, rx, ry, rz);
+      filter[i] = filter_copy(rx, ry, rz, radius[i] + dt * std::sqrt(speed2[i - c0]));
     }
   }
   return {v2m, d2m, am};
@@ -200,14 +216,6 @@ bool DemSystem::joints_ordered() const {
     if (joints.i[b] > joints.j[b] || (b > 0 && joints.i[b] < joints.i[b - 1]))
       return false;
   return true;
-}
-
-FilterPoint DemSystem::filter_point(std::size_t i, double reach, double& amax) const {
-  const ParticleSet& p = particles;
-  const double x = p.x[i] - origin_[0], y = p.y[i] - origin_[1], z = p.z[i] - origin_[2];
-  amax = std::max({amax, std::abs(x), std::abs(y), std::abs(z)});
-  return {static_cast<float>(x), static_cast<float>(y), static_cast<float>(z),
-          static_cast<float>(reach)};
 }
 
 // Rounding to float moves a coordinate by at most amax 2^-24 and a reach by 2^-24 of it; the

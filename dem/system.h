@@ -85,7 +85,6 @@ private:
 
   std::vector<double> vpx_, vpy_, vpz_;
   // Positions from origin_ and r_i + |v_i| dt in single precision, for the pair filter.
-  FilterPoint filter_point(std::size_t i, double reach, double& amax) const;
   static float filter_margin(double amax);
   std::vector<FilterPoint> filter_;
   double origin_[3] = {0, 0, 0};
