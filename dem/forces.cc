@@ -65,6 +65,33 @@ struct PairData {
   double alpha, min_force, dt;
 };
 
+// The geometry and constants of pair (i, j): unit vector from i towards j, overlap, its rate
+// (growing when j moves towards i along the line of centres), stiffness and dashpot. One
+// definition for the vectorised pass and for the event corrections, so both see the same bits.
+struct PairState {
+  double ex, ey, ez, delta, delta_dot, k, c;
+  bool touching;
+};
+
+inline PairState pair_state(const double* x, const double* y, const double* z, const double* r,
+                            const double* m, const double* K, const double* vx, const double* vy,
+                            const double* vz, double alpha, std::uint32_t i, std::uint32_t j) {
+  PairState s;
+  const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i];
+  const double rsum = r[i] + r[j];
+  const double d2 = dx * dx + dy * dy + dz * dz;
+  const double dist = std::sqrt(d2);
+  const double inv_d = 1.0 / dist;
+  s.ex = dx * inv_d;
+  s.ey = dy * inv_d;
+  s.ez = dz * inv_d;
+  s.delta = rsum - dist;
+  s.delta_dot = -((vx[j] - vx[i]) * s.ex + (vy[j] - vy[i]) * s.ey + (vz[j] - vz[i]) * s.ez);
+  pair_stiffness_and_damping(K[i], K[j], m[i], m[j], alpha, s.k, s.c);
+  s.touching = d2 < rsum * rsum;
+  return s;
+}
+
 // The contact law of every buffered pair, without branches: everything is computed for
 // every pair and the results of separated pairs are multiplied by zero (exact for the others).
 // Vectorised; the AVX2 version (chosen at run time where the processor has it) does the same
@@ -95,19 +122,10 @@ __attribute__((target_clones("avx2", "default"))) void evaluate_close_pairs(cons
   // The buffers written here are never read in the loop.
 #pragma GCC ivdep
   for (std::size_t c = 0; c < n; ++c) {
-    const std::uint32_t i = bi[c], j = bj[c];
-    const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i];
-    const double rsum = r[i] + r[j];
-    const double d2 = dx * dx + dy * dy + dz * dz;
-    const double dist = std::sqrt(d2);
-    const double inv_d = 1.0 / dist;
-    const double ex = dx * inv_d, ey = dy * inv_d, ez = dz * inv_d; // from i towards j
-    const double delta = rsum - dist;
-    // The overlap grows when j moves towards i along the line of centres.
-    const double delta_dot = -((vx[j] - vx[i]) * ex + (vy[j] - vy[i]) * ey + (vz[j] - vz[i]) * ez);
-    double k, damping;
-    pair_stiffness_and_damping(K[i], K[j], m[i], m[j], alpha, k, damping);
-    const bool touching = d2 < rsum * rsum;
+    const PairState s = pair_state(x, y, z, r, m, K, vx, vy, vz, alpha, bi[c], bj[c]);
+    const double ex = s.ex, ey = s.ey, ez = s.ez, delta = s.delta, delta_dot = s.delta_dot;
+    const double k = s.k, damping = s.c;
+    const bool touching = s.touching;
     const double on = touching ? 1.0 : 0.0;
     const double f = on * contact_force(k, damping, delta, delta_dot, min_force);
     // Closed inside the step, or opened inside it (separated now, closed at its start);
@@ -127,21 +145,11 @@ __attribute__((target_clones("avx2", "default"))) void evaluate_close_pairs(cons
 
 // The impulse correction of one buffered pair that opened or closed inside the step.
 void record_event(const PairData& d, std::uint32_t i, std::uint32_t j, EventCorrections& events) {
-  const double dx = d.x[j] - d.x[i], dy = d.y[j] - d.y[i], dz = d.z[j] - d.z[i];
-  const double rsum = d.r[i] + d.r[j];
-  const double d2 = dx * dx + dy * dy + dz * dz;
-  const double dist = std::sqrt(d2);
-  const double inv_d = 1.0 / dist;
-  const double ex = dx * inv_d, ey = dy * inv_d, ez = dz * inv_d;
-  const double delta = rsum - dist;
-  const double delta_dot =
-      -((d.vx[j] - d.vx[i]) * ex + (d.vy[j] - d.vy[i]) * ey + (d.vz[j] - d.vz[i]) * ez);
-  double k, c;
-  pair_stiffness_and_damping(d.K[i], d.K[j], d.m[i], d.m[j], d.alpha, k, c);
-  const EventImpulse e = d2 < rsum * rsum
-                             ? closing_correction(c, delta, delta_dot, d.min_force, d.dt)
-                             : opening_correction(c, delta, delta_dot, d.min_force, d.dt);
-  events.impulses.push_back({i, j, -e.impulse * ex, -e.impulse * ey, -e.impulse * ez});
+  const PairState s = pair_state(d.x, d.y, d.z, d.r, d.m, d.K, d.vx, d.vy, d.vz, d.alpha, i, j);
+  const EventImpulse e = s.touching
+                             ? closing_correction(s.c, s.delta, s.delta_dot, d.min_force, d.dt)
+                             : opening_correction(s.c, s.delta, s.delta_dot, d.min_force, d.dt);
+  events.impulses.push_back({i, j, -e.impulse * s.ex, -e.impulse * s.ey, -e.impulse * s.ez});
   events.dissipated_energy += e.work;
 }
 
@@ -332,6 +340,11 @@ ForceTally add_joint_forces(const ParticleSet& p, const JointSet& joints, std::s
 
 namespace {
 
+// Signed distance of grain i's centre from the wall (positive on the grains' side).
+inline double plane_gap(const ParticleSet& p, const PlaneWall& w, std::size_t i) {
+  return w.nx * p.x[i] + w.ny * p.y[i] + w.nz * p.z[i] - w.offset;
+}
+
 // Contact of grain i with the wall (eqs. 2, 5, 8), with its event correction.
 inline void wall_contact(ParticleSet& p, const VelocityView& v, const PlaneWall& w,
                          const ContactModel& model, std::size_t i, double reach, ForceTally& t,
@@ -342,8 +355,7 @@ inline void wall_contact(ParticleSet& p, const VelocityView& v, const PlaneWall&
                                 e.impulse * w.ny, e.impulse * w.nz});
     events->dissipated_energy += e.work;
   };
-  const double gap = w.nx * p.x[i] + w.ny * p.y[i] + w.nz * p.z[i] - w.offset;
-  const double delta = p.radius[i] - gap;
+  const double delta = p.radius[i] - plane_gap(p, w, i);
   if (delta <= 0) {
     if (events && delta > -reach) {
       const double delta_dot = -(w.nx * v.x[i] + w.ny * v.y[i] + w.nz * v.z[i]);
@@ -402,8 +414,7 @@ ForceTally WallContacts::add_forces(ParticleSet& p, VelocityView v, const PlaneW
     moved_at_refresh_ = v.moved;
     near_.clear();
     for (std::size_t i = 0; i < p.size(); ++i) {
-      const double gap = w.nx * p.x[i] + w.ny * p.y[i] + w.nz * p.z[i] - w.offset;
-      if (gap - p.radius[i] < band_)
+      if (plane_gap(p, w, i) - p.radius[i] < band_)
         near_.push_back(static_cast<std::uint32_t>(i));
     }
   }
