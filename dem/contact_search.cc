@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <immintrin.h>
 #include <limits>
 #include <stdexcept>
 
@@ -185,6 +186,73 @@ void NeighborList::build(const ParticleSet& p) {
   }
 }
 
+namespace {
+
+struct ScanScratch {
+  const float *x, *y, *z, *r;
+  const std::uint32_t* id;
+};
+
+constexpr std::size_t scan_width = 16;
+
+// The candidates [s0, s1) of the cell-ordered scratch that are partners of grain `self` (a
+// later grain within the cut-off) appended to dst from `used`; returns the new end. Each
+// candidate is stored and kept by advancing the end, without a branch.
+std::size_t scan_scalar(const ScanScratch& c, std::uint32_t s0, std::uint32_t s1,
+                        const NeighborList::Packed& pi, float ri, std::uint32_t self,
+                        std::uint32_t* dst, std::size_t used) {
+  for (std::uint32_t s = s0; s < s1; ++s) {
+    const float dx = c.x[s] - pi.x, dy = c.y[s] - pi.y, dz = c.z[s] - pi.z;
+    const float cut = ri + c.r[s];
+    const std::uint32_t j = c.id[s];
+    dst[used] = j;
+    used += (j > self) & (dx * dx + dy * dy + dz * dz < cut * cut);
+  }
+  return used;
+}
+
+// The same test on 16 candidates at a time, the kept ones compressed to the front of one
+// store (dst must have scan_width slots of room past the candidates). The operations and
+// their order are those of the scalar test: the same pairs, the same list.
+__attribute__((target("avx512f"))) std::size_t scan_avx512(const ScanScratch& c, std::uint32_t s0,
+                                                           std::uint32_t s1,
+                                                           const NeighborList::Packed& pi, float ri,
+                                                           std::uint32_t self, std::uint32_t* dst,
+                                                           std::size_t used) {
+  const __m512 xi = _mm512_set1_ps(pi.x), yi = _mm512_set1_ps(pi.y), zi = _mm512_set1_ps(pi.z);
+  const __m512 rv = _mm512_set1_ps(ri);
+  const __m512i me = _mm512_set1_epi32(static_cast<int>(self));
+  for (std::uint32_t s = s0; s < s1; s += scan_width) {
+    const std::uint32_t left = s1 - s;
+    const __mmask16 live =
+        left >= scan_width ? __mmask16(0xFFFF) : static_cast<__mmask16>((1u << left) - 1);
+    const __m512 dx = _mm512_sub_ps(_mm512_maskz_loadu_ps(live, c.x + s), xi);
+    const __m512 dy = _mm512_sub_ps(_mm512_maskz_loadu_ps(live, c.y + s), yi);
+    const __m512 dz = _mm512_sub_ps(_mm512_maskz_loadu_ps(live, c.z + s), zi);
+    const __m512 d2 = _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(dx, dx), _mm512_mul_ps(dy, dy)),
+                                    _mm512_mul_ps(dz, dz));
+    const __m512 cut = _mm512_add_ps(rv, _mm512_maskz_loadu_ps(live, c.r + s));
+    const __m512i ids = _mm512_maskz_loadu_epi32(live, c.id + s);
+    __mmask16 keep = _mm512_mask_cmp_ps_mask(live, d2, _mm512_mul_ps(cut, cut), _CMP_LT_OQ);
+    keep = _mm512_mask_cmpgt_epu32_mask(keep, ids, me);
+    _mm512_storeu_si512(dst + used, _mm512_maskz_compress_epi32(keep, ids));
+    used += static_cast<std::size_t>(__builtin_popcount(keep));
+  }
+  return used;
+}
+
+using ScanFunction = std::size_t (*)(const ScanScratch&, std::uint32_t, std::uint32_t,
+                                     const NeighborList::Packed&, float, std::uint32_t,
+                                     std::uint32_t*, std::size_t);
+
+// The vector scan where the processor has AVX-512 (checked once).
+ScanFunction scan_function() {
+  static const ScanFunction f = __builtin_cpu_supports("avx512f") ? scan_avx512 : scan_scalar;
+  return f;
+}
+
+} // namespace
+
 // The rows of grains [begin, end) into out (resized as needed); offsets_[i + 1] receives the
 // end of row i counted from the start of out. Returns the number of entries written.
 std::size_t NeighborList::build_rows(const ParticleSet& p, const Grid& g, std::size_t begin,
@@ -197,6 +265,8 @@ std::size_t NeighborList::build_rows(const ParticleSet& p, const Grid& g, std::s
       out.resize(std::max(out.size() + out.size() / 2, used + extra));
   };
   const long* dims = g.dims;
+  const ScanScratch scratch{px_.data(), py_.data(), pz_.data(), pr_.data(), sorted_.data()};
+  const auto scan = vector_scan_ ? scan_function() : scan_scalar;
   for (std::size_t i = begin; i < end; ++i) {
     const long c = cell_of_[i];
     const long cx = c % dims[0], cy = (c / dims[0]) % dims[1], cz = c / (dims[0] * dims[1]);
@@ -217,17 +287,9 @@ std::size_t NeighborList::build_rows(const ParticleSet& p, const Grid& g, std::s
         const long kx0 = std::max<long>(cx - 1, 0), kx1 = std::min<long>(cx + 1, dims[0] - 1);
         const std::uint32_t s0 = cell_start_[row_start + kx0];
         const std::uint32_t s1 = cell_start_[row_start + kx1 + 1];
-        ensure(s1 - s0);
-        std::uint32_t* dst = out.data();
-        // Accepted without a branch (a few per cent of the candidates are partners): each
-        // candidate is stored, and kept by advancing the end of the row.
-        for (std::uint32_t s = s0; s < s1; ++s) {
-          const float dx = px_[s] - pi.x, dy = py_[s] - pi.y, dz = pz_[s] - pi.z;
-          const float cut = ri + pr_[s];
-          const std::uint32_t j = sorted_[s];
-          dst[used] = j;
-          used += (j > self) & (dx * dx + dy * dy + dz * dz < cut * cut);
-        }
+        // Room for one vector store past the candidates.
+        ensure(s1 - s0 + scan_width);
+        used = scan(scratch, s0, s1, pi, ri, self, out.data(), used);
       }
     }
     // Sorted partners make the force loop walk memory forwards and keep the order of the

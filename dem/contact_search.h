@@ -31,6 +31,9 @@ public:
     parallel_from_ = min_grains;
   }
   void set_skin(double s) { skin_ = s; }
+  // The build tests 16 candidates at a time where the processor has AVX-512, one at a time
+  // otherwise; false forces the scalar test (the list is the same: tests compare them).
+  void set_vector_scan(bool on) { vector_scan_ = on; }
 
   // Rebuilds the list when needed (or always with force); returns true when it rebuilt.
   bool update(const ParticleSet& p, bool force = false);
@@ -57,6 +60,11 @@ public:
   // lists kept elsewhere on the same terms (walls, targets) know when to refresh.
   std::size_t generation() const { return generation_; }
 
+  // A grain's position from the grid's corner and its widened radius, in single precision.
+  struct Packed {
+    float x, y, z, r;
+  };
+
   // Bytes held, for the memory report.
   std::size_t memory_bytes() const;
 
@@ -72,9 +80,7 @@ private:
   std::vector<double> x0_, y0_, z0_;
   // Cell list scratch, kept between builds to avoid reallocations.
   std::vector<std::uint32_t> cell_start_, cell_of_, sorted_;
-  struct Packed {
-    float x, y, z, r;
-  };
+
   struct Grid {
     long dims[3];
     double lo[3];
@@ -90,6 +96,7 @@ private:
   std::vector<std::vector<std::uint32_t>> chunk_rows_; // per-thread rows (threads > 1)
   int threads_ = 1;
   std::size_t parallel_from_ = 4000;
+  bool vector_scan_ = true;
 };
 
 } // namespace softimpact::dem

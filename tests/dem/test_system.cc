@@ -40,25 +40,33 @@ DemSystem random_gas(int n, double box, double speed, std::uint64_t seed) {
 
 TEST(NeighborList, FindsExactlyThePairsWithinTheCutoff) {
   DemSystem s = random_gas(400, 18, 0.0, 7);
-  NeighborList nl(0.4);
-  nl.update(s.particles, true);
-  std::set<std::pair<std::uint32_t, std::uint32_t>> listed, expected;
-  for (std::uint32_t i = 0; i < s.particles.size(); ++i)
-    for (std::uint32_t k = nl.offsets()[i]; k < nl.offsets()[i + 1]; ++k) {
-      const std::uint32_t j = nl.neighbors()[k];
-      EXPECT_LT(i, j); // half list
-      listed.insert({i, j});
-    }
-  const auto& p = s.particles;
-  for (std::uint32_t i = 0; i < p.size(); ++i)
-    for (std::uint32_t j = i + 1; j < p.size(); ++j) {
-      const double d = std::sqrt(std::pow(p.x[i] - p.x[j], 2) + std::pow(p.y[i] - p.y[j], 2) +
-                                 std::pow(p.z[i] - p.z[j], 2));
-      if (d < p.radius[i] + p.radius[j] + 0.4)
-        expected.insert({i, j});
-    }
-  EXPECT_EQ(listed, expected);
-  EXPECT_GT(expected.size(), 100u);
+  // Both scans of the build: 16 candidates at a time (where the processor can) and one at a
+  // time.
+  for (bool vector_scan : {true, false}) {
+    SCOPED_TRACE(vector_scan ? "vector scan" : "scalar scan");
+    NeighborList nl(0.4);
+    nl.set_vector_scan(vector_scan);
+    nl.update(s.particles, true);
+    std::set<std::pair<std::uint32_t, std::uint32_t>> listed, expected;
+    for (std::uint32_t i = 0; i < s.particles.size(); ++i)
+      for (std::uint32_t k = nl.offsets()[i]; k < nl.offsets()[i + 1]; ++k) {
+        const std::uint32_t j = nl.neighbors()[k];
+        EXPECT_LT(i, j); // half list
+        if (k > nl.offsets()[i])
+          EXPECT_LT(nl.neighbors()[k - 1], j); // rows sorted
+        listed.insert({i, j});
+      }
+    const auto& p = s.particles;
+    for (std::uint32_t i = 0; i < p.size(); ++i)
+      for (std::uint32_t j = i + 1; j < p.size(); ++j) {
+        const double d = std::sqrt(std::pow(p.x[i] - p.x[j], 2) + std::pow(p.y[i] - p.y[j], 2) +
+                                   std::pow(p.z[i] - p.z[j], 2));
+        if (d < p.radius[i] + p.radius[j] + 0.4)
+          expected.insert({i, j});
+      }
+    EXPECT_EQ(listed, expected);
+    EXPECT_GT(expected.size(), 100u);
+  }
 }
 
 TEST(NeighborList, RebuildsBeforeAContactCanBeMissed) {
@@ -103,6 +111,30 @@ TEST(NeighborList, TwoThreadsBuildTheSameList) {
   EXPECT_EQ(one.offsets(), two.offsets());
   EXPECT_EQ(one.neighbors(), two.neighbors());
   EXPECT_GT(one.pair_count(), 200u); // a dense gas: the comparison is not empty
+}
+
+TEST(NeighborList, VectorAndScalarScansBuildTheSameList) {
+  // A skin of 0.6 gives ranges of about 9 candidates (one partial vector of 16), one of 3
+  // gives about 50 (full vectors and a partial one); grains on the grid's edges too.
+  DemSystem s = random_gas(900, 20, 0.0, 29);
+  for (double skin : {0.6, 3.0}) {
+    SCOPED_TRACE("skin " + std::to_string(skin));
+    NeighborList vector_scan(skin), scalar_scan(skin);
+    scalar_scan.set_vector_scan(false);
+    vector_scan.update(s.particles, true);
+    scalar_scan.update(s.particles, true);
+    EXPECT_EQ(vector_scan.offsets(), scalar_scan.offsets());
+    EXPECT_EQ(vector_scan.neighbors(), scalar_scan.neighbors());
+    // Both against the definition: every pair closer than r_i + r_j + skin, once.
+    std::size_t expected = 0;
+    const auto& p = s.particles;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (std::size_t j = i + 1; j < p.size(); ++j)
+        expected += std::hypot(p.x[i] - p.x[j], p.y[i] - p.y[j], p.z[i] - p.z[j]) <
+                    p.radius[i] + p.radius[j] + skin;
+    EXPECT_EQ(vector_scan.pair_count(), expected);
+    EXPECT_GT(expected, 1000u);
+  }
 }
 
 TEST(DemSystem, ForceBlocksChangeOnlyTheRoundingOfTheForces) {
