@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <immintrin.h>
 #include <vector>
 
 namespace softimpact::dem {
@@ -50,8 +51,11 @@ namespace {
 // Both passes do per contact exactly the operations of a plain loop, in the same order.
 constexpr std::size_t close_buffer = 256;
 
+// Room past the buffer for one vector store of the filter.
+constexpr std::size_t filter_width = 8;
+
 struct CloseBuffer {
-  std::uint32_t i[close_buffer], j[close_buffer];
+  std::uint32_t i[close_buffer + filter_width], j[close_buffer + filter_width];
   // Force on j (minus: on i), elastic energy, dashpot power, overlap; zero when separated.
   double fx[close_buffer], fy[close_buffer], fz[close_buffer];
   double energy[close_buffer], power[close_buffer], delta[close_buffer];
@@ -185,6 +189,64 @@ void apply_close_pairs(const PairData& d, CloseBuffer& b, EventCorrections* even
   b.count = 0;
 }
 
+// The filter on 8 candidates of a row at a time, where the processor has AVX-512 (for its
+// masks and compressed stores on 8 lanes): the partners' points loaded whole and transposed
+// (gathers are slower here), the kept partners compressed to the front of one store. The
+// same operations in the same order as the scalar filter, so the same pairs in the same
+// order. Takes the rows of grains from `i` on while they fit in the buffer; returns the first
+// grain not taken.
+__attribute__((target("avx512f,avx512vl"))) std::size_t
+filter_rows_avx512(const FilterPoint* q, float margin, const std::uint32_t* off,
+                   const std::uint32_t* nb, std::size_t i, std::size_t end, CloseBuffer& b) {
+  constexpr std::uint32_t w = filter_width;
+  const __m256 vmargin = _mm256_set1_ps(margin);
+  std::size_t count = b.count;
+  for (; i < end; ++i) {
+    const std::uint32_t s0 = off[i], s1 = off[i + 1];
+    if (count + (s1 - s0) > close_buffer)
+      break;
+    const FilterPoint qi = q[i];
+    const __m256 xi = _mm256_set1_ps(qi.x), yi = _mm256_set1_ps(qi.y), zi = _mm256_set1_ps(qi.z);
+    const __m256 ri = _mm256_set1_ps(qi.reach);
+    const __m256i me = _mm256_set1_epi32(static_cast<int>(i));
+    for (std::uint32_t s = s0; s < s1; s += w) {
+      const std::uint32_t left = s1 - s;
+      const __mmask8 live = left >= w ? __mmask8(0xFF) : static_cast<__mmask8>((1u << left) - 1);
+      const __m256i j = _mm256_maskz_loadu_epi32(live, nb + s);
+      alignas(32) std::uint32_t jj[8];
+      _mm256_store_si256(reinterpret_cast<__m256i*>(jj), j);
+      __m128 r[8];
+      for (std::uint32_t k = 0; k < w; ++k)
+        r[k] = _mm_loadu_ps(&q[jj[k]].x);
+      // The 8 points (x, y, z, reach) transposed into vectors of x, y, z and reach, lane k
+      // holding point k (lanes past the row read grain 0, and are masked off).
+      const __m256 a0 = _mm256_set_m128(r[4], r[0]), a1 = _mm256_set_m128(r[5], r[1]);
+      const __m256 a2 = _mm256_set_m128(r[6], r[2]), a3 = _mm256_set_m128(r[7], r[3]);
+      const __m256 t0 = _mm256_unpacklo_ps(a0, a1), t1 = _mm256_unpackhi_ps(a0, a1);
+      const __m256 t2 = _mm256_unpacklo_ps(a2, a3), t3 = _mm256_unpackhi_ps(a2, a3);
+      const __m256 gx = _mm256_shuffle_ps(t0, t2, 0x44), gy = _mm256_shuffle_ps(t0, t2, 0xEE);
+      const __m256 gz = _mm256_shuffle_ps(t1, t3, 0x44), gr = _mm256_shuffle_ps(t1, t3, 0xEE);
+      const __m256 dx = _mm256_sub_ps(gx, xi), dy = _mm256_sub_ps(gy, yi),
+                   dz = _mm256_sub_ps(gz, zi);
+      const __m256 cut = _mm256_add_ps(_mm256_add_ps(ri, gr), vmargin);
+      const __m256 d2 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy)),
+                                      _mm256_mul_ps(dz, dz));
+      const __mmask8 keep = _mm256_mask_cmp_ps_mask(live, d2, _mm256_mul_ps(cut, cut), _CMP_LT_OQ);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.j + count),
+                          _mm256_maskz_compress_epi32(keep, j));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.i + count), me);
+      count += static_cast<std::size_t>(__builtin_popcount(keep));
+    }
+  }
+  b.count = count;
+  return i;
+}
+
+bool has_avx512() {
+  static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
+  return yes;
+}
+
 } // namespace
 
 ForceTally add_pair_forces(const ParticleSet& p, VelocityView v, const NeighborList& nl,
@@ -202,8 +264,8 @@ ForceTally add_pair_forces(const ParticleSet& p, VelocityView v, const NeighborL
   CloseBuffer b;
   // Gathers the candidates of grains [begin, end) that pass `close(i, j)`; the buffer is
   // applied whenever it is full (where does not matter: pairs keep their order).
-  auto gather = [&](auto close) {
-    for (std::size_t i = begin; i < end; ++i) {
+  auto gather = [&](auto close, std::size_t first, std::size_t last) {
+    for (std::size_t i = first; i < last; ++i) {
       const std::uint32_t gi = static_cast<std::uint32_t>(i);
       for (std::uint32_t s = off[i], s1 = off[i + 1]; s < s1;) {
         if (b.count == close_buffer)
@@ -228,23 +290,40 @@ ForceTally add_pair_forces(const ParticleSet& p, VelocityView v, const NeighborL
   if (v.filter) {
     const FilterPoint* q = v.filter;
     const float margin = v.filter_margin;
-    gather([&](std::size_t i, std::uint32_t j) {
+    const auto close = [&](std::size_t i, std::uint32_t j) {
       const FilterPoint qi = q[i], qj = q[j];
       const float dx = qj.x - qi.x, dy = qj.y - qi.y, dz = qj.z - qi.z;
       const float cut = qi.reach + qj.reach + margin;
       return dx * dx + dy * dy + dz * dz < cut * cut;
-    });
+    };
+    if (v.vector_filter && has_avx512()) {
+      for (std::size_t i = begin; i < end;) {
+        i = filter_rows_avx512(q, margin, off.data(), nb, i, end, b);
+        if (i == end)
+          break;
+        if (b.count > 0) {
+          apply_close_pairs(d, b, v.events, out, t); // row i did not fit: make room
+        } else {
+          gather(close, i, i + 1); // a row longer than the whole buffer, in pieces
+          ++i;
+        }
+      }
+    } else {
+      gather(close, begin, end);
+    }
   } else {
     std::vector<double> widened = p.radius;
     if (v.events)
       for (double& ri : widened)
         ri += v.max_speed * v.dt;
     const double* cut_radius = widened.data();
-    gather([&](std::size_t i, std::uint32_t j) {
-      const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i];
-      const double cut = cut_radius[i] + cut_radius[j];
-      return dx * dx + dy * dy + dz * dz < cut * cut;
-    });
+    gather(
+        [&](std::size_t i, std::uint32_t j) {
+          const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i];
+          const double cut = cut_radius[i] + cut_radius[j];
+          return dx * dx + dy * dy + dz * dz < cut * cut;
+        },
+        begin, end);
   }
   apply_close_pairs(d, b, v.events, out, t);
   return t;

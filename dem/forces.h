@@ -60,6 +60,9 @@ struct VelocityView {
   // the rounding of these floats; the filter then lets every pair through that the exact test
   // accepts (and a few more, harmlessly).
   const FilterPoint* filter = nullptr;
+  // The filter tests 8 pairs at a time where the processor has AVX-512; false forces the
+  // scalar test (the same pairs: tests compare them).
+  bool vector_filter = true;
   float filter_margin = 0;
   // The neighbour list behind these velocities: its number of builds (0: unknown), its skin
   // and the largest displacement of a grain since its last build. Walls and targets may keep

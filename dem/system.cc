@@ -358,6 +358,7 @@ ForceTally DemSystem::compute_internal_forces() {
   if (filter_.size() == n) {
     v.filter = filter_.data();
     v.filter_margin = filter_margin_;
+    v.vector_filter = vector_filter;
   }
   const auto first_joint = [&](std::size_t grain) {
     return static_cast<std::size_t>(

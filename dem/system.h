@@ -46,6 +46,10 @@ public:
   // Impulse corrections of contacts that opened or closed inside the step (forces.h); on by
   // default, off to study the plain scheme.
   bool correct_events = true;
+  // The pair filter tests 8 pairs at a time where the processor has AVX-512; false forces
+  // the scalar test, which selects the same pairs (tested). The neighbour build has a switch
+  // of its own (NeighborList::set_vector_scan).
+  bool vector_filter = true;
   const EventCorrections& events() const { return events_; }
 
   // Tallies of the last force evaluation, contacts and joints apart.

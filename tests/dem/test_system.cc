@@ -137,6 +137,33 @@ TEST(NeighborList, VectorAndScalarScansBuildTheSameList) {
   }
 }
 
+TEST(DemSystem, VectorAndScalarPairFiltersGiveTheSameBits) {
+  // The filter picks the listed pairs that touch or may have touched within the step; both
+  // versions must pick the same ones, in the same order: then every force has the same bits.
+  DemSystem vector_filter = random_gas(700, 18, 0.08, 31);
+  for (double& r : vector_filter.particles.radius)
+    r *= 1.1; // grown in place: overlaps from the start, and rows of many partners
+  DemSystem scalar_filter = vector_filter;
+  scalar_filter.vector_filter = false;
+  std::size_t contacts = 0;
+  for (DemSystem* s : {&vector_filter, &scalar_filter})
+    s->initialise_forces();
+  for (int n = 0; n < 300; ++n) {
+    for (DemSystem* s : {&vector_filter, &scalar_filter})
+      s->begin_step(0.1);
+    contacts += vector_filter.compute_internal_forces().active;
+    scalar_filter.compute_internal_forces();
+    for (DemSystem* s : {&vector_filter, &scalar_filter})
+      s->end_step(0.1);
+  }
+  EXPECT_GT(contacts, 10000u); // there were contacts to filter
+  EXPECT_GT(vector_filter.events().impulses.size() + scalar_filter.events().impulses.size(), 0u)
+      << "no contact opened or closed inside the last step";
+  EXPECT_EQ(vector_filter.particles.x, scalar_filter.particles.x);
+  EXPECT_EQ(vector_filter.particles.vz, scalar_filter.particles.vz);
+  EXPECT_EQ(vector_filter.particles.fy, scalar_filter.particles.fy);
+}
+
 TEST(DemSystem, ForceBlocksChangeOnlyTheRoundingOfTheForces) {
   // Blocks split the work and add the forces on other blocks' grains afterwards: the same
   // forces as one block, up to the rounding of the sums, and still equal and opposite.
