@@ -55,10 +55,11 @@ struct VelocityView {
   double max_speed = 0;
   EventCorrections* events = nullptr;
   // Optional, per grain, in single precision: the position (from any fixed origin) and
-  // r_i + |v_i| dt, the radius widened by the distance the grain covers in the step (a tighter
-  // bound than the largest speed for which pairs may have touched). filter_margin must exceed
-  // the rounding of these floats; the filter then lets every pair through that the exact test
-  // accepts (and a few more, harmlessly).
+  // r_i + |v_i - u| dt, the radius widened by the distance the grain covers in the step in a
+  // frame moving at any common velocity u (a pair can only have touched within the step if
+  // its gap is below |v_j - v_i| dt <= |v_j - u| dt + |v_i - u| dt; the bag's own velocity
+  // makes that tightest). filter_margin must exceed the rounding of these floats; the filter
+  // then lets every pair through that the exact test accepts (and a few more, harmlessly).
   const FilterPoint* filter = nullptr;
   // The filter tests 8 pairs at a time where the processor has AVX-512; false forces the
   // scalar test (the same pairs: tests compare them).

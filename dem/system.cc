@@ -72,6 +72,7 @@ struct DriftArrays {
   FilterPoint* filter;
   const double *x0, *y0, *z0; // positions at the last neighbour build
   double ox, oy, oz;          // origin of the filter's single-precision positions
+  double ux, uy, uz;          // velocity of the frame the filter's reaches are measured in
 };
 
 struct DriftMaxima {
@@ -104,6 +105,7 @@ drift_grains(const DriftArrays& g, std::size_t begin, std::size_t end, double dt
   const double* __restrict y0 = g.y0;
   const double* __restrict z0 = g.z0;
   double v2m = 0, d2m = 0, am = 0;
+  const double ux0 = g.ux, uy0 = g.uy, uz0 = g.uz;
   // In chunks that stay in the first-level cache: the kick and drift, then the filter copy
   // from what was just written (a loop of its own vectorises better).
   constexpr std::size_t chunk = 512;
@@ -127,8 +129,11 @@ drift_grains(const DriftArrays& g, std::size_t begin, std::size_t end, double dt
       vpy[i] = wy;
       vpz[i] = wz;
       const double v2 = wx * wx + wy * wy + wz * wz;
-      speed2[i - c0] = v2;
       v2m = std::max(v2m, v2);
+      // The reach counts the speed relative to the frame: what matters for a pair is the
+      // relative velocity of its grains, |w_j - w_i| <= |w_j - u| + |w_i - u| for any u.
+      const double qx = wx - ux0, qy = wy - uy0, qz = wz - uz0;
+      speed2[i - c0] = qx * qx + qy * qy + qz * qz;
       const double ex = px - x0[i], ey = py - y0[i], ez = pz - z0[i];
       d2m = std::max(d2m, ex * ex + ey * ey + ez * ez);
     }
@@ -166,7 +171,8 @@ void DemSystem::begin_step(double dt) {
                            // Before the first build there is no reference: any read-only array
                            // stands in (the displacement is then unused).
                            built ? x0 : p.fx.data(), built ? y0 : p.fy.data(),
-                           built ? z0 : p.fz.data(), origin_[0], origin_[1], origin_[2]};
+                           built ? z0 : p.fz.data(), origin_[0], origin_[1], origin_[2], frame_[0],
+                           frame_[1], frame_[2]};
   auto drift = [&](std::size_t begin, std::size_t end, double& v2m, double& d2m, double& am) {
     DriftMaxima m = drift_grains(arrays, begin, end, dt);
     v2m = std::max(v2m, m.v2);
@@ -183,6 +189,20 @@ void DemSystem::begin_step(double dt) {
       const Range r = thread_range(t, threads, n);
       drift(r.begin, r.end, v2max, d2max, amax);
     }
+  }
+  // The next step's frame: the mean velocity of every 16th grain, in a fixed order (any frame
+  // is exact; the bulk's velocity makes the reaches tightest; a non-finite mean falls back to
+  // rest).
+  double mean[3] = {0, 0, 0};
+  std::size_t sampled = 0;
+  for (std::size_t i = 0; i < n; i += 16, ++sampled) {
+    mean[0] += vpx_[i];
+    mean[1] += vpy_[i];
+    mean[2] += vpz_[i];
+  }
+  for (int a = 0; a < 3; ++a) {
+    const double u = sampled > 0 ? mean[a] / static_cast<double>(sampled) : 0.0;
+    frame_[a] = std::isfinite(u) ? u : 0.0;
   }
   max_speed_ = std::sqrt(v2max);
   filter_margin_ = filter_margin(amax);

@@ -88,10 +88,13 @@ private:
   bool joints_ordered() const;
 
   std::vector<double> vpx_, vpy_, vpz_;
-  // Positions from origin_ and r_i + |v_i| dt in single precision, for the pair filter.
+  // Positions from origin_ and r_i + |v_i - frame_| dt in single precision, for the pair
+  // filter.
   static float filter_margin(double amax);
   std::vector<FilterPoint> filter_;
   double origin_[3] = {0, 0, 0};
+  // Velocity of the frame in which the filter's reaches count the grains' speeds.
+  double frame_[3] = {0, 0, 0};
   float filter_margin_ = 0;
   // What one block of grains produces; a cache line of its own each, since blocks on
   // different threads append to them concurrently.

@@ -164,6 +164,60 @@ TEST(DemSystem, VectorAndScalarPairFiltersGiveTheSameBits) {
   EXPECT_EQ(vector_filter.particles.fy, scalar_filter.particles.fy);
 }
 
+TEST(PairFilter, AnyFrameSelectsEveryPairThatCarriesAForceOrAnEvent) {
+  // A gas that moves as a whole (0.3 along x) with relative velocities of 0.05: the filter's
+  // reaches r_i + |v_i - u| dt must pass every pair that touches or may have touched within
+  // the step, whatever the frame velocity u. Reference: the pass without a filter (double
+  // precision, reaches from the largest speed).
+  DemSystem s = random_gas(600, 18, 0.05, 37);
+  for (double& r : s.particles.radius)
+    r *= 1.1; // overlaps, and pairs that open and close within a step
+  for (double& vx : s.particles.vx)
+    vx += 0.3;
+  s.initialise_forces();
+  for (int n = 0; n < 20; ++n) {
+    s.begin_step(0.5);
+    s.compute_internal_forces();
+    s.end_step(0.5);
+  }
+  s.begin_step(0.5);
+  const ParticleSet& p = s.particles;
+  const std::size_t n = p.size();
+  auto forces = [&](const double* frame, EventCorrections& events) {
+    VelocityView v = s.dashpot_velocities();
+    v.events = &events;
+    std::vector<FilterPoint> q(n);
+    if (frame) {
+      double amax = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double w = std::hypot(v.x[i] - frame[0], v.y[i] - frame[1], v.z[i] - frame[2]);
+        q[i] = {float(p.x[i]), float(p.y[i]), float(p.z[i]), float(p.radius[i] + v.dt * w)};
+        amax = std::max({amax, std::abs(p.x[i]), std::abs(p.y[i]), std::abs(p.z[i])});
+      }
+      v.filter = q.data();
+      v.filter_margin = float(8 * amax * 1.2e-7 + 1e-5);
+    }
+    std::vector<double> f(3 * n, 0.0);
+    const ForceTally t = add_pair_forces(p, v, s.neighbors, s.model, 0, n,
+                                         ForceArrays{f.data(), f.data() + n, f.data() + 2 * n});
+    return std::make_pair(f, t);
+  };
+  EventCorrections none;
+  const auto reference = forces(nullptr, none);
+  ASSERT_GT(reference.second.active, 100u);
+  ASSERT_GT(none.impulses.size(), 5u); // contacts that opened or closed inside the step
+  const double rest[3] = {0, 0, 0}, bulk[3] = {0.3, 0, 0}, odd[3] = {-0.4, 0.2, 0.1};
+  for (const double* frame : {rest, bulk, odd}) {
+    SCOPED_TRACE("frame " + std::to_string(frame[0]));
+    EventCorrections events;
+    const auto filtered = forces(frame, events);
+    EXPECT_EQ(filtered.first, reference.first);
+    EXPECT_EQ(filtered.second.active, reference.second.active);
+    EXPECT_EQ(filtered.second.elastic_energy, reference.second.elastic_energy);
+    EXPECT_EQ(events.impulses.size(), none.impulses.size());
+  }
+}
+
 TEST(DemSystem, ForceBlocksChangeOnlyTheRoundingOfTheForces) {
   // Blocks split the work and add the forces on other blocks' grains afterwards: the same
   // forces as one block, up to the rounding of the sums, and still equal and opposite.
