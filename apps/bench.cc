@@ -189,15 +189,18 @@ double peak_rss_mb() {
 } // namespace
 
 int bench_command(const Args& args) {
-  const Options o(args, {"--out", "--tests", "--threads", "--radii", "--size-steps", "--cache-dir"},
-                  {"--no-lammps"}, 0);
+  const Options o(
+      args,
+      {"--out", "--tests", "--threads", "--radii", "--size-steps", "--size-rounds", "--cache-dir"},
+      {"--no-lammps"}, 0);
   if (!o.has("--out"))
     throw UsageError("--out DIR is required");
   const std::string dir = o.get("--out");
   const std::vector<int> tests = o.get_int_list("--tests", {3, 4}, 1, 7);
   const std::vector<int> threads = o.get_int_list("--threads", {1, 2}, 1, 256);
   const std::vector<double> radii = o.get_double_list("--radii", {9, 17, 23, 40}, 1, 200);
-  const long size_steps = static_cast<long>(o.get_double("--size-steps", 3000, 10, 1e8));
+  const long size_steps = static_cast<long>(o.get_whole("--size-steps", 3000, 10, 1e8));
+  const int size_rounds = static_cast<int>(o.get_whole("--size-rounds", 3, 1, 100));
   Scene base = default_scene();
   if (o.has("--cache-dir"))
     base.cache_directory = o.get("--cache-dir");
@@ -294,27 +297,72 @@ int bench_command(const Args& args) {
           "same bits as alone |\n|---|---|---|---|---|\n"
        << side_by_side.str();
 
+  // The sizes run in rounds, one after the other within each round, and each keeps its fastest
+  // round: on a shared machine a long run (R = 40) is more likely than a short one to meet a
+  // slow minute, and a single pass would compare the minutes more than the sizes.
   md << "\n## Cost per particle-step against bag size (" << size_steps
-     << " steps from the start of test 3's scene, v0 = 0.02, alpha = 0.01)\n\n"
-     << "| R | grains | joints | threads | s | ns per particle-step | bytes per grain (accounted) "
-        "|\n"
-     << "|---|---|---|---|---|---|---|\n";
+     << " steps from the start of test 3's scene, v0 = 0.02, alpha = 0.01; fastest of "
+     << size_rounds << " rounds, the sizes one after the other in each)\n\n"
+     << "| R | grains | joints | threads | s (fastest) | every round (s) | ns per particle-step | "
+        "bytes per grain (accounted) |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
   const double rmax = *std::max_element(radii.begin(), radii.end());
   const dem::CompactedCube big = rmax > 23 ? obtain_cube(base, rmax, true) : cube;
+  struct SizeRun {
+    double radius;
+    int threads;
+    std::size_t grains, joints;
+    std::vector<double> seconds;
+    double ns = 0, bytes = 0;
+  };
+  std::vector<dem::Impactor> bags;
+  std::vector<SizeRun> size_runs;
   for (double r : radii) {
     Scene s = base;
     s.carve.radius = r;
-    s.impact.max_steps = size_steps;
-    const dem::Impactor bag = obtain_impactor(s, &big);
-    for (int th : threads) {
-      s.threads = th;
-      const auto res = run_impact(s, bag, dir, RunFiles{false, false, ""}, "size");
-      md << "| " << r << " | " << bag.particles.size() << " | " << bag.joints.size() << " | " << th
-         << " | " << res.wall_seconds << " | "
-         << 1e9 * res.wall_seconds / (double(bag.particles.size()) * res.steps) << " | "
-         << double(res.memory_bytes) / bag.particles.size() << " |\n";
-    }
+    bags.push_back(obtain_impactor(s, &big));
+    for (int th : threads)
+      size_runs.push_back({r, th, bags.back().particles.size(), bags.back().joints.size(), {}});
   }
+  for (int round = 0; round < size_rounds; ++round)
+    for (std::size_t k = 0; k < size_runs.size(); ++k) {
+      SizeRun& run = size_runs[k];
+      Scene s = base;
+      s.carve.radius = run.radius;
+      s.impact.max_steps = size_steps;
+      s.threads = run.threads;
+      const auto res =
+          run_impact(s, bags[k / threads.size()], dir, RunFiles{false, false, ""}, "size");
+      run.seconds.push_back(res.wall_seconds);
+      const double ns = 1e9 * res.wall_seconds / (double(run.grains) * res.steps);
+      run.ns = round == 0 ? ns : std::min(run.ns, ns);
+      run.bytes = double(res.memory_bytes) / run.grains;
+    }
+  for (const SizeRun& run : size_runs) {
+    md << "| " << run.radius << " | " << run.grains << " | " << run.joints << " | " << run.threads
+       << " | " << *std::min_element(run.seconds.begin(), run.seconds.end()) << " | ";
+    for (std::size_t r = 0; r < run.seconds.size(); ++r)
+      md << (r ? ", " : "") << run.seconds[r];
+    md << " | " << run.ns << " | " << run.bytes << " |\n";
+  }
+  // The spread of the cost over the sizes, per thread count.
+  for (int th : threads) {
+    double lo = 0, hi = 0, r_lo = 0, r_hi = 0;
+    bool first = true;
+    for (const SizeRun& run : size_runs)
+      if (run.threads == th) {
+        if (first || run.ns < lo)
+          lo = run.ns, r_lo = run.radius;
+        if (first || run.ns > hi)
+          hi = run.ns, r_hi = run.radius;
+        first = false;
+      }
+    if (!first)
+      md << "\n"
+         << th << " thread(s): the costliest size (R = " << r_hi << ") costs " << hi / lo
+         << " times the cheapest (R = " << r_lo << ") per particle-step.";
+  }
+  md << "\n";
   md << "\nPeak resident memory of this process (cubes and all): " << peak_rss_mb() << " MB.\n";
   dem::write_atomically(dir + "/bench.md", [&](std::ostream& f) { f << md.str(); });
   std::cout << md.str();

@@ -22,6 +22,8 @@ public:
   bool has(const std::string& name) const;
   std::string get(const std::string& name, const std::string& fallback = "") const;
   double get_double(const std::string& name, double fallback, double lo, double hi) const;
+  // A whole number in [lo, hi] (1.5 is refused, not truncated).
+  long get_whole(const std::string& name, long fallback, long lo, long hi) const;
   std::vector<int> get_int_list(const std::string& name, std::vector<int> fallback, int lo,
                                 int hi) const;
   std::vector<double> get_double_list(const std::string& name, std::vector<double> fallback,

@@ -69,6 +69,16 @@ double Options::get_double(const std::string& name, double fallback, double lo, 
   return has(name) ? parse_number(name, get(name), lo, hi) : fallback;
 }
 
+long Options::get_whole(const std::string& name, long fallback, long lo, long hi) const {
+  if (!has(name))
+    return fallback;
+  const double v = parse_number(name, get(name), static_cast<double>(lo), static_cast<double>(hi));
+  if (v != std::floor(v))
+    throw UsageError("option " + name + ": '" + get(name) + "' is not a whole number in [" +
+                     std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return static_cast<long>(v);
+}
+
 std::vector<double> Options::get_double_list(const std::string& name, std::vector<double> fallback,
                                              double lo, double hi) const {
   if (!has(name))

@@ -199,17 +199,17 @@ int paper_command(const Args& args) {
   if (o.has("--cache-dir"))
     base.cache_directory = o.get("--cache-dir");
   base.impact.dt = o.get_double("--dt", base.impact.dt, 1e-4, 10);
-  base.threads = static_cast<int>(o.get_double("--threads", base.threads, 1, 256));
+  base.threads = static_cast<int>(o.get_whole("--threads", base.threads, 1, 256));
   // Tests run side by side, one thread each by default: independent runs share nothing, so
   // each keeps its core's speed and its bits.
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int jobs = std::min<int>(
-      static_cast<int>(o.get_double("--jobs", std::max(1, cores / base.threads), 1, 64)),
+      static_cast<int>(o.get_whole("--jobs", std::max(1, cores / base.threads), 1, 64)),
       static_cast<int>(tests.size()));
   // The paper stops "after a maximal number of iterations" too: with the paper's rule alone
   // (--stop-fraction 0), alpha = 0.9 keeps grains stuck to the target for ever
   // (docs/reproduction.md); 250000 steps is 1.5 times the longest contact that ends by itself.
-  base.impact.max_steps = static_cast<long>(o.get_double("--max-steps", 250000, 1, 1e9));
+  base.impact.max_steps = static_cast<long>(o.get_whole("--max-steps", 250000, 1, 1e9));
   // A run also stops once its load has died out: windows at or below 1 % of the peak for
   // Delta T_arret. Below the 2 % that bounds the pulse, so the stop cannot fall inside it.
   base.impact.stop_force_fraction = o.get_double("--stop-fraction", 0.01, 0, 0.019);

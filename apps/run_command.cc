@@ -29,7 +29,7 @@ int build_command(const Args& args) {
   Scene s = scene_from(o);
   if (o.has("--cache-dir"))
     s.cache_directory = o.get("--cache-dir");
-  s.threads = static_cast<int>(o.get_double("--threads", s.threads, 1, 256));
+  s.threads = static_cast<int>(o.get_whole("--threads", s.threads, 1, 256));
   if (!o.has("--out"))
     throw UsageError("--out DIR is required");
   const std::string dir = o.get("--out");
@@ -65,7 +65,7 @@ int run_command(const Args& args) {
   Scene s = read_scene(o.positional()[0]);
   if (o.has("--cache-dir"))
     s.cache_directory = o.get("--cache-dir");
-  s.threads = static_cast<int>(o.get_double("--threads", s.threads, 1, 256));
+  s.threads = static_cast<int>(o.get_whole("--threads", s.threads, 1, 256));
   const std::string dir = o.get("--out", s.output_directory);
   check_scene_files(s);
   dem::CompactedCube cube;

@@ -42,7 +42,7 @@ int sweep_command(const Args& args) {
   const Options o(args, {"--out", "--test", "--dt", "--cache-dir", "--threads"}, {}, 0);
   if (!o.has("--out"))
     throw UsageError("--out DIR is required");
-  const int test = static_cast<int>(o.get_double("--test", 4, 1, 7));
+  const int test = static_cast<int>(o.get_whole("--test", 4, 1, 7));
   if (test != o.get_double("--test", 4, 1, 7))
     throw UsageError("option --test: a whole number from 1 to 7");
   std::vector<double> dts = o.get_double_list(
@@ -53,7 +53,7 @@ int sweep_command(const Args& args) {
     s.cache_directory = o.get("--cache-dir");
   s = paper_scene(s, test);
   s.impact.allow_unstable_dt = true; // the point is to find where it fails
-  s.threads = static_cast<int>(o.get_double("--threads", s.threads, 1, 256));
+  s.threads = static_cast<int>(o.get_whole("--threads", s.threads, 1, 256));
   for (double dt : dts)
     steps_per_window_or_throw(s.impact.window, dt);
   const std::string dir = o.get("--out");

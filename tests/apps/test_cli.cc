@@ -91,6 +91,10 @@ TEST(Cli, MissingFileAndBadOptionsFailClearly) {
   r = softimpact("paper --out x --tests 8");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("--tests"), std::string::npos) << r.output;
+  r = softimpact("paper --out x --jobs 1.5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--jobs"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("whole number"), std::string::npos) << r.output;
   r = softimpact("frobnicate");
   EXPECT_EQ(r.code, 2);
 }
