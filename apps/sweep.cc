@@ -43,8 +43,6 @@ int sweep_command(const Args& args) {
   if (!o.has("--out"))
     throw UsageError("--out DIR is required");
   const int test = static_cast<int>(o.get_whole("--test", 4, 1, 7));
-  if (test != o.get_double("--test", 4, 1, 7))
-    throw UsageError("option --test: a whole number from 1 to 7");
   std::vector<double> dts = o.get_double_list(
       "--dt", {0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.25, 0.4, 0.5, 0.625, 0.8, 1.0}, 1e-4, 10);
   std::sort(dts.begin(), dts.end());

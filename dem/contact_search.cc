@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <immintrin.h>
 #include <limits>
 #include <stdexcept>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace softimpact::dem {
 
@@ -211,6 +214,7 @@ std::size_t scan_scalar(const ScanScratch& c, std::uint32_t s0, std::uint32_t s1
   return used;
 }
 
+#if defined(__x86_64__)
 // The same test on 16 candidates at a time, the kept ones compressed to the front of one
 // store (dst must have scan_width slots of room past the candidates). The operations and
 // their order are those of the scalar test: the same pairs, the same list.
@@ -241,17 +245,32 @@ __attribute__((target("avx512f"))) std::size_t scan_avx512(const ScanScratch& c,
   return used;
 }
 
+#endif
+
 using ScanFunction = std::size_t (*)(const ScanScratch&, std::uint32_t, std::uint32_t,
                                      const NeighborList::Packed&, float, std::uint32_t,
                                      std::uint32_t*, std::size_t);
 
 // The vector scan where the processor has AVX-512 (checked once).
 ScanFunction scan_function() {
-  static const ScanFunction f = __builtin_cpu_supports("avx512f") ? scan_avx512 : scan_scalar;
+#if defined(__x86_64__)
+  static const ScanFunction f = NeighborList::vector_scan_available() ? scan_avx512 : scan_scalar;
   return f;
+#else
+  return scan_scalar;
+#endif
 }
 
 } // namespace
+
+bool NeighborList::vector_scan_available() {
+#if defined(__x86_64__)
+  static const bool yes = __builtin_cpu_supports("avx512f");
+  return yes;
+#else
+  return false;
+#endif
+}
 
 // The rows of grains [begin, end) into out (resized as needed); offsets_[i + 1] receives the
 // end of row i counted from the start of out. Returns the number of entries written.

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#if defined(__x86_64__)
 #include <immintrin.h>
+#endif
 #include <vector>
 
 namespace softimpact::dem {
@@ -189,6 +191,7 @@ void apply_close_pairs(const PairData& d, CloseBuffer& b, EventCorrections* even
   b.count = 0;
 }
 
+#if defined(__x86_64__)
 // The filter on 8 candidates of a row at a time, where the processor has AVX-512 (for its
 // masks and compressed stores on 8 lanes): the partners' points loaded whole and transposed
 // (gathers are slower here), the kept partners compressed to the front of one store. The
@@ -242,12 +245,18 @@ filter_rows_avx512(const FilterPoint* q, float margin, const std::uint32_t* off,
   return i;
 }
 
-bool has_avx512() {
-  static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
-  return yes;
-}
+#endif
 
 } // namespace
+
+bool vector_filter_available() {
+#if defined(__x86_64__)
+  static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
+  return yes;
+#else
+  return false;
+#endif
+}
 
 ForceTally add_pair_forces(const ParticleSet& p, VelocityView v, const NeighborList& nl,
                            const ContactModel& model, std::size_t begin, std::size_t end,
@@ -296,7 +305,8 @@ ForceTally add_pair_forces(const ParticleSet& p, VelocityView v, const NeighborL
       const float cut = qi.reach + qj.reach + margin;
       return dx * dx + dy * dy + dz * dz < cut * cut;
     };
-    if (v.vector_filter && has_avx512()) {
+#if defined(__x86_64__)
+    if (v.vector_filter && vector_filter_available()) {
       for (std::size_t i = begin; i < end;) {
         i = filter_rows_avx512(q, margin, off.data(), nb, i, end, b);
         if (i == end)
@@ -308,7 +318,9 @@ ForceTally add_pair_forces(const ParticleSet& p, VelocityView v, const NeighborL
           ++i;
         }
       }
-    } else {
+    } else
+#endif
+    {
       gather(close, begin, end);
     }
   } else {

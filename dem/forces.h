@@ -43,6 +43,12 @@ struct EventCorrections {
 struct FilterPoint {
   float x, y, z, reach;
 };
+// The vector filter loads a point whole, as four floats.
+static_assert(sizeof(FilterPoint) == 4 * sizeof(float), "FilterPoint must be four packed floats");
+
+// Whether this processor runs the pair filter 8 pairs at a time (AVX-512); otherwise the scalar
+// filter, which selects the same pairs, runs.
+bool vector_filter_available();
 
 // What the dashpots see: the velocity estimate of v(t + dt) (see system.h), the step, the
 // largest speed (to bound which separated pairs may have touched during the step), and where

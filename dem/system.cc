@@ -56,6 +56,7 @@ ForceTally DemSystem::initialise_forces() {
     filter_[i] = filter_copy(rx, ry, rz, q.radius[i]);
   }
   filter_margin_ = filter_margin(amax);
+  set_frame(particles.vx, particles.vy, particles.vz); // nothing from an earlier run
   moved_ = 0;
   dt_ = 0; // no step has been taken: nothing opened or closed inside one
   events_.clear();
@@ -190,26 +191,32 @@ void DemSystem::begin_step(double dt) {
       drift(r.begin, r.end, v2max, d2max, amax);
     }
   }
-  // The next step's frame: the mean velocity of every 16th grain, in a fixed order (any frame
-  // is exact; the bulk's velocity makes the reaches tightest; a non-finite mean falls back to
-  // rest).
-  double mean[3] = {0, 0, 0};
-  std::size_t sampled = 0;
-  for (std::size_t i = 0; i < n; i += 16, ++sampled) {
-    mean[0] += vpx_[i];
-    mean[1] += vpy_[i];
-    mean[2] += vpz_[i];
-  }
-  for (int a = 0; a < 3; ++a) {
-    const double u = sampled > 0 ? mean[a] / static_cast<double>(sampled) : 0.0;
-    frame_[a] = std::isfinite(u) ? u : 0.0;
-  }
+  // The next step's frame, from the velocities it starts from.
+  set_frame(vpx_, vpy_, vpz_);
   max_speed_ = std::sqrt(v2max);
   filter_margin_ = filter_margin(amax);
   neighbors.set_threads(threads_, parallel_threshold);
   const bool rebuilt =
       built ? neighbors.update_after_move(p, std::sqrt(d2max)) : neighbors.update(p, true);
   moved_ = rebuilt ? 0.0 : std::sqrt(d2max) + neighbors.radius_growth();
+}
+
+// The frame of the filter's reaches: the mean velocity of every 16th grain, in a fixed order
+// (any frame is exact; the bulk's velocity makes the reaches tightest; a non-finite mean
+// falls back to rest).
+void DemSystem::set_frame(const std::vector<double>& vx, const std::vector<double>& vy,
+                          const std::vector<double>& vz) {
+  double mean[3] = {0, 0, 0};
+  std::size_t sampled = 0;
+  for (std::size_t i = 0; i < vx.size(); i += 16, ++sampled) {
+    mean[0] += vx[i];
+    mean[1] += vy[i];
+    mean[2] += vz[i];
+  }
+  for (int a = 0; a < 3; ++a) {
+    const double u = sampled > 0 ? mean[a] / static_cast<double>(sampled) : 0.0;
+    frame_[a] = std::isfinite(u) ? u : 0.0;
+  }
 }
 
 void DemSystem::order_joints() {

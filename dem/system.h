@@ -85,6 +85,8 @@ private:
   Range thread_range(int t, int threads, std::size_t n) const;
   void share_blocks(int threads);
   void order_joints();
+  void set_frame(const std::vector<double>& vx, const std::vector<double>& vy,
+                 const std::vector<double>& vz);
   bool joints_ordered() const;
 
   std::vector<double> vpx_, vpy_, vpz_;

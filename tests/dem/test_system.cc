@@ -140,28 +140,99 @@ TEST(NeighborList, VectorAndScalarScansBuildTheSameList) {
 TEST(DemSystem, VectorAndScalarPairFiltersGiveTheSameBits) {
   // The filter picks the listed pairs that touch or may have touched within the step; both
   // versions must pick the same ones, in the same order: then every force has the same bits.
-  DemSystem vector_filter = random_gas(700, 18, 0.08, 31);
-  for (double& r : vector_filter.particles.radius)
-    r *= 1.1; // grown in place: overlaps from the start, and rows of many partners
-  DemSystem scalar_filter = vector_filter;
-  scalar_filter.vector_filter = false;
-  std::size_t contacts = 0;
-  for (DemSystem* s : {&vector_filter, &scalar_filter})
-    s->initialise_forces();
-  for (int n = 0; n < 300; ++n) {
+  // Three layouts: one block; rows longer than the whole pair buffer (a skin of 12); many
+  // blocks, so that blocks start inside the grains.
+  if (!vector_filter_available())
+    GTEST_SKIP() << "this processor runs the scalar filter only";
+  struct Layout {
+    const char* name;
+    double skin;
+    std::size_t grains_per_block;
+    int steps;
+  };
+  for (const Layout& layout :
+       {Layout{"one block", 0.5, 512, 300}, Layout{"long rows", 12.0, 512, 40},
+        Layout{"blocks of 64", 0.5, 64, 300}}) {
+    SCOPED_TRACE(layout.name);
+    DemSystem vector_filter = random_gas(700, 18, 0.08, 31);
+    for (double& r : vector_filter.particles.radius)
+      r *= 1.1; // grown in place: overlaps from the start, and rows of many partners
+    vector_filter.neighbors.set_skin(layout.skin);
+    vector_filter.grains_per_block = layout.grains_per_block;
+    DemSystem scalar_filter = vector_filter;
+    scalar_filter.vector_filter = false;
+    std::size_t contacts = 0, events = 0;
     for (DemSystem* s : {&vector_filter, &scalar_filter})
-      s->begin_step(0.1);
-    contacts += vector_filter.compute_internal_forces().active;
-    scalar_filter.compute_internal_forces();
-    for (DemSystem* s : {&vector_filter, &scalar_filter})
-      s->end_step(0.1);
+      s->initialise_forces();
+    if (layout.skin > 1) {
+      std::uint32_t longest = 0;
+      const auto& off = vector_filter.neighbors.offsets();
+      for (std::size_t i = 0; i + 1 < off.size(); ++i)
+        longest = std::max(longest, off[i + 1] - off[i]);
+      EXPECT_GT(longest, 256u); // longer than the buffer of close pairs
+    }
+    for (int n = 0; n < layout.steps; ++n) {
+      for (DemSystem* s : {&vector_filter, &scalar_filter})
+        s->begin_step(0.1);
+      contacts += vector_filter.compute_internal_forces().active;
+      scalar_filter.compute_internal_forces();
+      events += vector_filter.events().impulses.size();
+      ASSERT_EQ(vector_filter.events().impulses.size(), scalar_filter.events().impulses.size());
+      for (DemSystem* s : {&vector_filter, &scalar_filter})
+        s->end_step(0.1);
+    }
+    EXPECT_GT(contacts, 1000u); // there were contacts to filter
+    EXPECT_GT(events, 0u);      // and contacts that opened or closed inside a step
+    EXPECT_EQ(vector_filter.particles.x, scalar_filter.particles.x);
+    EXPECT_EQ(vector_filter.particles.vz, scalar_filter.particles.vz);
+    EXPECT_EQ(vector_filter.particles.fy, scalar_filter.particles.fy);
   }
-  EXPECT_GT(contacts, 10000u); // there were contacts to filter
-  EXPECT_GT(vector_filter.events().impulses.size() + scalar_filter.events().impulses.size(), 0u)
-      << "no contact opened or closed inside the last step";
-  EXPECT_EQ(vector_filter.particles.x, scalar_filter.particles.x);
-  EXPECT_EQ(vector_filter.particles.vz, scalar_filter.particles.vz);
-  EXPECT_EQ(vector_filter.particles.fy, scalar_filter.particles.fy);
+}
+
+TEST(DemSystem, FilterInTheBagsFrameGivesTheForcesAndEventsOfNoFilter) {
+  // The system's own filter (reaches counted relative to the mean velocity of every 16th
+  // grain) against the pass without a filter, at every step, for gases moving as a whole at 0,
+  // 0.3 and 3 (relative velocities 0.05). One block, so both sum in the same order: the same
+  // bits, and the same impulse corrections one by one.
+  for (double bulk : {0.0, 0.3, 3.0}) {
+    SCOPED_TRACE("bulk velocity " + std::to_string(bulk));
+    DemSystem s = random_gas(500, 16, 0.05, 41);
+    for (double& r : s.particles.radius)
+      r *= 1.1;
+    for (double& vz : s.particles.vz)
+      vz += bulk;
+    s.initialise_forces();
+    const std::size_t n = s.particles.size();
+    std::size_t events = 0;
+    for (int step = 0; step < 60; ++step) {
+      s.begin_step(0.1);
+      VelocityView v = s.dashpot_velocities(); // no filter: reaches from the largest speed
+      EventCorrections expected_events;
+      v.events = &expected_events;
+      std::vector<double> f(3 * n, 0.0);
+      const ForceTally expected =
+          add_pair_forces(s.particles, v, s.neighbors, s.model, 0, n,
+                          ForceArrays{f.data(), f.data() + n, f.data() + 2 * n});
+      const ForceTally got = s.compute_internal_forces();
+      ASSERT_EQ(std::vector<double>(f.begin(), f.begin() + n), s.particles.fx) << "step " << step;
+      ASSERT_EQ(std::vector<double>(f.begin() + 2 * n, f.end()), s.particles.fz) << "step " << step;
+      EXPECT_EQ(got.active, expected.active);
+      EXPECT_EQ(got.elastic_energy, expected.elastic_energy);
+      const auto& a = s.events().impulses;
+      const auto& b = expected_events.impulses;
+      ASSERT_EQ(a.size(), b.size()) << "step " << step;
+      for (std::size_t k = 0; k < a.size(); ++k) {
+        EXPECT_EQ(a[k].i, b[k].i);
+        EXPECT_EQ(a[k].j, b[k].j);
+        EXPECT_EQ(a[k].jx, b[k].jx);
+        EXPECT_EQ(a[k].jz, b[k].jz);
+      }
+      EXPECT_EQ(s.events().dissipated_energy, expected_events.dissipated_energy);
+      events += a.size();
+      s.end_step(0.1);
+    }
+    EXPECT_GT(events, 20u); // contacts opened and closed inside steps
+  }
 }
 
 TEST(PairFilter, AnyFrameSelectsEveryPairThatCarriesAForceOrAnEvent) {
