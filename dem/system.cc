@@ -298,11 +298,7 @@ DemSystem::Range DemSystem::thread_range(int t, int threads, std::size_t n) cons
 // their order), as indices, so that each thread finds the records meant for its blocks.
 void DemSystem::index_halo_by_block(BlockState& state) const {
   const std::size_t nb = block_start_.size() - 1;
-  auto block_of = [&](std::uint32_t grain) {
-    return static_cast<std::size_t>(
-        std::upper_bound(block_start_.begin(), block_start_.end(), grain) - block_start_.begin() -
-        1);
-  };
+  auto block_of = [&](std::uint32_t grain) { return std::size_t{block_of_grain_[grain]}; };
   state.halo_start.assign(nb + 2, 0);
   for (const HaloForce& h : state.halo)
     ++state.halo_start[block_of(h.grain) + 2];
@@ -425,6 +421,14 @@ ForceTally DemSystem::compute_internal_forces() {
     // loops, so that the data stays in its core's caches; runs are resized from the measured
     // speed of each thread (unequal cores), which moves work, never changes a sum.
     share_blocks(threads);
+    // The block of every grain, for sorting the halo records (blocks change at rebuilds only).
+    if (block_of_grain_for_ != block_start_) {
+      block_of_grain_.resize(n);
+      for (int b = 0; b < nb; ++b)
+        std::fill(block_of_grain_.begin() + block_start_[b],
+                  block_of_grain_.begin() + block_start_[b + 1], static_cast<std::uint8_t>(b));
+      block_of_grain_for_ = block_start_;
+    }
     // OpenMP may give a smaller team than asked for (OMP_THREAD_LIMIT, OMP_DYNAMIC): each
     // member then takes the shares of the missing ones, so every block is still done.
 #pragma omp parallel num_threads(threads)
@@ -506,7 +510,9 @@ std::size_t DemSystem::memory_bytes() const {
   b += sizeof(double) * (vpx_.capacity() + vpy_.capacity() + vpz_.capacity()) +
        sizeof(FilterPoint) * filter_.capacity();
   for (const BlockState& s : blocks_)
-    b += sizeof(BlockState) + sizeof(HaloForce) * s.halo.capacity();
+    b += sizeof(BlockState) + sizeof(HaloForce) * s.halo.capacity() +
+         sizeof(std::uint32_t) * (s.halo_start.capacity() + s.halo_order.capacity());
+  b += block_of_grain_.capacity() + sizeof(std::size_t) * block_of_grain_for_.capacity();
   b += (2 * sizeof(std::uint32_t) + 2 * sizeof(double)) * joints.i.capacity();
   return b + neighbors.memory_bytes();
 }

@@ -110,6 +110,10 @@ private:
   };
   void index_halo_by_block(BlockState& state) const;
   std::vector<std::size_t> block_start_;
+  // With threads: the block of each grain, and the block starts it was made for.
+  std::vector<std::uint8_t> block_of_grain_;
+  std::vector<std::size_t> block_of_grain_for_;
+  static_assert(max_force_blocks <= 256, "block numbers are kept in bytes");
   std::vector<BlockState> blocks_;
   // Threads: the run of blocks of each (thread t: [block_of_thread_[t], [t + 1])), and the
   // measured speeds that size the runs.
