@@ -8,6 +8,7 @@
 #include "dem/io.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -180,6 +181,37 @@ std::string cpu_model() {
   return "unknown CPU";
 }
 
+// The round trip of one cache line between two threads, in ns (best of five runs; 0 with a
+// single CPU): the price of a force or a position that one thread wrote and the other reads.
+// On a shared VM it changes with where the host puts the vCPUs, and with it what two threads
+// gain on one bag (docs/performance.md), so the bench reports it beside that figure.
+double line_round_trip_ns() {
+  if (std::thread::hardware_concurrency() < 2)
+    return 0;
+  double best = 0;
+  for (int run = 0; run < 5; ++run) {
+    alignas(64) std::atomic<long> flag{0};
+    constexpr long trips = 20000;
+    std::thread other([&] {
+      for (long k = 0; k < trips; ++k) {
+        while (flag.load(std::memory_order_acquire) != 2 * k + 1) {
+        }
+        flag.store(2 * k + 2, std::memory_order_release);
+      }
+    });
+    const double t0 = wall_clock();
+    for (long k = 0; k < trips; ++k) {
+      flag.store(2 * k + 1, std::memory_order_release);
+      while (flag.load(std::memory_order_acquire) != 2 * k + 2) {
+      }
+    }
+    const double ns = 1e9 * (wall_clock() - t0) / trips;
+    other.join();
+    best = run == 0 ? ns : std::min(best, ns);
+  }
+  return best;
+}
+
 double peak_rss_mb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -209,6 +241,7 @@ int bench_command(const Args& args) {
   make_directory(dir);
   std::ostringstream md;
   md << std::setprecision(4);
+  const double round_trip_start = line_round_trip_ns();
   md << "Machine: " << cpu_model() << ", " << std::thread::hardware_concurrency()
      << " logical CPUs; every figure below is from this one run of `softimpact bench`.\n\n";
   md << "## Side by side with LAMMPS (whole impact run, same bag, laws, dt, steps)\n\n"
@@ -363,6 +396,10 @@ int bench_command(const Args& args) {
          << " times the cheapest (R = " << r_lo << ") per particle-step.";
   }
   md << "\n";
+  md << "\nRound trip of a cache line between two threads (what data written by one thread "
+        "costs the other): "
+     << round_trip_start << " ns at the start of this bench, " << line_round_trip_ns()
+     << " ns at its end.\n";
   md << "\nPeak resident memory of this process (cubes and all): " << peak_rss_mb() << " MB.\n";
   dem::write_atomically(dir + "/bench.md", [&](std::ostream& f) { f << md.str(); });
   std::cout << md.str();
