@@ -221,10 +221,10 @@ double peak_rss_mb() {
 } // namespace
 
 int bench_command(const Args& args) {
-  const Options o(
-      args,
-      {"--out", "--tests", "--threads", "--radii", "--size-steps", "--size-rounds", "--cache-dir"},
-      {"--no-lammps"}, 0);
+  const Options o(args,
+                  {"--out", "--tests", "--threads", "--radii", "--size-steps", "--size-rounds",
+                   "--cache-dir", "--repeats"},
+                  {"--no-lammps"}, 0);
   if (!o.has("--out"))
     throw UsageError("--out DIR is required");
   const std::string dir = o.get("--out");
@@ -233,6 +233,7 @@ int bench_command(const Args& args) {
   const std::vector<double> radii = o.get_double_list("--radii", {9, 17, 23, 40}, 1, 200);
   const long size_steps = static_cast<long>(o.get_whole("--size-steps", 3000, 10, 1e8));
   const int size_rounds = static_cast<int>(o.get_whole("--size-rounds", 3, 1, 100));
+  const int repeats = static_cast<int>(o.get_whole("--repeats", 2, 1, 20));
   Scene base = default_scene();
   if (o.has("--cache-dir"))
     base.cache_directory = o.get("--cache-dir");
@@ -245,28 +246,50 @@ int bench_command(const Args& args) {
   md << "Machine: " << cpu_model() << ", " << std::thread::hardware_concurrency()
      << " logical CPUs; every figure below is from this one run of `softimpact bench`.\n\n";
   md << "## Side by side with LAMMPS (whole impact run, same bag, laws, dt, steps)\n\n"
-     << "| test | grains | steps | ours 1 thread (s) | Mps/s | LAMMPS (s) | Mps/s | ratio | ";
+     << "| test | grains | steps | ours 1 thread, first run (s) | Mps/s | LAMMPS (s) | Mps/s | "
+        "ratio | ";
   for (int th : threads)
     if (th > 1)
-      md << "ours " << th << " threads (s) | speed-up | ";
+      md << "ours " << th << " threads (s) | speed-up (fastest of " << repeats << " each) | ";
   md << "peak ours / LAMMPS | pulse ours / LAMMPS |\n|";
   for (int c = 0; c < 10 + 2 * int(threads.size() - 1); ++c)
     md << "---|";
   md << "\n";
   const dem::CompactedCube cube = obtain_cube(base, 23.0, true);
-  std::ostringstream side_by_side;
+  std::ostringstream side_by_side, every_run;
   side_by_side << std::setprecision(4);
+  every_run << std::setprecision(4);
   for (int test : tests) {
     Scene s = paper_scene(base, test);
     const dem::Impactor bag = obtain_impactor(s, &cube);
+    // Each thread count runs `repeats` times, the counts alternating, so that a slow minute
+    // of the machine does not fall on one of them only; the speed-up compares the fastest
+    // runs, LAMMPS the first one-thread run (LAMMPS runs once). Before each run, the round
+    // trip of a cache line between two threads shows the state of the machine.
     std::map<int, coupling::ImpactResult> ours;
-    for (int th : threads) {
-      s.threads = th;
-      ours[th] = run_impact(s, bag, dir, RunFiles{false, false, ""}, "ours");
-      std::cerr << "test " << test << ", " << th << " thread(s): " << ours[th].wall_seconds
-                << " s, " << ours[th].particle_steps_per_second / 1e6 << " Mps/s\n";
-    }
+    std::map<int, double> fastest;
+    bool same_bits = true;
+    every_run << "- test " << test << ":";
+    for (int r = 0; r < repeats; ++r)
+      for (int th : threads) {
+        s.threads = th;
+        const double trip = line_round_trip_ns();
+        coupling::ImpactResult res = run_impact(s, bag, dir, RunFiles{false, false, ""}, "ours");
+        std::cerr << "test " << test << ", " << th << " thread(s): " << res.wall_seconds << " s, "
+                  << res.particle_steps_per_second / 1e6 << " Mps/s (round trip " << trip
+                  << " ns)\n";
+        every_run << " " << th << " thread(s) " << res.wall_seconds << " s (" << trip << " ns);";
+        fastest[th] = r == 0 ? res.wall_seconds : std::min(fastest[th], res.wall_seconds);
+        if (r == 0)
+          ours[th] = std::move(res);
+        else
+          same_bits = same_bits && res.step_force == ours[th].step_force;
+      }
     const auto& one = ours[threads.front()];
+    for (int th : threads)
+      same_bits = same_bits && ours[th].step_force == one.step_force;
+    every_run << (same_bits ? " every run has the same bits.\n"
+                            : " the runs DIFFER in their bits.\n");
     const Shape a = shape_of(one.window_time, one.window_force, s.impact.window);
     LammpsRun l;
     if (o.has("--no-lammps"))
@@ -283,7 +306,7 @@ int bench_command(const Args& args) {
       md << "- | - | - (" << l.why << ") | ";
     for (int th : threads)
       if (th > 1)
-        md << ours[th].wall_seconds << " | " << one.wall_seconds / ours[th].wall_seconds << " | ";
+        md << fastest[th] << " | " << fastest[threads.front()] / fastest[th] << " | ";
     if (l.ran) {
       const Shape b = shape_of(l.t, l.f, s.impact.window);
       md << a.peak / b.peak << " (" << a.peak << " / " << b.peak << ") | " << a.contact / b.contact
@@ -324,6 +347,8 @@ int bench_command(const Args& args) {
                    << " |\n";
     }
   }
+  md << "\nEvery run of ours (round trip of a cache line between two threads just before it):\n"
+     << every_run.str();
   if (!side_by_side.str().empty())
     md << "\n## Two runs side by side, one thread each (a sweep on two cores)\n\n"
        << "| test | one run alone (s) | two runs at once (s) | throughput, two runs / one | "
