@@ -339,8 +339,10 @@ int bench_command(const Args& args) {
       if (failed)
         std::rethrow_exception(failed);
       const double both = wall_clock() - t0;
-      side_by_side << "| " << test << " | " << one.wall_seconds << " | " << both << " | "
-                   << 2 * one.wall_seconds / both << " | "
+      // Against the fastest one-thread run, as the speed-up: a slow first run would flatter it.
+      const double alone = fastest[threads.front()];
+      side_by_side << "| " << test << " | " << alone << " | " << both << " | " << 2 * alone / both
+                   << " | "
                    << (side[0].step_force == one.step_force && side[1].step_force == one.step_force
                            ? "yes"
                            : "NO")
@@ -351,7 +353,8 @@ int bench_command(const Args& args) {
      << every_run.str();
   if (!side_by_side.str().empty())
     md << "\n## Two runs side by side, one thread each (a sweep on two cores)\n\n"
-       << "| test | one run alone (s) | two runs at once (s) | throughput, two runs / one | "
+       << "| test | one run alone, fastest above (s) | two runs at once (s) | throughput, two runs "
+          "/ one | "
           "same bits as alone |\n|---|---|---|---|---|\n"
        << side_by_side.str();
 
