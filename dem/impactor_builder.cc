@@ -176,18 +176,31 @@ CompactedCube compact(const GrainParameters& g, const CompactionParameters& c,
 
 namespace {
 
-// Interleaves the bits of three 21-bit integers.
-std::uint64_t morton3(std::uint64_t a, std::uint64_t b, std::uint64_t c) {
+// Interleaves the bits of two 21-bit integers.
+std::uint64_t morton2(std::uint64_t a, std::uint64_t b) {
   auto spread = [](std::uint64_t v) {
     v &= 0x1fffff;
-    v = (v | v << 32) & 0x1f00000000ffffULL;
-    v = (v | v << 16) & 0x1f0000ff0000ffULL;
-    v = (v | v << 8) & 0x100f00f00f00f00fULL;
-    v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
-    v = (v | v << 2) & 0x1249249249249249ULL;
+    v = (v | v << 16) & 0x0000ffff0000ffffULL;
+    v = (v | v << 8) & 0x00ff00ff00ff00ffULL;
+    v = (v | v << 4) & 0x0f0f0f0f0f0f0f0fULL;
+    v = (v | v << 2) & 0x3333333333333333ULL;
+    v = (v | v << 1) & 0x5555555555555555ULL;
     return v;
   };
-  return spread(a) | spread(b) << 1 | spread(c) << 2;
+  return spread(a) | spread(b) << 1;
+}
+
+// Where a grain goes in memory: horizontal slabs one diameter thick, from the bottom up, and
+// a Morton curve in (x, y) within each slab. Neighbours then sit close in memory, as along a
+// 3-D curve, and the grains beyond any cut in this order that touch grains before it are a
+// short run of the slabs after it. Threads split the bag at such cuts (system.h): a run
+// costs one transfer of whole cache lines per step, where a 3-D curve scatters the same
+// grains over nearly every line of the other thread's half. Slabs across the impact axis
+// also keep the grains that touch the target in the first thread's share, the one that
+// runs the target's contacts.
+std::uint64_t slab_order(double x, double y, double z) {
+  auto cell = [](double u) { return static_cast<std::uint64_t>(0.5 * u); };
+  return cell(z) << 42 | morton2(cell(x), cell(y));
 }
 
 } // namespace
@@ -209,12 +222,10 @@ Impactor carve(const CompactedCube& cube, const CarveParameters& cp) {
     if (outer - std::sqrt(dx * dx + dy * dy + dz * dz) > 0)
       kept.push_back(i);
   }
-  // Morton order on a grid of one diameter.
+  // Memory order on a grid of one diameter, from the corner of the carved ball.
   std::vector<std::uint64_t> code(g.size());
   for (std::size_t i : kept)
-    code[i] = morton3(static_cast<std::uint64_t>((g.x[i] - c + outer) * 0.5),
-                      static_cast<std::uint64_t>((g.y[i] - c + outer) * 0.5),
-                      static_cast<std::uint64_t>((g.z[i] - c + outer) * 0.5));
+    code[i] = slab_order(g.x[i] - c + outer, g.y[i] - c + outer, g.z[i] - c + outer);
   std::stable_sort(kept.begin(), kept.end(),
                    [&](std::size_t a, std::size_t b) { return code[a] < code[b]; });
 

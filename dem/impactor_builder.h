@@ -72,8 +72,9 @@ struct Impactor {
 };
 
 // Steps 3 and 4: keep grains with R + e - d > 0 around the cube centre; bind grains whose
-// centres lie in [R - e, R + e] and that touch. Grains are renumbered along a Morton curve so
-// that neighbours sit close in memory.
+// centres lie in [R - e, R + e] and that touch. Grains are renumbered so that neighbours sit
+// close in memory: horizontal slabs one diameter thick from the bottom up, a Morton curve in
+// (x, y) within each.
 Impactor carve(const CompactedCube& cube, const CarveParameters& p);
 
 // Grains per side of a cube large enough to carve radius R + e with a margin from the walls

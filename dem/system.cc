@@ -56,7 +56,13 @@ ForceTally DemSystem::initialise_forces() {
     filter_[i] = filter_copy(rx, ry, rz, q.radius[i]);
   }
   filter_margin_ = filter_margin(amax);
-  set_frame(particles.vx, particles.vy, particles.vz); // nothing from an earlier run
+  double sum[3] = {0, 0, 0}; // the frame: nothing from an earlier run
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    sum[0] += q.vx[i];
+    sum[1] += q.vy[i];
+    sum[2] += q.vz[i];
+  }
+  set_frame(sum[0], sum[1], sum[2], q.size());
   moved_ = 0;
   dt_ = 0; // no step has been taken: nothing opened or closed inside one
   events_.clear();
@@ -78,12 +84,13 @@ struct DriftArrays {
 
 struct DriftMaxima {
   double v2 = 0, d2 = 0, coordinate = 0;
+  double velocity_sum[3] = {0, 0, 0}; // of the dashpot velocity estimates, for the frame
 };
 
 // Half kick and drift of grains [begin, end), the dashpot velocity estimate and the filter
 // copy; returns the largest squared speed, squared displacement since the last build and
-// filter coordinate. Vectorised (maxima are exact in any order; AVX2 where available, the
-// same bits).
+// filter coordinate, and the sum of the velocity estimates. Vectorised (maxima are exact in
+// any order; AVX2 where available, the same bits).
 __attribute__((target_clones("avx2", "default"))) DriftMaxima
 drift_grains(const DriftArrays& g, std::size_t begin, std::size_t end, double dt) {
   const double h = 0.5 * dt;
@@ -105,7 +112,7 @@ drift_grains(const DriftArrays& g, std::size_t begin, std::size_t end, double dt
   const double* __restrict x0 = g.x0;
   const double* __restrict y0 = g.y0;
   const double* __restrict z0 = g.z0;
-  double v2m = 0, d2m = 0, am = 0;
+  double v2m = 0, d2m = 0, am = 0, sx = 0, sy = 0, sz = 0;
   const double ux0 = g.ux, uy0 = g.uy, uz0 = g.uz;
   // In chunks that stay in the first-level cache: the kick and drift, then the filter copy
   // from what was just written (a loop of its own vectorises better).
@@ -113,7 +120,7 @@ drift_grains(const DriftArrays& g, std::size_t begin, std::size_t end, double dt
   double speed2[chunk];
   for (std::size_t c0 = begin; c0 < end; c0 += chunk) {
     const std::size_t c1 = std::min(end, c0 + chunk);
-#pragma omp simd reduction(max : v2m, d2m)
+#pragma omp simd reduction(max : v2m, d2m) reduction(+ : sx, sy, sz)
     for (std::size_t i = c0; i < c1; ++i) {
       const double a = h * inv_mass[i];
       const double ax = a * fx[i], ay = a * fy[i], az = a * fz[i];
@@ -129,6 +136,9 @@ drift_grains(const DriftArrays& g, std::size_t begin, std::size_t end, double dt
       vpx[i] = wx;
       vpy[i] = wy;
       vpz[i] = wz;
+      sx += wx;
+      sy += wy;
+      sz += wz;
       const double v2 = wx * wx + wy * wy + wz * wz;
       v2m = std::max(v2m, v2);
       // The reach counts the speed relative to the frame: what matters for a pair is the
@@ -145,7 +155,7 @@ drift_grains(const DriftArrays& g, std::size_t begin, std::size_t end, double dt
       filter[i] = filter_copy(rx, ry, rz, radius[i] + dt * std::sqrt(speed2[i - c0]));
     }
   }
-  return {v2m, d2m, am};
+  return {v2m, d2m, am, {sx, sy, sz}};
 }
 
 } // namespace
@@ -157,7 +167,7 @@ void DemSystem::begin_step(double dt) {
   vpy_.resize(n);
   vpz_.resize(n);
   filter_.resize(n);
-  double v2max = 0, d2max = 0, amax = 0;
+  double v2max = 0, d2max = 0, amax = 0, sx = 0, sy = 0, sz = 0;
   dt_ = dt;
   events_.clear();
   // The largest displacement since the last neighbour build is measured here, in the same
@@ -174,25 +184,32 @@ void DemSystem::begin_step(double dt) {
                            built ? x0 : p.fx.data(), built ? y0 : p.fy.data(),
                            built ? z0 : p.fz.data(), origin_[0], origin_[1], origin_[2], frame_[0],
                            frame_[1], frame_[2]};
-  auto drift = [&](std::size_t begin, std::size_t end, double& v2m, double& d2m, double& am) {
+  auto drift = [&](std::size_t begin, std::size_t end, double& v2m, double& d2m, double& am,
+                   double& vx, double& vy, double& vz) {
     DriftMaxima m = drift_grains(arrays, begin, end, dt);
     v2m = std::max(v2m, m.v2);
     d2m = std::max(d2m, m.d2);
     am = std::max(am, m.coordinate);
+    vx += m.velocity_sum[0];
+    vy += m.velocity_sum[1];
+    vz += m.velocity_sum[2];
   };
   const int threads = active_threads(n);
   if (threads == 1) {
-    drift(0, n, v2max, d2max, amax);
+    drift(0, n, v2max, d2max, amax, sx, sy, sz);
   } else {
-    // Maxima are exact whatever the order, so threads may reduce them in any order.
-#pragma omp parallel num_threads(threads) reduction(max : v2max, d2max, amax)
+    // Maxima are exact whatever the order, so threads may reduce them in any order. The
+    // velocity sums are not, but they only set the filter's frame, which selects no force.
+#pragma omp parallel num_threads(threads) reduction(max : v2max, d2max, amax)                \
+    reduction(+ : sx, sy, sz)
     for (int t = thread_id(); t < threads; t += team_size()) {
       const Range r = thread_range(t, threads, n);
-      drift(r.begin, r.end, v2max, d2max, amax);
+      drift(r.begin, r.end, v2max, d2max, amax, sx, sy, sz);
     }
   }
-  // The next step's frame, from the velocities it starts from.
-  set_frame(vpx_, vpy_, vpz_);
+  // The next step's frame, from the velocities it starts from (summed in the drift: a pass
+  // of its own over grains that the other thread has just written costs more than the sum).
+  set_frame(sx, sy, sz, n);
   max_speed_ = std::sqrt(v2max);
   filter_margin_ = filter_margin(amax);
   neighbors.set_threads(threads_, parallel_threshold);
@@ -201,20 +218,14 @@ void DemSystem::begin_step(double dt) {
   moved_ = rebuilt ? 0.0 : std::sqrt(d2max) + neighbors.radius_growth();
 }
 
-// The frame of the filter's reaches: the mean velocity of every 16th grain, in a fixed order
-// (any frame is exact; the bulk's velocity makes the reaches tightest; a non-finite mean
-// falls back to rest).
-void DemSystem::set_frame(const std::vector<double>& vx, const std::vector<double>& vy,
-                          const std::vector<double>& vz) {
-  double mean[3] = {0, 0, 0};
-  std::size_t sampled = 0;
-  for (std::size_t i = 0; i < vx.size(); i += 16, ++sampled) {
-    mean[0] += vx[i];
-    mean[1] += vy[i];
-    mean[2] += vz[i];
-  }
+// The frame of the filter's reaches: the mean velocity of the grains, from their sum. Any
+// frame is exact (the filter then selects every pair that carries a force or an event), so
+// the sum's order, which depends on the threads, changes no result; the bulk's velocity makes
+// the reaches tightest. A non-finite mean falls back to rest.
+void DemSystem::set_frame(double sx, double sy, double sz, std::size_t n) {
+  const double sum[3] = {sx, sy, sz};
   for (int a = 0; a < 3; ++a) {
-    const double u = sampled > 0 ? mean[a] / static_cast<double>(sampled) : 0.0;
+    const double u = n > 0 ? sum[a] / static_cast<double>(n) : 0.0;
     frame_[a] = std::isfinite(u) ? u : 0.0;
   }
 }
@@ -364,10 +375,13 @@ ForceTally DemSystem::compute_internal_forces() {
   // Checked at every call (one pass over the joints), in case a caller edited them.
   if (!joints_ordered())
     order_joints();
-  // Fixed blocks of consecutive grains with about equal numbers of listed pairs. A block
-  // writes the forces of its own grains, and records those on later grains as halo forces,
-  // added after all blocks in block order: the sums never depend on which thread ran which
-  // block, so any schedule (a dynamic one balances unequal cores) gives the same bits.
+  // Fixed blocks of consecutive grains with about equal numbers of listed pairs fix the order
+  // of every sum: the force on a grain of block c is its own block's contributions, then
+  // those of blocks c - 1, c - 2, ..., 0, each in row order. A thread runs its blocks from
+  // the last down, so it adds the contributions of its own earlier blocks straight into the
+  // arrays in that order; those on grains of a later thread's blocks are recorded as halo
+  // forces, which that thread adds after all blocks, again from the nearest block down. One
+  // thread records nothing. The sums never depend on which thread ran which block.
   const int nb = force_blocks_for(n);
   const auto& off = neighbors.offsets();
   block_start_.assign(nb + 1, n);
@@ -388,7 +402,8 @@ ForceTally DemSystem::compute_internal_forces() {
         std::lower_bound(joints.i.begin(), joints.i.end(), static_cast<std::uint32_t>(grain)) -
         joints.i.begin());
   };
-  auto force_block = [&](int b) {
+  // Block b, adding directly into the forces of grains below owned_end.
+  auto force_block = [&](int b, std::size_t owned_end) {
     const std::size_t lo = block_start_[b], hi = block_start_[b + 1];
     std::fill(p.fx.begin() + lo, p.fx.begin() + hi, 0.0);
     std::fill(p.fy.begin() + lo, p.fy.begin() + hi, 0.0);
@@ -396,26 +411,17 @@ ForceTally DemSystem::compute_internal_forces() {
     BlockState& state = blocks_[b];
     state.halo.clear();
     state.events.clear();
-    const ForceArrays out{p.fx.data(), p.fy.data(), p.fz.data(), hi, &state.halo};
+    const ForceArrays out{p.fx.data(), p.fy.data(), p.fz.data(), owned_end, &state.halo};
     VelocityView vb = v;
     vb.events = v.events ? &state.events : nullptr;
     state.contacts = add_pair_forces(p, vb, neighbors, model, lo, hi, out);
     state.joints = add_joint_forces(p, joints, first_joint(lo), first_joint(hi), out);
   };
-  // Halo forces of every block, in block order, onto their grains.
-  auto apply_halo = [&](const HaloForce& h) {
-    p.fx[h.grain] += h.fx;
-    p.fy[h.grain] += h.fy;
-    p.fz[h.grain] += h.fz;
-  };
   const int threads = active_threads(n);
   threads_used_ = 1;
   if (threads == 1) {
-    for (int b = 0; b < nb; ++b)
-      force_block(b);
-    for (const BlockState& state : blocks_)
-      for (const HaloForce& h : state.halo)
-        apply_halo(h);
+    for (int b = nb - 1; b >= 0; --b)
+      force_block(b, n);
   } else {
     // Each thread takes a contiguous run of blocks, the same grains as in the drift and kick
     // loops, so that the data stays in its core's caches; runs are resized from the measured
@@ -437,21 +443,27 @@ ForceTally DemSystem::compute_internal_forces() {
         threads_used_ = team_size();
       for (int t = thread_id(); t < threads; t += team_size()) {
         const double start = wall_time();
-        for (int b = block_of_thread_[t]; b < block_of_thread_[t + 1]; ++b) {
-          force_block(b);
+        const std::size_t share_end = block_start_[block_of_thread_[t + 1]];
+        for (int b = block_of_thread_[t + 1] - 1; b >= block_of_thread_[t]; --b) {
+          force_block(b, share_end);
           index_halo_by_block(blocks_[b]);
         }
         thread_seconds_[t] += wall_time() - start;
       }
 #pragma omp barrier
       // A thread adds the halo forces on its own blocks, reading only the records meant for
-      // them, in the same order as one thread adds them all.
+      // them, from the nearest earlier block down, as one thread adds them.
       for (int t = thread_id(); t < threads; t += team_size())
         for (int target = block_of_thread_[t]; target < block_of_thread_[t + 1]; ++target)
-          for (int b = 0; b < target; ++b) {
+          for (int b = block_of_thread_[t] - 1; b >= 0; --b) {
             const BlockState& state = blocks_[b];
-            for (std::uint32_t k = state.halo_start[target]; k < state.halo_start[target + 1]; ++k)
-              apply_halo(state.halo[state.halo_order[k]]);
+            for (std::uint32_t k = state.halo_start[target]; k < state.halo_start[target + 1];
+                 ++k) {
+              const HaloForce& h = state.halo[state.halo_order[k]];
+              p.fx[h.grain] += h.fx;
+              p.fy[h.grain] += h.fy;
+              p.fz[h.grain] += h.fz;
+            }
           }
     }
   }

@@ -59,13 +59,15 @@ public:
   std::size_t memory_bytes() const;
 
   // Threads for the force and integration loops (OpenMP; 1 without it). The forces are always
-  // computed in the same fixed blocks of grains (their number depends on the grain count
-  // only), each writing its own grains and recording the forces on later grains, which are
-  // added in block order: the bits do not depend on the number of threads.
+  // summed in the same order, set by fixed blocks of grains (their number depends on the
+  // grain count only): on a grain of block c, its own block's contributions, then those of
+  // blocks c - 1 down to 0. A thread runs its run of blocks from the last down, adding into
+  // its own grains directly, and records the forces on later threads' grains, which those add
+  // afterwards in the same order: the bits do not depend on the number of threads.
   // The joints are kept ordered by their lower grain (reordered if a caller breaks that),
   // so that each block also owns a contiguous range of them.
-  std::size_t grains_per_block = 512;
-  static constexpr std::size_t max_force_blocks = 32;
+  std::size_t grains_per_block = 256;
+  static constexpr std::size_t max_force_blocks = 64;
   int force_blocks_for(std::size_t n) const;
   // Below this many grains a step is too short to pay for waking a second thread.
   std::size_t parallel_threshold = 4000;
@@ -85,8 +87,7 @@ private:
   Range thread_range(int t, int threads, std::size_t n) const;
   void share_blocks(int threads);
   void order_joints();
-  void set_frame(const std::vector<double>& vx, const std::vector<double>& vy,
-                 const std::vector<double>& vz);
+  void set_frame(double sx, double sy, double sz, std::size_t n);
   bool joints_ordered() const;
 
   std::vector<double> vpx_, vpy_, vpz_;

@@ -207,8 +207,9 @@ TEST(ImpactRun, SmallBagEndToEndLoadMapMatchesTheForce) {
 }
 
 TEST(ImpactRun, OneAndTwoThreadsGiveBitIdenticalForces) {
-  // The forces go through fixed blocks, with the forces on other blocks' grains added in a
-  // fixed order (system.h): the number of threads must not change a single bit. The bag is
+  // The forces are summed in an order set by fixed blocks (system.h), whichever thread adds
+  // them and whether directly or from a halo record: the number of threads must not change a
+  // single bit. The bag is
   // small, so the thread threshold and the block size are lowered to make threads run (each
   // a share of 12 blocks, resized as they go) and the neighbour list be built by both.
   std::vector<double> history[3];

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -119,6 +120,31 @@ TEST(Builder, CarvingAndEnvelopeFollowThePaper) {
     bound.insert(j);
   }
   EXPECT_EQ(bound.size(), imp.envelope_count);
+}
+
+TEST(Builder, GrainsBeyondACutThatTouchTheGrainsBeforeItComeFirst) {
+  // What two threads rely on (system.h): cut the bag's order anywhere, and the grains after
+  // the cut that touch one before it must come before any grain from higher up, so that the
+  // thread before the cut reads one short run of the other's memory. In horizontal slabs
+  // one diameter (2 r_moy) thick, a grain touching one at height z sits below z + 2 r_max,
+  // and every grain up to it in the order sits below that plus one slab.
+  const Impactor imp = carve(small_cube(), CarveParameters{5.0, 1.5, 0.0});
+  const ParticleSet& p = imp.particles;
+  const std::size_t n = p.size();
+  const double rmax = *std::max_element(p.radius.begin(), p.radius.end());
+  for (std::size_t cut = n / 4; cut <= 3 * n / 4; cut += n / 16) {
+    double top_before = -1e300;
+    for (std::size_t i = 0; i < cut; ++i)
+      top_before = std::max(top_before, p.z[i]);
+    std::size_t last_touching = cut;
+    for (std::size_t j = cut; j < n; ++j)
+      for (std::size_t i = 0; i < cut; ++i)
+        if (dist(p, i, j) < p.radius[i] + p.radius[j])
+          last_touching = j;
+    ASSERT_GT(last_touching, cut) << "cut " << cut;
+    for (std::size_t j = cut; j <= last_touching; ++j)
+      EXPECT_LT(p.z[j], top_before + 2 * rmax + 2.0) << "cut " << cut << ", grain " << j;
+  }
 }
 
 TEST(Builder, BagRoundTripsThroughCsv) {
