@@ -230,6 +230,19 @@ int bench_command(const Args& args) {
   const std::string dir = o.get("--out");
   const std::vector<int> tests = o.get_int_list("--tests", {3, 4}, 1, 7);
   const std::vector<int> threads = o.get_int_list("--threads", {1, 2}, 1, 256);
+  // Every figure is a ratio to the one-thread run (LAMMPS runs on one core), so the list
+  // starts with it; each count once, in increasing order, gives each its own column.
+  bool increasing = !threads.empty() && threads.front() == 1;
+  for (std::size_t k = 1; k < threads.size(); ++k)
+    increasing = increasing && threads[k] > threads[k - 1];
+  if (!increasing) {
+    std::string given;
+    for (int th : threads)
+      given += (given.empty() ? "" : ",") + std::to_string(th);
+    throw UsageError("option --threads: " + given +
+                     " is not allowed; give increasing thread counts that start with 1 (the "
+                     "run every figure is compared with), e.g. 1,2");
+  }
   const std::vector<double> radii = o.get_double_list("--radii", {9, 17, 23, 40}, 1, 200);
   const long size_steps = static_cast<long>(o.get_whole("--size-steps", 3000, 10, 1e8));
   const int size_rounds = static_cast<int>(o.get_whole("--size-rounds", 3, 1, 100));

@@ -95,6 +95,18 @@ TEST(Cli, MissingFileAndBadOptionsFailClearly) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("--jobs"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("whole number"), std::string::npos) << r.output;
+  // The bench compares everything with its one-thread run: a list without it is refused
+  // before any run (and before its output directory is made).
+  const std::string bench_out = temp_dir("bench_threads") + "/out";
+  r = softimpact("bench --out " + bench_out + " --threads 2,4 --no-lammps");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--threads"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("2,4"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("start with 1"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(bench_out));
+  r = softimpact("bench --out " + bench_out + " --threads 1,2,2 --no-lammps");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("1,2,2"), std::string::npos) << r.output;
   r = softimpact("frobnicate");
   EXPECT_EQ(r.code, 2);
 }
