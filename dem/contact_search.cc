@@ -1,5 +1,7 @@
 #include "dem/contact_search.h"
 
+#include "dem/thread_team.h"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -75,9 +77,10 @@ void NeighborList::build(const ParticleSet& p) {
   offsets_.assign(n + 1, 0);
   // Start from the last build's pair count (the packing changes little between builds).
   const std::size_t expected_pairs = neighbors_.size() + neighbors_.size() / 16 + 64;
-  neighbors_.clear();
-  if (n == 0)
+  if (n == 0) {
+    neighbors_.clear();
     return;
+  }
 
   double rmax = 0;
   double lo[3] = {p.x[0], p.y[0], p.z[0]}, hi[3] = {p.x[0], p.y[0], p.z[0]};
@@ -155,8 +158,11 @@ void NeighborList::build(const ParticleSet& p) {
   }
 
   // Below a few thousand grains a build is too short to share.
-  const int chunks = threads_ > 1 && n >= parallel_from_ ? 4 * threads_ : 1;
+  // With a team, one chunk per member; with OpenMP, four per thread, taken dynamically.
+  const int chunks =
+      threads_ > 1 && n >= parallel_from_ ? (team_ ? team_->size() : 4 * threads_) : 1;
   if (chunks == 1) {
+    neighbors_.clear();
     neighbors_.resize(expected_pairs);
     const std::size_t used = build_rows(p, grid, 0, n, neighbors_);
     neighbors_.resize(used);
@@ -166,27 +172,47 @@ void NeighborList::build(const ParticleSet& p) {
   // Rows of consecutive chunks of grains, built concurrently into buffers of their own and
   // joined in order: the same list as one thread builds.
   chunk_rows_.resize(chunks);
-  std::vector<std::size_t> used(chunks);
-#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
-  for (int c = 0; c < chunks; ++c) {
+  std::vector<std::size_t> used(chunks), base(chunks + 1, 0);
+  auto build_chunk = [&](int c) {
     const std::size_t begin = n * c / chunks, end = n * (c + 1) / chunks;
     chunk_rows_[c].resize(expected_pairs / chunks + 64);
     used[c] = build_rows(p, grid, begin, end, chunk_rows_[c]);
-  }
-  std::size_t total = 0;
-  for (int c = 0; c < chunks; ++c) {
+  };
+  auto join_counts = [&] {
+    for (int c = 0; c < chunks; ++c)
+      base[c + 1] = base[c] + used[c];
+    neighbors_.resize(base[chunks]); // fills only what the list grew by
+    fit_capacity();
+  };
+  auto place_chunk = [&](int c) {
     const std::size_t begin = n * c / chunks, end = n * (c + 1) / chunks;
     for (std::size_t i = begin; i < end; ++i)
-      offsets_[i + 1] += static_cast<std::uint32_t>(total);
-    total += used[c];
-  }
-  neighbors_.resize(total);
-  fit_capacity();
-  for (int c = 0; c < chunks; ++c) {
-    const std::size_t begin = n * c / chunks;
+      offsets_[i + 1] += static_cast<std::uint32_t>(base[c]);
     std::copy(chunk_rows_[c].begin(), chunk_rows_[c].begin() + used[c],
-              neighbors_.begin() + offsets_[begin]);
+              neighbors_.begin() + base[c]);
+  };
+  if (team_) {
+    // One chunk per member, in the member's part of the grains (which its steps also take),
+    // built and placed by it: the rows never cross from one core to the other.
+    team_->run([&](int m) {
+      const int members = team_->size();
+      for (int c = m; c < chunks; c += members)
+        build_chunk(c);
+      team_->barrier();
+      if (m == 0)
+        join_counts();
+      team_->barrier();
+      for (int c = m; c < chunks; c += members)
+        place_chunk(c);
+    });
+    return;
   }
+#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
+  for (int c = 0; c < chunks; ++c)
+    build_chunk(c);
+  join_counts();
+  for (int c = 0; c < chunks; ++c)
+    place_chunk(c);
 }
 
 namespace {

@@ -10,6 +10,8 @@
 
 namespace softimpact::dem {
 
+class ThreadTeam;
+
 // The skin of the impact runs, in r_moy: measured fastest among 0.3 to 0.6 on test 3
 // (docs/performance.md); the LAMMPS side of the benchmark uses the same.
 constexpr double default_skin = 0.5;
@@ -30,6 +32,9 @@ public:
     threads_ = n < 1 ? 1 : n;
     parallel_from_ = min_grains;
   }
+  // A team to build with instead of OpenMP (its owner's, which runs the steps: two teams would
+  // compete for the cores); null for OpenMP. A copy of the list has none.
+  void set_team(ThreadTeam* team) { team_ = team; }
   void set_skin(double s) { skin_ = s; }
   // The build tests 16 candidates at a time where the processor has AVX-512, one at a time
   // otherwise; false forces the scalar test (the list is the same: tests compare them).
@@ -96,6 +101,7 @@ private:
   std::vector<float> px_, py_, pz_, pr_; // positions and radii in cell order, for the scan
   std::vector<std::vector<std::uint32_t>> chunk_rows_; // per-thread rows (threads > 1)
   int threads_ = 1;
+  ThreadTeam* team_ = nullptr;
   std::size_t parallel_from_ = 4000;
   bool vector_scan_ = true;
 };

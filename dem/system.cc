@@ -1,6 +1,7 @@
 #include "dem/system.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -66,6 +67,7 @@ ForceTally DemSystem::initialise_forces() {
   moved_ = 0;
   dt_ = 0; // no step has been taken: nothing opened or closed inside one
   events_.clear();
+  team();
   neighbors.update(particles, true);
   return compute_internal_forces();
 }
@@ -198,13 +200,26 @@ void DemSystem::begin_step(double dt) {
   if (threads == 1) {
     drift(0, n, v2max, d2max, amax, sx, sy, sz);
   } else {
-    // Maxima are exact whatever the order, so threads may reduce them in any order. The
-    // velocity sums are not, but they only set the filter's frame, which selects no force.
-#pragma omp parallel num_threads(threads) reduction(max : v2max, d2max, amax)                \
-    reduction(+ : sx, sy, sz)
-    for (int t = thread_id(); t < threads; t += team_size()) {
-      const Range r = thread_range(t, threads, n);
-      drift(r.begin, r.end, v2max, d2max, amax, sx, sy, sz);
+    // Maxima are exact whatever the order. The velocity sums are not, but they only set the
+    // filter's frame, which selects no force.
+    struct alignas(64) Part {
+      double v2 = 0, d2 = 0, a = 0, x = 0, y = 0, z = 0;
+    };
+    std::vector<Part> part(std::max(threads_, 1));
+    const int members = on_team(threads, [&](int m, int size) {
+      for (int t = m; t < threads; t += size) {
+        const Range r = thread_range(t, threads, n);
+        Part& q = part[m];
+        drift(r.begin, r.end, q.v2, q.d2, q.a, q.x, q.y, q.z);
+      }
+    });
+    for (int m = 0; m < members; ++m) {
+      v2max = std::max(v2max, part[m].v2);
+      d2max = std::max(d2max, part[m].d2);
+      amax = std::max(amax, part[m].a);
+      sx += part[m].x;
+      sy += part[m].y;
+      sz += part[m].z;
     }
   }
   // The next step's frame, from the velocities it starts from (summed in the drift: a pass
@@ -213,6 +228,7 @@ void DemSystem::begin_step(double dt) {
   max_speed_ = std::sqrt(v2max);
   filter_margin_ = filter_margin(amax);
   neighbors.set_threads(threads_, parallel_threshold);
+  team();
   const bool rebuilt =
       built ? neighbors.update_after_move(p, std::sqrt(d2max)) : neighbors.update(p, true);
   moved_ = rebuilt ? 0.0 : std::sqrt(d2max) + neighbors.radius_growth();
@@ -272,28 +288,40 @@ int DemSystem::active_threads(std::size_t n) const {
   return n >= parallel_threshold ? std::min<int>(threads_, force_blocks_for(n)) : 1;
 }
 
-int DemSystem::thread_id() {
-#ifdef _OPENMP
-  return omp_get_thread_num();
-#else
-  return 0;
-#endif
-}
-
-int DemSystem::team_size() {
-#ifdef _OPENMP
-  return omp_get_num_threads();
-#else
-  return 1;
-#endif
-}
-
 double DemSystem::wall_time() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// The team of threads_ members, made on first use, and lent to the neighbour build (two
+// teams would compete for the cores); none with one thread, or inside an OpenMP parallel
+// region (systems run side by side, each on its caller's thread).
+ThreadTeam* DemSystem::team() {
+  bool nested = false;
 #ifdef _OPENMP
-  return omp_get_wtime();
-#else
-  return 0;
+  nested = omp_in_parallel();
 #endif
+  if (threads_ <= 1 || nested) {
+    if (threads_ <= 1)
+      team_.team.reset();
+    neighbors.set_team(nullptr);
+    return nullptr;
+  }
+  if (!team_.team || team_.team->size() != threads_)
+    team_.team = std::make_unique<ThreadTeam>(threads_);
+  neighbors.set_team(team_.team.get());
+  return team_.team.get();
+}
+
+// Members beyond the shares do nothing but take part in the barriers.
+int DemSystem::on_team(int threads, const std::function<void(int, int)>& work) {
+  ThreadTeam* t = team();
+  if (!t || threads <= 1) {
+    work(0, 1);
+    return 1;
+  }
+  const int members = t->size();
+  t->run([&](int m) { work(m, members); });
+  return std::min(members, threads);
 }
 
 // The grains of thread t: those of its run of blocks (an even split before the first force
@@ -435,13 +463,10 @@ ForceTally DemSystem::compute_internal_forces() {
                   block_of_grain_.begin() + block_start_[b + 1], static_cast<std::uint8_t>(b));
       block_of_grain_for_ = block_start_;
     }
-    // OpenMP may give a smaller team than asked for (OMP_THREAD_LIMIT, OMP_DYNAMIC): each
-    // member then takes the shares of the missing ones, so every block is still done.
-#pragma omp parallel num_threads(threads)
-    {
-      if (thread_id() == 0)
-        threads_used_ = team_size();
-      for (int t = thread_id(); t < threads; t += team_size()) {
+    // A team smaller than asked for (one, inside an OpenMP parallel region) has each member
+    // take the shares of the missing ones, so every block is still done.
+    threads_used_ = on_team(threads, [&](int m, int members) {
+      for (int t = m; t < threads; t += members) {
         const double start = wall_time();
         const std::size_t share_end = block_start_[block_of_thread_[t + 1]];
         for (int b = block_of_thread_[t + 1] - 1; b >= block_of_thread_[t]; --b) {
@@ -450,10 +475,11 @@ ForceTally DemSystem::compute_internal_forces() {
         }
         thread_seconds_[t] += wall_time() - start;
       }
-#pragma omp barrier
+      if (members > 1)
+        team_.team->barrier();
       // A thread adds the halo forces on its own blocks, reading only the records meant for
       // them, from the nearest earlier block down, as one thread adds them.
-      for (int t = thread_id(); t < threads; t += team_size())
+      for (int t = m; t < threads; t += members)
         for (int target = block_of_thread_[t]; target < block_of_thread_[t + 1]; ++target)
           for (int b = block_of_thread_[t] - 1; b >= 0; --b) {
             const BlockState& state = blocks_[b];
@@ -465,7 +491,7 @@ ForceTally DemSystem::compute_internal_forces() {
               p.fz[h.grain] += h.fz;
             }
           }
-    }
+    });
   }
   last_contacts_ = {};
   last_joints_ = {};
@@ -498,11 +524,12 @@ void DemSystem::end_step(double dt) {
   if (threads == 1) {
     kick(0, n);
   } else {
-#pragma omp parallel num_threads(threads)
-    for (int t = thread_id(); t < threads; t += team_size()) {
-      const Range r = thread_range(t, threads, n);
-      kick(r.begin, r.end);
-    }
+    on_team(threads, [&](int m, int members) {
+      for (int t = m; t < threads; t += members) {
+        const Range r = thread_range(t, threads, n);
+        kick(r.begin, r.end);
+      }
+    });
   }
   for (const ImpulseCorrection& c : events_.impulses) {
     p.vx[c.i] += c.jx * p.inv_mass[c.i];

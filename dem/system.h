@@ -17,6 +17,10 @@
 #include "dem/contact_search.h"
 #include "dem/forces.h"
 #include "dem/particles.h"
+#include "dem/thread_team.h"
+
+#include <functional>
+#include <memory>
 
 namespace softimpact::dem {
 
@@ -81,9 +85,12 @@ private:
     std::size_t begin, end;
   };
   int active_threads(std::size_t n) const;
-  static int thread_id();
-  static int team_size();
   static double wall_time();
+  // Runs work(member, members) on the system's team of `threads` (made on first use); inside
+  // an OpenMP parallel region (systems run side by side) the calling thread alone, as member
+  // 0 of 1, which then takes every share. Returns the members.
+  int on_team(int threads, const std::function<void(int, int)>& work);
+  ThreadTeam* team();
   Range thread_range(int t, int threads, std::size_t n) const;
   void share_blocks(int threads);
   void order_joints();
@@ -125,6 +132,17 @@ private:
   double moved_ = 0; // largest displacement since the last neighbour build
   EventCorrections events_;
   int threads_ = 1, threads_used_ = 1;
+  // The system's own team: a copy of the system starts without one, since a team serves one
+  // caller at a time.
+  struct TeamSlot {
+    std::unique_ptr<ThreadTeam> team;
+    TeamSlot() = default;
+    TeamSlot(const TeamSlot&) {}
+    TeamSlot& operator=(const TeamSlot&) { return *this; }
+    TeamSlot(TeamSlot&&) noexcept = default;
+    TeamSlot& operator=(TeamSlot&&) noexcept = default;
+  };
+  TeamSlot team_;
   ForceTally last_contacts_, last_joints_;
 };
 
