@@ -160,7 +160,7 @@ void NeighborList::build(const ParticleSet& p) {
   // Below a few thousand grains a build is too short to share.
   // With a team, one chunk per member; with OpenMP, four per thread, taken dynamically.
   const int chunks =
-      threads_ > 1 && n >= parallel_from_ ? (team_ ? team_->size() : 4 * threads_) : 1;
+      threads_ > 1 && n >= parallel_from_ ? (team_.team ? team_.team->size() : 4 * threads_) : 1;
   if (chunks == 1) {
     neighbors_.clear();
     neighbors_.resize(expected_pairs);
@@ -191,17 +191,17 @@ void NeighborList::build(const ParticleSet& p) {
     std::copy(chunk_rows_[c].begin(), chunk_rows_[c].begin() + used[c],
               neighbors_.begin() + base[c]);
   };
-  if (team_) {
+  if (ThreadTeam* team = team_.team) {
     // One chunk per member, in the member's part of the grains (which its steps also take),
     // built and placed by it: the rows never cross from one core to the other.
-    team_->run([&](int m) {
-      const int members = team_->size();
+    team->run([&](int m) {
+      const int members = team->size();
       for (int c = m; c < chunks; c += members)
         build_chunk(c);
-      team_->barrier();
+      team->barrier();
       if (m == 0)
         join_counts();
-      team_->barrier();
+      team->barrier();
       for (int c = m; c < chunks; c += members)
         place_chunk(c);
     });

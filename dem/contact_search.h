@@ -34,7 +34,7 @@ public:
   }
   // A team to build with instead of OpenMP (its owner's, which runs the steps: two teams would
   // compete for the cores); null for OpenMP. A copy of the list has none.
-  void set_team(ThreadTeam* team) { team_ = team; }
+  void set_team(ThreadTeam* team) { team_.team = team; }
   void set_skin(double s) { skin_ = s; }
   // The build tests 16 candidates at a time where the processor has AVX-512, one at a time
   // otherwise; false forces the scalar test (the list is the same: tests compare them).
@@ -101,7 +101,21 @@ private:
   std::vector<float> px_, py_, pz_, pr_; // positions and radii in cell order, for the scan
   std::vector<std::vector<std::uint32_t>> chunk_rows_; // per-thread rows (threads > 1)
   int threads_ = 1;
-  ThreadTeam* team_ = nullptr;
+  // Lent by the owner: neither a copy nor a moved list keeps it (it may outlive the owner).
+  struct LentTeam {
+    ThreadTeam* team = nullptr;
+    LentTeam() = default;
+    LentTeam(const LentTeam&) {}
+    LentTeam(LentTeam&&) noexcept {}
+    LentTeam& operator=(const LentTeam&) {
+      team = nullptr;
+      return *this;
+    }
+    LentTeam& operator=(LentTeam&&) noexcept {
+      team = nullptr;
+      return *this;
+    }
+  } team_;
   std::size_t parallel_from_ = 4000;
   bool vector_scan_ = true;
 };

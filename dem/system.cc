@@ -1,9 +1,11 @@
 #include "dem/system.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <system_error>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -86,13 +88,12 @@ struct DriftArrays {
 
 struct DriftMaxima {
   double v2 = 0, d2 = 0, coordinate = 0;
-  double velocity_sum[3] = {0, 0, 0}; // of the dashpot velocity estimates, for the frame
 };
 
 // Half kick and drift of grains [begin, end), the dashpot velocity estimate and the filter
 // copy; returns the largest squared speed, squared displacement since the last build and
-// filter coordinate, and the sum of the velocity estimates. Vectorised (maxima are exact in
-// any order; AVX2 where available, the same bits).
+// filter coordinate. Vectorised (maxima are exact in any order; AVX2 where available, the
+// same bits).
 __attribute__((target_clones("avx2", "default"))) DriftMaxima
 drift_grains(const DriftArrays& g, std::size_t begin, std::size_t end, double dt) {
   const double h = 0.5 * dt;
@@ -114,7 +115,7 @@ drift_grains(const DriftArrays& g, std::size_t begin, std::size_t end, double dt
   const double* __restrict x0 = g.x0;
   const double* __restrict y0 = g.y0;
   const double* __restrict z0 = g.z0;
-  double v2m = 0, d2m = 0, am = 0, sx = 0, sy = 0, sz = 0;
+  double v2m = 0, d2m = 0, am = 0;
   const double ux0 = g.ux, uy0 = g.uy, uz0 = g.uz;
   // In chunks that stay in the first-level cache: the kick and drift, then the filter copy
   // from what was just written (a loop of its own vectorises better).
@@ -122,7 +123,7 @@ drift_grains(const DriftArrays& g, std::size_t begin, std::size_t end, double dt
   double speed2[chunk];
   for (std::size_t c0 = begin; c0 < end; c0 += chunk) {
     const std::size_t c1 = std::min(end, c0 + chunk);
-#pragma omp simd reduction(max : v2m, d2m) reduction(+ : sx, sy, sz)
+#pragma omp simd reduction(max : v2m, d2m)
     for (std::size_t i = c0; i < c1; ++i) {
       const double a = h * inv_mass[i];
       const double ax = a * fx[i], ay = a * fy[i], az = a * fz[i];
@@ -138,9 +139,6 @@ drift_grains(const DriftArrays& g, std::size_t begin, std::size_t end, double dt
       vpx[i] = wx;
       vpy[i] = wy;
       vpz[i] = wz;
-      sx += wx;
-      sy += wy;
-      sz += wz;
       const double v2 = wx * wx + wy * wy + wz * wz;
       v2m = std::max(v2m, v2);
       // The reach counts the speed relative to the frame: what matters for a pair is the
@@ -157,7 +155,7 @@ drift_grains(const DriftArrays& g, std::size_t begin, std::size_t end, double dt
       filter[i] = filter_copy(rx, ry, rz, radius[i] + dt * std::sqrt(speed2[i - c0]));
     }
   }
-  return {v2m, d2m, am, {sx, sy, sz}};
+  return {v2m, d2m, am};
 }
 
 } // namespace
@@ -169,7 +167,7 @@ void DemSystem::begin_step(double dt) {
   vpy_.resize(n);
   vpz_.resize(n);
   filter_.resize(n);
-  double v2max = 0, d2max = 0, amax = 0, sx = 0, sy = 0, sz = 0;
+  double v2max = 0, d2max = 0, amax = 0;
   dt_ = dt;
   events_.clear();
   // The largest displacement since the last neighbour build is measured here, in the same
@@ -186,45 +184,59 @@ void DemSystem::begin_step(double dt) {
                            built ? x0 : p.fx.data(), built ? y0 : p.fy.data(),
                            built ? z0 : p.fz.data(), origin_[0], origin_[1], origin_[2], frame_[0],
                            frame_[1], frame_[2]};
-  auto drift = [&](std::size_t begin, std::size_t end, double& v2m, double& d2m, double& am,
-                   double& vx, double& vy, double& vz) {
+  auto drift = [&](std::size_t begin, std::size_t end, double& v2m, double& d2m, double& am) {
     DriftMaxima m = drift_grains(arrays, begin, end, dt);
     v2m = std::max(v2m, m.v2);
     d2m = std::max(d2m, m.d2);
     am = std::max(am, m.coordinate);
-    vx += m.velocity_sum[0];
-    vy += m.velocity_sum[1];
-    vz += m.velocity_sum[2];
+  };
+  // The next step's frame, from the velocities it starts from: summed block by block (the
+  // blocks of the last force evaluation), each by the thread that has just drifted it, and
+  // added in block order, so that its bits do not depend on the threads either. (A pass of
+  // its own over all grains, by one thread, would read every line the other has written.)
+  const std::size_t nb =
+      block_start_.size() > 1 && block_start_.back() == n ? block_start_.size() - 1 : 0;
+  block_velocity_.resize(nb);
+  auto sum_block = [&](std::size_t b) {
+    block_velocity_[b] = velocity_sum(block_start_[b], block_start_[b + 1]);
   };
   const int threads = active_threads(n);
+  bool summed = false;
   if (threads == 1) {
-    drift(0, n, v2max, d2max, amax, sx, sy, sz);
+    drift(0, n, v2max, d2max, amax);
   } else {
-    // Maxima are exact whatever the order. The velocity sums are not, but they only set the
-    // filter's frame, which selects no force.
+    // Maxima are exact whatever the order.
     struct alignas(64) Part {
-      double v2 = 0, d2 = 0, a = 0, x = 0, y = 0, z = 0;
+      double v2 = 0, d2 = 0, a = 0;
     };
     std::vector<Part> part(std::max(threads_, 1));
+    // The threads' shares are runs of blocks once the blocks have been shared out.
+    summed = nb > 0 && block_of_thread_.size() == std::size_t(threads) + 1 &&
+             block_of_thread_.back() == static_cast<int>(nb);
     const int members = on_team(threads, [&](int m, int size) {
       for (int t = m; t < threads; t += size) {
         const Range r = thread_range(t, threads, n);
         Part& q = part[m];
-        drift(r.begin, r.end, q.v2, q.d2, q.a, q.x, q.y, q.z);
+        drift(r.begin, r.end, q.v2, q.d2, q.a);
+        if (summed)
+          for (int b = block_of_thread_[t]; b < block_of_thread_[t + 1]; ++b)
+            sum_block(b);
       }
     });
     for (int m = 0; m < members; ++m) {
       v2max = std::max(v2max, part[m].v2);
       d2max = std::max(d2max, part[m].d2);
       amax = std::max(amax, part[m].a);
-      sx += part[m].x;
-      sy += part[m].y;
-      sz += part[m].z;
     }
   }
-  // The next step's frame, from the velocities it starts from (summed in the drift: a pass
-  // of its own over grains that the other thread has just written costs more than the sum).
-  set_frame(sx, sy, sz, n);
+  if (!summed)
+    for (std::size_t b = 0; b < nb; ++b)
+      sum_block(b);
+  std::array<double, 3> sum = nb > 0 ? std::array<double, 3>{0, 0, 0} : velocity_sum(0, n);
+  for (const auto& v : block_velocity_)
+    for (int a = 0; a < 3; ++a)
+      sum[a] += v[a];
+  set_frame(sum[0], sum[1], sum[2], n);
   max_speed_ = std::sqrt(v2max);
   filter_margin_ = filter_margin(amax);
   neighbors.set_threads(threads_, parallel_threshold);
@@ -234,10 +246,24 @@ void DemSystem::begin_step(double dt) {
   moved_ = rebuilt ? 0.0 : std::sqrt(d2max) + neighbors.radius_growth();
 }
 
+// Sum of the dashpot velocity estimates of grains [begin, end), in a fixed order.
+std::array<double, 3> DemSystem::velocity_sum(std::size_t begin, std::size_t end) const {
+  const double* __restrict wx = vpx_.data();
+  const double* __restrict wy = vpy_.data();
+  const double* __restrict wz = vpz_.data();
+  double x = 0, y = 0, z = 0;
+#pragma omp simd reduction(+ : x, y, z)
+  for (std::size_t i = begin; i < end; ++i) {
+    x += wx[i];
+    y += wy[i];
+    z += wz[i];
+  }
+  return {x, y, z};
+}
+
 // The frame of the filter's reaches: the mean velocity of the grains, from their sum. Any
-// frame is exact (the filter then selects every pair that carries a force or an event), so
-// the sum's order, which depends on the threads, changes no result; the bulk's velocity makes
-// the reaches tightest. A non-finite mean falls back to rest.
+// frame is exact (the filter then selects every pair that carries a force or an event); the
+// bulk's velocity makes the reaches tightest. A non-finite mean falls back to rest.
 void DemSystem::set_frame(double sx, double sy, double sz, std::size_t n) {
   const double sum[3] = {sx, sy, sz};
   for (int a = 0; a < 3; ++a) {
@@ -306,8 +332,18 @@ ThreadTeam* DemSystem::team() {
     neighbors.set_team(nullptr);
     return nullptr;
   }
-  if (!team_.team || team_.team->size() != threads_)
-    team_.team = std::make_unique<ThreadTeam>(threads_);
+  if (!team_.team || team_.team->size() != threads_) {
+    team_.team.reset();
+    try {
+      team_.team = std::make_unique<ThreadTeam>(threads_);
+    } catch (const std::system_error&) {
+      // No thread to be had (a process limit): go on with one, as OpenMP would.
+      threads_ = 1;
+      neighbors.set_threads(1, parallel_threshold);
+      neighbors.set_team(nullptr);
+      return nullptr;
+    }
+  }
   neighbors.set_team(team_.team.get());
   return team_.team.get();
 }

@@ -19,6 +19,7 @@
 #include "dem/particles.h"
 #include "dem/thread_team.h"
 
+#include <array>
 #include <functional>
 #include <memory>
 
@@ -95,6 +96,8 @@ private:
   void share_blocks(int threads);
   void order_joints();
   void set_frame(double sx, double sy, double sz, std::size_t n);
+  std::array<double, 3> velocity_sum(std::size_t begin, std::size_t end) const;
+  std::vector<std::array<double, 3>> block_velocity_; // the frame's sums, per block
   bool joints_ordered() const;
 
   std::vector<double> vpx_, vpy_, vpz_;

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <stdexcept>
+#include <string>
 
 namespace softimpact::dem {
 
@@ -13,7 +14,8 @@ namespace {
 class Backoff {
 public:
   void pause() {
-    if (++spins_ < 2000) {
+    if (spins_ < 2000) {
+      ++spins_;
 #if defined(__x86_64__) || defined(__i386__)
       __builtin_ia32_pause();
 #endif
@@ -31,17 +33,30 @@ private:
 // serial part about 100 µs.
 constexpr auto spin_time = std::chrono::microseconds(200);
 
+// What a member waiting at a barrier meets when another member has failed: it leaves the
+// work, so that the call returns with the first error instead of waiting for ever.
+struct TeamAborted {};
+
 } // namespace
 
 ThreadTeam::ThreadTeam(int size) : size_(size) {
   if (size < 1)
     throw std::invalid_argument("ThreadTeam: size must be >= 1, got " + std::to_string(size));
   threads_.reserve(size - 1);
-  for (int m = 1; m < size; ++m)
-    threads_.emplace_back([this, m] { serve(m); });
+  try {
+    for (int m = 1; m < size; ++m)
+      threads_.emplace_back([this, m] { serve(m); });
+  } catch (...) {
+    stop(); // the threads already started must end before this object goes
+    throw;
+  }
 }
 
 ThreadTeam::~ThreadTeam() {
+  stop();
+}
+
+void ThreadTeam::stop() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_.store(true);
@@ -55,10 +70,13 @@ ThreadTeam::~ThreadTeam() {
 void ThreadTeam::finish(int member, const std::function<void(int)>& work) {
   try {
     work(member);
+  } catch (const TeamAborted&) {
+    // another member failed first; its error is the one the caller gets
   } catch (...) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!error_)
       error_ = std::current_exception();
+    aborted_.store(true);
   }
 }
 
@@ -69,6 +87,8 @@ void ThreadTeam::run(const std::function<void(int)>& work) {
   }
   work_ = &work;
   error_ = nullptr;
+  aborted_.store(false, std::memory_order_relaxed);
+  arrived_.store(0, std::memory_order_relaxed); // a failed call may have left arrivals
   done_.store(0, std::memory_order_relaxed);
   // Sequentially consistent, with the members' check before they sleep: either a member sees
   // the new epoch, or this sees it asleep and wakes it.
@@ -95,8 +115,11 @@ void ThreadTeam::barrier() {
     barrier_epoch_.store(e + 1, std::memory_order_release);
   } else {
     Backoff wait;
-    while (barrier_epoch_.load(std::memory_order_acquire) == e)
+    while (barrier_epoch_.load(std::memory_order_acquire) == e) {
+      if (aborted_.load(std::memory_order_relaxed))
+        throw TeamAborted{};
       wait.pause();
+    }
   }
 }
 

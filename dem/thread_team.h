@@ -29,11 +29,13 @@ public:
   // returned; the first exception thrown by any member is rethrown here. One caller at a
   // time, and not from inside work.
   void run(const std::function<void(int)>& work);
-  // For work inside run(): returns once every member has called it.
+  // For work inside run(): returns once every member has called it. If a member has thrown
+  // instead, the others leave their work here, and run() rethrows that member's error.
   void barrier();
 
 private:
   void serve(int member);
+  void stop();
   void finish(int member, const std::function<void(int)>& work);
 
   const int size_;
@@ -45,6 +47,7 @@ private:
   alignas(64) std::atomic<int> arrived_{0};
   alignas(64) std::atomic<std::uint64_t> barrier_epoch_{0};
   alignas(64) std::atomic<int> sleeping_{0};
+  std::atomic<bool> aborted_{false};
   std::mutex mutex_;
   std::condition_variable wake_;
   std::atomic<bool> stop_{false};

@@ -3,6 +3,7 @@
 #include "dem/random.h"
 #include "dem/stability.h"
 #include "dem/system.h"
+#include "dem/thread_team.h"
 
 #include <gtest/gtest.h>
 
@@ -113,6 +114,79 @@ TEST(NeighborList, TwoThreadsBuildTheSameList) {
   EXPECT_GT(one.pair_count(), 200u); // a dense gas: the comparison is not empty
 }
 
+TEST(NeighborList, ATeamBuildsTheSameList) {
+  // The team path: one chunk per member, built and placed by it (the systems' path); two and
+  // three members against one thread, and a second build that reuses the first's storage.
+  DemSystem s = random_gas(600, 22, 0.0, 13);
+  NeighborList one(0.3);
+  one.update(s.particles, true);
+  for (int members : {2, 3}) {
+    ThreadTeam team(members);
+    NeighborList shared(0.3);
+    shared.set_threads(members, 0);
+    shared.set_team(&team);
+    for (int build = 0; build < 2; ++build) {
+      shared.update(s.particles, true);
+      EXPECT_EQ(one.offsets(), shared.offsets()) << members << " members, build " << build;
+      EXPECT_EQ(one.neighbors(), shared.neighbors()) << members << " members, build " << build;
+    }
+    // A copy does not keep the team (it may outlive it) and still builds the same list.
+    NeighborList copy = shared;
+    copy.update(s.particles, true);
+    EXPECT_EQ(one.neighbors(), copy.neighbors());
+  }
+  EXPECT_GT(one.pair_count(), 200u);
+}
+
+TEST(DemSystem, CopiesMovesAndThreadChangesKeepTheBits) {
+  // A system on threads, copied or moved in the middle of a run (each copy gets a team of its
+  // own), and its thread count changed (3 members on these 2 cores; 5, more than its blocks):
+  // every step's forces must be those of one thread, bit for bit.
+  auto start = [] {
+    DemSystem s = random_gas(500, 20, 0.05, 17);
+    for (double& r : s.particles.radius)
+      r *= 1.15; // many contacts
+    s.parallel_threshold = 0;
+    s.grains_per_block = 40; // 12 blocks
+    return s;
+  };
+  auto step = [](DemSystem& s) {
+    s.begin_step(0.05);
+    s.compute_internal_forces();
+    s.end_step(0.05);
+  };
+  DemSystem reference = start();
+  reference.initialise_forces();
+  DemSystem threaded = start();
+  threaded.set_threads(2);
+  threaded.initialise_forces();
+  auto same = [](const DemSystem& a, const DemSystem& b) {
+    return a.particles.fx == b.particles.fx && a.particles.fy == b.particles.fy &&
+           a.particles.fz == b.particles.fz && a.particles.vx == b.particles.vx;
+  };
+  ASSERT_TRUE(same(reference, threaded));
+  for (int k = 0; k < 200; ++k) {
+    if (k == 40) {
+      DemSystem copy = threaded; // copied with its team running
+      threaded = copy;           // and back: assignment keeps no borrowed team
+    }
+    if (k == 80) {
+      DemSystem moved = std::move(threaded);
+      moved.set_threads(3);
+      threaded = std::move(moved);
+    }
+    if (k == 120)
+      threaded.set_threads(5);
+    if (k == 160)
+      threaded.set_threads(1);
+    step(reference);
+    step(threaded);
+    ASSERT_TRUE(same(reference, threaded)) << "step " << k;
+  }
+  EXPECT_GT(reference.last_contacts().active, 50u);
+  EXPECT_GT(reference.neighbors.rebuild_count(), 1u); // the builds were shared too
+}
+
 TEST(NeighborList, VectorAndScalarScansBuildTheSameList) {
   // A skin of 0.6 gives ranges of about 9 candidates (one partial vector of 16), one of 3
   // gives about 50 (full vectors and a partial one); grains on the grid's edges too.
@@ -190,8 +264,8 @@ TEST(DemSystem, VectorAndScalarPairFiltersGiveTheSameBits) {
 }
 
 TEST(DemSystem, FilterInTheBagsFrameGivesTheForcesAndEventsOfNoFilter) {
-  // The system's own filter (reaches counted relative to the mean velocity of every 16th
-  // grain) against the pass without a filter, at every step, for gases moving as a whole at 0,
+  // The system's own filter (reaches counted relative to the mean velocity of the grains)
+  // against the pass without a filter, at every step, for gases moving as a whole at 0,
   // 0.3 and 3 (relative velocities 0.05). One block, so both sum in the same order: the same
   // bits, and the same impulse corrections one by one.
   for (double bulk : {0.0, 0.3, 3.0}) {

@@ -65,6 +65,30 @@ TEST(ThreadTeam, AnErrorOfAMemberReachesTheCallerAndTheTeamGoesOn) {
   EXPECT_EQ(runs.load(), 2);
 }
 
+TEST(ThreadTeam, AMemberThatFailsBeforeABarrierDoesNotHangTheOthers) {
+  // The others wait at the barrier for a member that will never come: they must leave, and
+  // the caller get the error, whichever member failed.
+  for (int failing : {0, 1, 2}) {
+    ThreadTeam team(3);
+    std::atomic<int> after{0};
+    EXPECT_THROW(team.run([&](int m) {
+      if (m == failing)
+        throw std::runtime_error("member failed");
+      team.barrier();
+      after.fetch_add(1); // not reached: nobody passes a barrier a member missed
+    }),
+                 std::runtime_error);
+    EXPECT_EQ(after.load(), 0);
+    // The team goes on, barriers included.
+    std::atomic<int> runs{0};
+    team.run([&](int) {
+      team.barrier();
+      runs.fetch_add(1);
+    });
+    EXPECT_EQ(runs.load(), 3);
+  }
+}
+
 TEST(ThreadTeam, WakesUpAfterSleeping) {
   // A member sleeps after some 200 µs without work; the next call must still run it.
   ThreadTeam team(2);
