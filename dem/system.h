@@ -63,7 +63,8 @@ public:
 
   std::size_t memory_bytes() const;
 
-  // Threads for the force and integration loops (OpenMP; 1 without it). The forces are always
+  // Threads for the force and integration loops: a team of the system's own (thread_team.h;
+  // 1 in a build without OpenMP, whose nesting rules it follows). The forces are always
   // summed in the same order, set by fixed blocks of grains (their number depends on the
   // grain count only): on a grain of block c, its own block's contributions, then those of
   // blocks c - 1 down to 0. A thread runs its run of blocks from the last down, adding into
@@ -78,7 +79,8 @@ public:
   std::size_t parallel_threshold = 4000;
   void set_threads(int n);
   int threads() const { return threads_; }
-  // Threads that computed the last forces (1 below the threshold or without OpenMP).
+  // Threads that computed the last forces (1 below the threshold, without OpenMP, or inside an
+  // OpenMP parallel region).
   int threads_used() const { return threads_used_; }
 
 private:
