@@ -190,10 +190,10 @@ void DemSystem::begin_step(double dt) {
     d2m = std::max(d2m, m.d2);
     am = std::max(am, m.coordinate);
   };
-  // The next step's frame, from the velocities it starts from: summed block by block (the
-  // blocks of the last force evaluation), each by the thread that has just drifted it, and
-  // added in block order, so that its bits do not depend on the threads either. (A pass of
-  // its own over all grains, by one thread, would read every line the other has written.)
+  // The next step's frame, from the velocities it starts from: every 16th grain of each block
+  // (the blocks of the last force evaluation), summed by the thread that has just drifted the
+  // block and added in block order, so that its bits do not depend on the threads either.
+  // (A pass of its own, by one thread, would read lines the other has just written.)
   const std::size_t nb =
       block_start_.size() > 1 && block_start_.back() == n ? block_start_.size() - 1 : 0;
   block_velocity_.resize(nb);
@@ -206,17 +206,14 @@ void DemSystem::begin_step(double dt) {
     drift(0, n, v2max, d2max, amax);
   } else {
     // Maxima are exact whatever the order.
-    struct alignas(64) Part {
-      double v2 = 0, d2 = 0, a = 0;
-    };
-    std::vector<Part> part(std::max(threads_, 1));
+    drift_maxima_.assign(std::max(threads_, 1), DriftPart{});
     // The threads' shares are runs of blocks once the blocks have been shared out.
     summed = nb > 0 && block_of_thread_.size() == std::size_t(threads) + 1 &&
              block_of_thread_.back() == static_cast<int>(nb);
     const int members = on_team(threads, [&](int m, int size) {
       for (int t = m; t < threads; t += size) {
         const Range r = thread_range(t, threads, n);
-        Part& q = part[m];
+        DriftPart& q = drift_maxima_[m];
         drift(r.begin, r.end, q.v2, q.d2, q.a);
         if (summed)
           for (int b = block_of_thread_[t]; b < block_of_thread_[t + 1]; ++b)
@@ -224,19 +221,19 @@ void DemSystem::begin_step(double dt) {
       }
     });
     for (int m = 0; m < members; ++m) {
-      v2max = std::max(v2max, part[m].v2);
-      d2max = std::max(d2max, part[m].d2);
-      amax = std::max(amax, part[m].a);
+      v2max = std::max(v2max, drift_maxima_[m].v2);
+      d2max = std::max(d2max, drift_maxima_[m].d2);
+      amax = std::max(amax, drift_maxima_[m].a);
     }
   }
   if (!summed)
     for (std::size_t b = 0; b < nb; ++b)
       sum_block(b);
-  std::array<double, 3> sum = nb > 0 ? std::array<double, 3>{0, 0, 0} : velocity_sum(0, n);
+  std::array<double, 4> sum = nb > 0 ? std::array<double, 4>{0, 0, 0, 0} : velocity_sum(0, n);
   for (const auto& v : block_velocity_)
-    for (int a = 0; a < 3; ++a)
+    for (int a = 0; a < 4; ++a)
       sum[a] += v[a];
-  set_frame(sum[0], sum[1], sum[2], n);
+  set_frame(sum[0], sum[1], sum[2], static_cast<std::size_t>(sum[3]));
   max_speed_ = std::sqrt(v2max);
   filter_margin_ = filter_margin(amax);
   neighbors.set_threads(threads_, parallel_threshold);
@@ -246,19 +243,16 @@ void DemSystem::begin_step(double dt) {
   moved_ = rebuilt ? 0.0 : std::sqrt(d2max) + neighbors.radius_growth();
 }
 
-// Sum of the dashpot velocity estimates of grains [begin, end), in a fixed order.
-std::array<double, 3> DemSystem::velocity_sum(std::size_t begin, std::size_t end) const {
-  const double* __restrict wx = vpx_.data();
-  const double* __restrict wy = vpy_.data();
-  const double* __restrict wz = vpz_.data();
-  double x = 0, y = 0, z = 0;
-#pragma omp simd reduction(+ : x, y, z)
-  for (std::size_t i = begin; i < end; ++i) {
-    x += wx[i];
-    y += wy[i];
-    z += wz[i];
+// Sum of the dashpot velocity estimates of every 16th grain of [begin, end), from begin, and
+// how many were summed. The bulk's velocity needs no more, and the pass stays out of the step.
+std::array<double, 4> DemSystem::velocity_sum(std::size_t begin, std::size_t end) const {
+  double x = 0, y = 0, z = 0, count = 0;
+  for (std::size_t i = begin; i < end; i += 16, ++count) {
+    x += vpx_[i];
+    y += vpy_[i];
+    z += vpz_[i];
   }
-  return {x, y, z};
+  return {x, y, z, count};
 }
 
 // The frame of the filter's reaches: the mean velocity of the grains, from their sum. Any

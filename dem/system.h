@@ -98,8 +98,13 @@ private:
   void share_blocks(int threads);
   void order_joints();
   void set_frame(double sx, double sy, double sz, std::size_t n);
-  std::array<double, 3> velocity_sum(std::size_t begin, std::size_t end) const;
-  std::vector<std::array<double, 3>> block_velocity_; // the frame's sums, per block
+  std::array<double, 4> velocity_sum(std::size_t begin, std::size_t end) const;
+  std::vector<std::array<double, 4>> block_velocity_; // the frame's sums and counts, per block
+  // Each member's maxima of the drift, a cache line each (kept between steps).
+  struct alignas(64) DriftPart {
+    double v2 = 0, d2 = 0, a = 0;
+  };
+  std::vector<DriftPart> drift_maxima_;
   bool joints_ordered() const;
 
   std::vector<double> vpx_, vpy_, vpz_;
