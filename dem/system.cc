@@ -158,6 +158,22 @@ drift_grains(const DriftArrays& g, std::size_t begin, std::size_t end, double dt
   return {v2m, d2m, am};
 }
 
+// The closing half kick of grains [begin, end). A function of its own with unaliased
+// arrays, so that it vectorises (as a loop over the particle set's vectors it did not: the
+// compiler cannot tell them apart); the same operations per grain, the same bits.
+__attribute__((target_clones("avx2", "default"))) void
+kick_grains(double* __restrict vx, double* __restrict vy, double* __restrict vz,
+            const double* __restrict fx, const double* __restrict fy, const double* __restrict fz,
+            const double* __restrict inv_mass, std::size_t begin, std::size_t end, double h) {
+#pragma omp simd
+  for (std::size_t i = begin; i < end; ++i) {
+    const double a = h * inv_mass[i];
+    vx[i] += a * fx[i];
+    vy[i] += a * fy[i];
+    vz[i] += a * fz[i];
+  }
+}
+
 } // namespace
 
 void DemSystem::begin_step(double dt) {
@@ -283,13 +299,6 @@ void DemSystem::order_joints() {
   for (std::size_t b : order)
     sorted.add(joints.i[b], joints.j[b], joints.rest_length[b], joints.stiffness[b]);
   joints = std::move(sorted);
-}
-
-bool DemSystem::joints_ordered() const {
-  for (std::size_t b = 0; b < joints.size(); ++b)
-    if (joints.i[b] > joints.j[b] || (b > 0 && joints.i[b] < joints.i[b - 1]))
-      return false;
-  return true;
 }
 
 // Rounding to float moves a coordinate by at most amax 2^-24 and a reach by 2^-24 of it; the
@@ -427,11 +436,32 @@ void DemSystem::share_blocks(int threads) {
   }
 }
 
+namespace {
+
+// Whether every joint has its lower grain first, in increasing order of that grain: what
+// lets each block of grains own a contiguous range of them. Branch-free, so that the
+// compiler may vectorise it (it does not vectorise a loop that stops at the first fault).
+bool joints_in_order(const JointSet& joints) {
+  const std::size_t m = joints.size();
+  const std::uint32_t* __restrict ji = joints.i.data();
+  const std::uint32_t* __restrict jj = joints.j.data();
+  unsigned bad = 0;
+#pragma omp simd reduction(| : bad)
+  for (std::size_t k = 0; k < m; ++k)
+    bad |= ji[k] > jj[k];
+#pragma omp simd reduction(| : bad)
+  for (std::size_t k = 1; k < m; ++k)
+    bad |= ji[k] < ji[k - 1];
+  return !bad;
+}
+
+} // namespace
+
 ForceTally DemSystem::compute_internal_forces() {
   ParticleSet& p = particles;
   const std::size_t n = p.size();
-  // Checked at every call (one pass over the joints), in case a caller edited them.
-  if (!joints_ordered())
+  // Checked at every call, in case a caller edited them (one vectorised pass).
+  if (!joints_in_order(joints))
     order_joints();
   // Fixed blocks of consecutive grains with about equal numbers of listed pairs fix the order
   // of every sum: the force on a grain of block c is its own block's contributions, then
@@ -542,12 +572,8 @@ void DemSystem::end_step(double dt) {
   ParticleSet& p = particles;
   const double h = 0.5 * dt;
   auto kick = [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
-      const double a = h * p.inv_mass[i];
-      p.vx[i] += a * p.fx[i];
-      p.vy[i] += a * p.fy[i];
-      p.vz[i] += a * p.fz[i];
-    }
+    kick_grains(p.vx.data(), p.vy.data(), p.vz.data(), p.fx.data(), p.fy.data(), p.fz.data(),
+                p.inv_mass.data(), begin, end, h);
   };
   const std::size_t n = p.size();
   const int threads = active_threads(n);

@@ -105,7 +105,6 @@ private:
     double v2 = 0, d2 = 0, a = 0;
   };
   std::vector<DriftPart> drift_maxima_;
-  bool joints_ordered() const;
 
   std::vector<double> vpx_, vpy_, vpz_;
   // Positions from origin_ and r_i + |v_i - frame_| dt in single precision, for the pair

@@ -7,8 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
+#include <tuple>
 #include <utility>
 
 using namespace softimpact::dem;
@@ -390,6 +392,91 @@ TEST(DemSystem, ForceBlocksChangeOnlyTheRoundingOfTheForces) {
   EXPECT_NEAR(fx, 0, 1e-12 * scale * one.particles.size());
   EXPECT_NEAR(fy, 0, 1e-12 * scale * one.particles.size());
   EXPECT_NEAR(fz, 0, 1e-12 * scale * one.particles.size());
+}
+
+TEST(DemSystem, JointsGivenOrEditedOutOfOrderPullAsInOnePass) {
+  // Each block takes the joints whose lower grain it holds, which needs them ordered; joints
+  // given in any order, or edited between evaluations, must still all pull once, as the plain
+  // pass over the whole set computes them (up to the rounding of the sums), on 1 and 2
+  // threads alike.
+  DemSystem base = random_gas(500, 20, 0.0, 23); // no overlaps: joints alone
+  Random rng(5);
+  JointSet scrambled;
+  while (scrambled.size() < 600) {
+    const auto a = static_cast<std::uint32_t>(rng.uniform(0, 500));
+    const auto b = static_cast<std::uint32_t>(rng.uniform(0, 500));
+    const ParticleSet& q = base.particles;
+    const double d = std::hypot(q.x[a] - q.x[b], q.y[a] - q.y[b], q.z[a] - q.z[b]);
+    if (a != b && d < 6)
+      scrambled.add(a, b, 0.9 * d, 2.0); // stretched: every joint pulls
+  }
+  // The joints as a sorted list of (lower grain, higher grain, rest length, stiffness).
+  auto as_ordered_set = [](const JointSet& j) {
+    std::vector<std::tuple<std::uint32_t, std::uint32_t, double, double>> v;
+    for (std::size_t b = 0; b < j.size(); ++b)
+      v.emplace_back(std::min(j.i[b], j.j[b]), std::max(j.i[b], j.j[b]), j.rest_length[b],
+                     j.stiffness[b]);
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  auto one_pass = [](ParticleSet q, const JointSet& j) {
+    q.zero_forces();
+    add_joint_forces(q, j);
+    return q;
+  };
+  auto expect_same_forces = [](const ParticleSet& got, const ParticleSet& want) {
+    double scale = 0;
+    for (std::size_t i = 0; i < want.size(); ++i)
+      scale = std::max({scale, std::abs(want.fx[i]), std::abs(want.fy[i]), std::abs(want.fz[i])});
+    ASSERT_GT(scale, 0.1);
+    for (std::size_t i = 0; i < want.size(); ++i) {
+      ASSERT_NEAR(got.fx[i], want.fx[i], 1e-12 * scale) << "grain " << i;
+      ASSERT_NEAR(got.fy[i], want.fy[i], 1e-12 * scale) << "grain " << i;
+      ASSERT_NEAR(got.fz[i], want.fz[i], 1e-12 * scale) << "grain " << i;
+    }
+  };
+  for (int threads : {1, 2}) {
+    DemSystem s = base;
+    s.joints = scrambled;
+    s.parallel_threshold = 0;
+    s.grains_per_block = 40; // 12 blocks
+    s.set_threads(threads);
+    s.initialise_forces();
+    ASSERT_EQ(s.last_contacts().active, 0u);
+    EXPECT_EQ(s.last_joints().active, scrambled.size()) << threads << " thread(s)";
+    expect_same_forces(s.particles, one_pass(base.particles, scrambled));
+    // Edited in place after the system ordered them, one edit at a time: the last joint
+    // turned round (its lower grains stay in order), the last joint moved first, a joint
+    // moved to the system's first grain.
+    const JointSet ordered = s.joints;
+    for (int edit = 0; edit < 3; ++edit) {
+      JointSet edited = ordered;
+      const std::size_t last = edited.size() - 1;
+      ASSERT_LT(edited.i[last], edited.j[last]);
+      if (edit == 0)
+        std::swap(edited.i[last], edited.j[last]);
+      if (edit == 1) {
+        std::rotate(edited.i.begin(), edited.i.end() - 1, edited.i.end());
+        std::rotate(edited.j.begin(), edited.j.end() - 1, edited.j.end());
+        std::rotate(edited.rest_length.begin(), edited.rest_length.end() - 1,
+                    edited.rest_length.end());
+        std::rotate(edited.stiffness.begin(), edited.stiffness.end() - 1, edited.stiffness.end());
+      }
+      if (edit == 2)
+        edited.i[300] = 0; // below the lower grains of the joints before it
+      s.joints = edited;
+      s.compute_internal_forces();
+      expect_same_forces(s.particles, one_pass(s.particles, edited));
+      // Reordered as documented (blocks own their joints only in that order), and the same
+      // joints.
+      EXPECT_EQ(as_ordered_set(s.joints), as_ordered_set(edited)) << "edit " << edit;
+      for (std::size_t b = 0; b < s.joints.size(); ++b) {
+        ASSERT_LE(s.joints.i[b], s.joints.j[b]) << "edit " << edit << ", joint " << b;
+        if (b > 0)
+          ASSERT_LE(s.joints.i[b - 1], s.joints.i[b]) << "edit " << edit << ", joint " << b;
+      }
+    }
+  }
 }
 
 TEST(Joints, ASlackJointAtZeroLengthPullsWithZero) {
