@@ -2,6 +2,7 @@
 // checks the paper's seven statements (spec/model.md section 7) against our numbers.
 #include "apps/commands.h"
 #include "apps/parameters.h"
+#include "apps/statements.h"
 #include "apps/study.h"
 #include "dem/io.h"
 
@@ -10,8 +11,10 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <initializer_list>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -41,12 +44,16 @@ Shape shape_of(const coupling::ImpactResult& r) {
   return s;
 }
 
-std::string yes_no(bool b) {
-  return b ? "**holds**" : "**does not hold**";
-}
-
-double rel(double a, double b) {
-  return std::abs(a - b) / std::max(std::abs(a), std::abs(b));
+// What the statements read of each test.
+std::map<int, TestMeasures> measures_of(const std::map<int, SummaryRow>& rows,
+                                        const std::map<int, Shape>& shape) {
+  std::map<int, TestMeasures> m;
+  for (const auto& [id, w] : rows) {
+    const coupling::ImpactResult& r = w.result;
+    m[id] = {r.peak_force,   r.t_max,           shape.at(id).pulse,
+             r.contact_time, r.incident_energy, shape.at(id).maxima};
+  }
+  return m;
 }
 
 std::string report(const std::map<int, SummaryRow>& rows, const std::map<int, Shape>& shape,
@@ -54,14 +61,6 @@ std::string report(const std::map<int, SummaryRow>& rows, const std::map<int, Sh
                    const coupling::ImpactParameters& stop, int jobs) {
   std::ostringstream o;
   o << std::setprecision(4);
-  auto has = [&](std::initializer_list<int> ids) {
-    for (int i : ids)
-      if (!rows.count(i))
-        return false;
-    return true;
-  };
-  auto R = [&](int i) -> const coupling::ImpactResult& { return rows.at(i).result; };
-  auto P = [&](int i) { return shape.at(i).pulse; };
 
   o << "# Reproduction of French (2009), Table 1, on a rigid target\n\n"
     << "Written by `softimpact paper`. Every number below comes from this run. Times are in "
@@ -102,125 +101,24 @@ std::string report(const std::map<int, SummaryRow>& rows, const std::map<int, Sh
     << wall_total << " s of wall time, " << jobs << " test(s) at a time.\n\n";
 
   o << "## The paper's statements\n\n";
-  // 1. Oscillations, more with longer contact.
-  if (rows.size() >= 3) {
-    std::vector<std::pair<double, int>> v;
-    for (const auto& [id, s] : shape)
-      v.emplace_back(s.pulse, s.maxima);
-    std::sort(v.begin(), v.end());
-    int concordant = 0, discordant = 0;
-    for (std::size_t a = 0; a < v.size(); ++a)
-      for (std::size_t b = a + 1; b < v.size(); ++b) {
-        if (v[b].second > v[a].second)
-          ++concordant;
-        else if (v[b].second < v[a].second)
-          ++discordant;
-      }
-    const int most = std::max_element(v.begin(), v.end(), [](auto& a, auto& b) {
-                       return a.second < b.second;
-                     })->second;
-    const bool ok = most >= 2 && concordant > discordant;
-    o << "1. *Curves oscillate, more so the longer the contact.* " << yes_no(ok) << ": up to "
-      << most << " maxima per curve; over pairs of tests ordered by pulse length, " << concordant
-      << " pairs have more maxima with the longer pulse, " << discordant << " fewer.\n";
-  }
-  if (has({1, 2, 3})) {
-    const bool shorter = P(1) > P(2) && P(2) > P(3);
-    const bool higher = R(1).peak_force < R(2).peak_force && R(2).peak_force < R(3).peak_force;
-    const double spread = std::max({R(1).t_max, R(2).t_max, R(3).t_max}) -
-                          std::min({R(1).t_max, R(2).t_max, R(3).t_max});
-    const bool same = spread <= window;
-    o << "2. *Faster impact (tests 1, 2, 3): shorter contact, higher peak, same T_max.* "
-      << yes_no(shorter && higher && same) << ": pulse " << P(1) << ", " << P(2) << ", " << P(3)
-      << " (" << (shorter ? "shorter" : "not monotone") << "); peak " << R(1).peak_force << ", "
-      << R(2).peak_force << ", " << R(3).peak_force << " (" << (higher ? "higher" : "not monotone")
-      << "); t_max " << R(1).t_max << ", " << R(2).t_max << ", " << R(3).t_max << " (spread "
-      << spread << (same ? " <= " : " > ") << "one window " << window << ").\n";
-  }
-  if (has({3, 4, 5})) {
-    const bool longer = P(4) < P(5) && P(5) < P(3);
-    const bool higher = R(4).peak_force < R(5).peak_force && R(5).peak_force < R(3).peak_force;
-    const bool later = R(4).t_max < R(5).t_max && R(5).t_max < R(3).t_max;
-    const bool dirac = P(4) < P(5) && P(4) < P(3);
-    o << "3. *Larger bag (tests 4, 5, 3): longer contact, higher peak, later T_max; test 4 near "
-         "a Dirac pulse.* "
-      << yes_no(longer && higher && later && dirac) << ": pulse " << P(4) << ", " << P(5) << ", "
-      << P(3) << "; peak " << R(4).peak_force << ", " << R(5).peak_force << ", " << R(3).peak_force
-      << "; t_max " << R(4).t_max << ", " << R(5).t_max << ", " << R(3).t_max << "; test 4 has "
-      << (dirac ? "the" : "not the") << " shortest pulse of the three.\n";
-  }
-  if (has({1, 6, 4, 7})) {
-    const double a = rel(P(1), P(6)), b = rel(P(4), P(7));
-    o << "4. *Damping does not change the contact duration (1/6, 4/7).* "
-      << yes_no(a < 0.2 && b < 0.2) << " (within 20 %): pulse " << P(1) << " vs " << P(6) << " ("
-      << 100 * a << " %), " << P(4) << " vs " << P(7) << " (" << 100 * b
-      << " %); first-to-last-touch contact " << R(1).contact_time << " vs " << R(6).contact_time
-      << ", " << R(4).contact_time << " vs " << R(7).contact_time << ".\n";
-  }
-  if (has({4, 7}))
-    o << "5. *R = 9, v0 = 0.02: higher peak with low damping.* "
-      << yes_no(R(4).peak_force > R(7).peak_force) << ": " << R(4).peak_force << " (alpha 0.01) vs "
-      << R(7).peak_force << " (alpha 0.9).\n";
-  if (has({1, 6}))
-    o << "6. *R = 23, v0 = 0.005: high damping gives a later T_max and a higher peak.* "
-      << yes_no(R(6).t_max > R(1).t_max && R(6).peak_force > R(1).peak_force) << ": t_max "
-      << R(1).t_max << " (alpha 0.01) vs " << R(6).t_max << " (alpha 0.9); peak " << R(1).peak_force
-      << " vs " << R(6).peak_force << ".\n";
-  if (has({1, 6, 4, 7})) {
-    const double e = rel(R(1).incident_energy, R(4).incident_energy);
-    const double peaks = R(4).peak_force / R(1).peak_force;
-    const double pulses = P(1) / P(4);
-    const bool ok = e < 0.35 && (peaks > 2 || peaks < 0.5 || pulses > 2 || pulses < 0.5);
-    o << "7. *Incident energy alone does not fix the response.* " << yes_no(ok) << ": E_incident "
-      << R(1).incident_energy << " (test 1) vs " << R(4).incident_energy << " (test 4), " << 100 * e
-      << " % apart, yet the peak differs by a factor " << peaks << " and the pulse by a factor "
-      << pulses << ".\n";
-  }
+  for (const Statement& st : paper_statements(measures_of(rows, shape), window))
+    o << st.text << "\n";
   o << "\nA statement that does not hold is reported as such: the model is not tuned to force "
        "it. See docs/reproduction.md for the discussion of the construction choices that govern "
        "each one.\n";
   return o.str();
 }
 
-} // namespace
+// One study: the tests on the scene's bag, side by side `jobs` at a time, with their files,
+// figures and report in dir. Returns each test's row and shape.
+struct Study {
+  std::map<int, SummaryRow> rows;
+  std::map<int, Shape> shapes;
+};
 
-int paper_command(const Args& args) {
-  const Options o(args,
-                  {"--out", "--tests", "--cache-dir", "--dt", "--threads", "--jobs", "--max-steps",
-                   "--target-overlap", "--stop-fraction"},
-                  {"--repulsive-only"}, 0);
-  if (!o.has("--out"))
-    throw UsageError("--out DIR is required (softimpact paper --out DIR)");
-  const std::string dir = o.get("--out");
-  std::vector<int> tests = o.get_int_list("--tests", {1, 2, 3, 4, 5, 6, 7}, 1, 7);
-  std::sort(tests.begin(), tests.end());
-  tests.erase(std::unique(tests.begin(), tests.end()), tests.end());
-  Scene base = default_scene();
-  if (o.has("--cache-dir"))
-    base.cache_directory = o.get("--cache-dir");
-  base.impact.dt = o.get_double("--dt", base.impact.dt, 1e-4, 10);
-  base.threads = static_cast<int>(o.get_whole("--threads", base.threads, 1, 256));
-  // Tests run side by side, one thread each by default: independent runs share nothing, so
-  // each keeps its core's speed and its bits.
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int jobs = std::min<int>(
-      static_cast<int>(o.get_whole("--jobs", std::max(1, cores / base.threads), 1, 64)),
-      static_cast<int>(tests.size()));
-  // The paper stops "after a maximal number of iterations" too: with the paper's rule alone
-  // (--stop-fraction 0), alpha = 0.9 keeps grains stuck to the target for ever
-  // (docs/reproduction.md); 250000 steps is 1.5 times the longest contact that ends by itself.
-  base.impact.max_steps = static_cast<long>(o.get_whole("--max-steps", 250000, 1, 1e9));
-  // A run also stops once its load has died out: windows at or below 1 % of the peak for
-  // Delta T_arret. Below the 2 % that bounds the pulse, so the stop cannot fall inside it.
-  base.impact.stop_force_fraction = o.get_double("--stop-fraction", 0.01, 0, 0.019);
-  if (o.has("--repulsive-only"))
-    base.contact.min_force = 0.0;
-  // How much compaction pressure the carved bag keeps (docs/reproduction.md).
-  base.compaction.target_overlap =
-      o.get_double("--target-overlap", base.compaction.target_overlap, 1e-6, 0.1);
-  steps_per_window_or_throw(base.impact.window, base.impact.dt);
+Study run_study(const Scene& base, const std::vector<int>& tests, int jobs,
+                const std::string& dir) {
   make_directory(dir);
-
   const double t0 = wall_clock();
   const dem::CompactedCube cube = obtain_cube(base, 23.0, true);
   struct Job {
@@ -314,6 +212,179 @@ int paper_command(const Args& args) {
   std::cout << "paper study: " << rows.size() << " tests in " << std::setprecision(3) << total
             << " s (" << jobs << " at a time); wrote " << dir << "/summary.csv, report.md"
             << figures << "\n";
+  return {std::move(rows), std::move(shapes)};
+}
+
+// "mean ± sd" of a spread, to four digits.
+std::string mean_sd(const Spread& s) {
+  std::ostringstream o;
+  o << std::setprecision(4) << s.mean << " ± " << s.sd;
+  return o.str();
+}
+
+// ensemble.csv (one row per seed and test) and ensemble.md: how many seeds each statement
+// holds for, each test's spread over the seeds, and the quantities behind statements 4 and 6
+// seed by seed.
+void write_ensemble(const std::string& dir, const std::vector<int>& seeds,
+                    const std::vector<Study>& studies, double window) {
+  std::vector<std::map<int, TestMeasures>> measures;
+  for (const Study& st : studies)
+    measures.push_back(measures_of(st.rows, st.shapes));
+  dem::write_atomically(dir + "/ensemble.csv", [&](std::ostream& f) {
+    f << "seed,test,peak_force,t_max,pulse,maxima,contact_time,steps,stop\n"
+      << std::setprecision(10);
+    for (std::size_t k = 0; k < seeds.size(); ++k)
+      for (const auto& [id, m] : measures[k]) {
+        const coupling::ImpactResult& r = studies[k].rows.at(id).result;
+        f << seeds[k] << ',' << id << ',' << m.peak << ',' << m.t_max << ',' << m.pulse << ','
+          << m.maxima << ',' << m.contact << ',' << r.steps << ','
+          << (r.stop == coupling::StopReason::max_steps ? "step cap" : to_string(r.stop)) << '\n';
+      }
+  });
+  dem::write_atomically(dir + "/ensemble.md", [&](std::ostream& f) {
+    f << std::setprecision(4);
+    f << "# The paper's statements over an ensemble of bags\n\n"
+      << "Written by `softimpact paper --seeds`. Each seed draws its own grain radii and grid "
+         "jitter, so it compacts its own cube and carves its own bags from it; everything "
+         "else is the paper's scene. Each seed's study (summary, report, figures) is in "
+         "`seed<N>/`. Seeds:";
+    for (int s : seeds)
+      f << ' ' << s;
+    f << ".\n\n| statement | holds for |\n|---|---|\n";
+    std::map<int, int> holds, decided;
+    for (const auto& m : measures)
+      for (const Statement& st : paper_statements(m, window)) {
+        ++decided[st.number];
+        holds[st.number] += st.holds ? 1 : 0;
+      }
+    for (const auto& [number, n] : decided)
+      f << "| " << number << " | " << holds[number] << " of " << n << " seeds |\n";
+    f << "\nPer test, mean ± sample standard deviation over the seeds (times in T_c, forces "
+         "in K_moy r_moy):\n\n| test | peak | t_max | pulse | contact | maxima |\n"
+         "|---|---|---|---|---|---|\n";
+    for (const auto& [id, unused] : measures.front()) {
+      (void)unused;
+      std::vector<double> peak, t_max, pulse, contact, maxima;
+      for (const auto& m : measures) {
+        const TestMeasures& t = m.at(id);
+        peak.push_back(t.peak);
+        t_max.push_back(t.t_max);
+        pulse.push_back(t.pulse);
+        contact.push_back(t.contact);
+        maxima.push_back(t.maxima);
+      }
+      f << "| " << id << " | " << mean_sd(spread_of(peak)) << " | " << mean_sd(spread_of(t_max))
+        << " | " << mean_sd(spread_of(pulse)) << " | " << mean_sd(spread_of(contact)) << " | "
+        << mean_sd(spread_of(maxima)) << " |\n";
+    }
+    auto has = [&](std::initializer_list<int> ids) {
+      for (int i : ids)
+        if (!measures.front().count(i))
+          return false;
+      return true;
+    };
+    if (has({1, 6, 4, 7})) {
+      f << "\n## Statement 4: damping does not change the contact duration\n\n"
+           "Pulse differences, |a - b| / max(a, b); the statement holds when both are below "
+           "20 %.\n\n| seed | pulse 1 / 6 | difference | pulse 4 / 7 | difference |\n"
+           "|---|---|---|---|---|\n";
+      std::vector<double> a16, a47;
+      for (std::size_t k = 0; k < seeds.size(); ++k) {
+        const auto& m = measures[k];
+        a16.push_back(100 * relative_difference(m.at(1).pulse, m.at(6).pulse));
+        a47.push_back(100 * relative_difference(m.at(4).pulse, m.at(7).pulse));
+        f << "| " << seeds[k] << " | " << m.at(1).pulse << " / " << m.at(6).pulse << " | "
+          << a16.back() << " % | " << m.at(4).pulse << " / " << m.at(7).pulse << " | " << a47.back()
+          << " % |\n";
+      }
+      f << "| mean ± sd | | " << mean_sd(spread_of(a16)) << " % | | " << mean_sd(spread_of(a47))
+        << " % |\n";
+    }
+    if (has({1, 6})) {
+      f << "\n## Statement 6: at R = 23, v0 = 0.005, high damping gives a later T_max and a "
+           "higher peak\n\nWindows of "
+        << window
+        << " T_c: a difference of t_max below one window is below the resolution.\n\n"
+           "| seed | t_max 1 | t_max 6 | 6 - 1 | peak 1 | peak 6 | 6 / 1 |\n"
+           "|---|---|---|---|---|---|---|\n";
+      std::vector<double> dt, ratio;
+      for (std::size_t k = 0; k < seeds.size(); ++k) {
+        const auto& m = measures[k];
+        dt.push_back(m.at(6).t_max - m.at(1).t_max);
+        ratio.push_back(m.at(6).peak / m.at(1).peak);
+        f << "| " << seeds[k] << " | " << m.at(1).t_max << " | " << m.at(6).t_max << " | "
+          << dt.back() << " | " << m.at(1).peak << " | " << m.at(6).peak << " | " << ratio.back()
+          << " |\n";
+      }
+      f << "| mean ± sd | | | " << mean_sd(spread_of(dt)) << " | | | " << mean_sd(spread_of(ratio))
+        << " |\n";
+    }
+  });
+}
+
+} // namespace
+
+int paper_command(const Args& args) {
+  const Options o(args,
+                  {"--out", "--tests", "--cache-dir", "--dt", "--threads", "--jobs", "--max-steps",
+                   "--target-overlap", "--stop-fraction", "--seeds"},
+                  {"--repulsive-only"}, 0);
+  if (!o.has("--out"))
+    throw UsageError("--out DIR is required (softimpact paper --out DIR)");
+  const std::string dir = o.get("--out");
+  std::vector<int> tests = o.get_int_list("--tests", {1, 2, 3, 4, 5, 6, 7}, 1, 7);
+  std::sort(tests.begin(), tests.end());
+  tests.erase(std::unique(tests.begin(), tests.end()), tests.end());
+  Scene base = default_scene();
+  if (o.has("--cache-dir"))
+    base.cache_directory = o.get("--cache-dir");
+  base.impact.dt = o.get_double("--dt", base.impact.dt, 1e-4, 10);
+  base.threads = static_cast<int>(o.get_whole("--threads", base.threads, 1, 256));
+  // Tests run side by side, one thread each by default: independent runs share nothing, so
+  // each keeps its core's speed and its bits.
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs = std::min<int>(
+      static_cast<int>(o.get_whole("--jobs", std::max(1, cores / base.threads), 1, 64)),
+      static_cast<int>(tests.size()));
+  // The paper stops "after a maximal number of iterations" too: with the paper's rule alone
+  // (--stop-fraction 0), alpha = 0.9 keeps grains stuck to the target for ever
+  // (docs/reproduction.md); 250000 steps is 1.5 times the longest contact that ends by itself.
+  base.impact.max_steps = static_cast<long>(o.get_whole("--max-steps", 250000, 1, 1e9));
+  // A run also stops once its load has died out: windows at or below 1 % of the peak for
+  // Delta T_arret. Below the 2 % that bounds the pulse, so the stop cannot fall inside it.
+  base.impact.stop_force_fraction = o.get_double("--stop-fraction", 0.01, 0, 0.019);
+  if (o.has("--repulsive-only"))
+    base.contact.min_force = 0.0;
+  // How much compaction pressure the carved bag keeps (docs/reproduction.md).
+  base.compaction.target_overlap =
+      o.get_double("--target-overlap", base.compaction.target_overlap, 1e-6, 0.1);
+  steps_per_window_or_throw(base.impact.window, base.impact.dt);
+  // An ensemble of bags: each seed draws its own radii and grid jitter, so its own cube (and
+  // bags). A bag is chaotic (docs/speed_accuracy.md): a verdict that one bag gives may not
+  // survive another, and the spread over seeds says which ones do.
+  std::vector<int> seeds = o.get_int_list("--seeds", {static_cast<int>(base.grains.seed)}, 0,
+                                          std::numeric_limits<int>::max());
+  for (std::size_t a = 0; a < seeds.size(); ++a)
+    for (std::size_t b = 0; b < a; ++b)
+      if (seeds[a] == seeds[b])
+        throw UsageError("--seeds lists " + std::to_string(seeds[a]) +
+                         " twice (allowed: distinct seeds, each a whole number >= 0)");
+  if (seeds.size() == 1) {
+    base.grains.seed = static_cast<std::uint64_t>(seeds.front());
+    run_study(base, tests, jobs, dir);
+    return 0;
+  }
+  make_directory(dir);
+  std::vector<Study> studies;
+  for (int seed : seeds) {
+    Scene s = base;
+    s.grains.seed = static_cast<std::uint64_t>(seed);
+    std::cerr << "seed " << seed << " (" << studies.size() + 1 << " of " << seeds.size() << ")\n";
+    studies.push_back(run_study(s, tests, jobs, dir + "/seed" + std::to_string(seed)));
+  }
+  write_ensemble(dir, seeds, studies, base.impact.window);
+  std::cout << "ensemble of " << seeds.size() << " bags: wrote " << dir
+            << "/ensemble.md and ensemble.csv (each seed's study in " << dir << "/seed<N>)\n";
   return 0;
 }
 

@@ -107,6 +107,16 @@ TEST(Cli, MissingFileAndBadOptionsFailClearly) {
   r = softimpact("bench --out " + bench_out + " --threads 1,2,2 --no-lammps");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("1,2,2"), std::string::npos) << r.output;
+  // An ensemble lists each seed once; refused before any cube is compacted or directory made.
+  const std::string paper_out = temp_dir("paper_seeds") + "/out";
+  r = softimpact("paper --out " + paper_out + " --seeds 2009,7,2009");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--seeds"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("2009 twice"), std::string::npos) << r.output;
+  r = softimpact("paper --out " + paper_out + " --seeds 3,-1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--seeds"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(paper_out));
   r = softimpact("frobnicate");
   EXPECT_EQ(r.code, 2);
 }
