@@ -58,7 +58,7 @@ std::map<int, TestMeasures> measures_of(const std::map<int, SummaryRow>& rows,
 
 std::string report(const std::map<int, SummaryRow>& rows, const std::map<int, Shape>& shape,
                    double window, const dem::CompactionReport& cube, double wall_total,
-                   const coupling::ImpactParameters& stop, int jobs) {
+                   const coupling::ImpactParameters& stop, int jobs, std::uint64_t seed) {
   std::ostringstream o;
   o << std::setprecision(4);
 
@@ -66,8 +66,10 @@ std::string report(const std::map<int, SummaryRow>& rows, const std::map<int, Sh
     << "Written by `softimpact paper`. Every number below comes from this run. Times are in "
        "T_c, forces in K_moy r_moy, masses in M_moy; windows of "
     << window << " T_c.\n\n";
-  o << "Compacted cube: solid fraction " << cube.core_solid_fraction << " in its core ("
-    << cube.solid_fraction << " over the whole box), " << cube.contacts_per_grain
+  o << "Bag seed " << seed
+    << " (radius draws and grid jitter of the cube). Compacted cube: solid fraction "
+    << cube.core_solid_fraction << " in its core (" << cube.solid_fraction
+    << " over the whole box), " << cube.contacts_per_grain
     << " contacts per grain, mean residual overlap " << cube.mean_overlap << " r_moy, "
     << cube.steps << " compaction steps" << (cube.converged ? "" : " (NOT converged)") << ".\n\n";
   o << "| test | R | v0 | alpha | grains | M_T (ours) | M_T (paper) | diff | E_inc | peak | "
@@ -198,7 +200,8 @@ Study run_study(const Scene& base, const std::vector<int>& tests, int jobs,
   write_summary_csv(dir + "/summary.csv", list);
   const double total = wall_clock() - t0;
   dem::write_atomically(dir + "/report.md", [&](std::ostream& f) {
-    f << report(rows, shapes, base.impact.window, cube.report, total, base.impact, jobs);
+    f << report(rows, shapes, base.impact.window, cube.report, total, base.impact, jobs,
+                base.grains.seed);
   });
   run_plot("plot_paper.py", {dir});
   for (int id : tests)
@@ -375,6 +378,9 @@ int paper_command(const Args& args) {
     return 0;
   }
   make_directory(dir);
+  // An ensemble of an earlier call must not outlive a failure of this one.
+  std::filesystem::remove(dir + "/ensemble.md");
+  std::filesystem::remove(dir + "/ensemble.csv");
   std::vector<Study> studies;
   for (int seed : seeds) {
     Scene s = base;

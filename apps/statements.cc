@@ -4,6 +4,7 @@
 #include <cmath>
 #include <initializer_list>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 #include <utility>
 
@@ -18,8 +19,10 @@ std::string yes_no(bool b) {
 } // namespace
 
 double relative_difference(double a, double b) {
+  // Two zero durations (no contact at all) are not "the same duration": NaN, which fails every
+  // comparison, so a statement that reads it does not hold.
   const double scale = std::max(std::abs(a), std::abs(b));
-  return scale > 0 ? std::abs(a - b) / scale : 0.0;
+  return scale > 0 ? std::abs(a - b) / scale : std::numeric_limits<double>::quiet_NaN();
 }
 
 Spread spread_of(const std::vector<double>& values) {

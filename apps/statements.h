@@ -28,7 +28,8 @@ struct Statement {
 // order. `window` is the window length, the resolution of the T_max comparisons.
 std::vector<Statement> paper_statements(const std::map<int, TestMeasures>& tests, double window);
 
-// |a - b| / max(|a|, |b|): how far apart two durations are, as statement 4 reads it.
+// |a - b| / max(|a|, |b|): how far apart two durations or energies are (statements 4 and 7);
+// NaN when both are zero.
 double relative_difference(double a, double b);
 
 // Mean and sample standard deviation (n - 1; 0 for a single value).

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace softimpact::app;
@@ -25,50 +26,94 @@ std::map<int, TestMeasures> all_hold() {
   return m;
 }
 
-bool verdict(const std::vector<Statement>& s, int number) {
-  for (const Statement& st : s)
-    if (st.number == number)
-      return st.holds;
-  ADD_FAILURE() << "statement " << number << " not decided";
-  return false;
-}
-
 } // namespace
 
-TEST(Statements, EachHoldsOrFailsOnItsOwnMeasures) {
-  const double window = 100;
+// The statements that do not hold.
+std::vector<int> failing(const std::map<int, TestMeasures>& m) {
+  std::vector<int> out;
+  for (const Statement& st : paper_statements(m, 100))
+    if (!st.holds)
+      out.push_back(st.number);
+  return out;
+}
+
+TEST(Statements, EachFailsOnItsOwnMeasuresAlone) {
   auto m = all_hold();
-  const auto s = paper_statements(m, window);
+  const auto s = paper_statements(m, 100);
   ASSERT_EQ(s.size(), 7u);
   for (const Statement& st : s) {
     EXPECT_TRUE(st.holds) << st.text;
     EXPECT_EQ(st.text.rfind(std::to_string(st.number) + ". ", 0), 0u) << st.text;
   }
-  // Statement 4: 1/6 apart by |4500 - x| / 4500; just inside 20 %, then just outside.
-  m[6].pulse = 3700; // 17.8 %
-  EXPECT_TRUE(verdict(paper_statements(m, window), 4));
-  m[6].pulse = 3550; // 21.1 %
-  EXPECT_FALSE(verdict(paper_statements(m, window), 4));
+  using V = std::vector<int>;
+  // 1: no curve with two maxima or more.
+  for (auto& [id, t] : m)
+    t.maxima = 1;
+  EXPECT_EQ(failing(m), V{1});
+  // 1: the maxima fall as the pulse grows (tests by pulse: 7, 4, 5, 3, 2, 6, 1).
   m = all_hold();
-  m[7].pulse = 800; // 4/7: 150 / 800 = 18.8 %
-  EXPECT_TRUE(verdict(paper_statements(m, window), 4));
-  m[7].pulse = 850; // 200 / 850 = 23.5 %
-  EXPECT_FALSE(verdict(paper_statements(m, window), 4));
-  // Statement 6 needs both a later T_max and a higher peak for test 6.
-  m = all_hold();
-  m[6].t_max = 2500; // the same window as test 1: not later
-  EXPECT_FALSE(verdict(paper_statements(m, window), 6));
-  m = all_hold();
-  m[6].peak = 0.029;
-  EXPECT_FALSE(verdict(paper_statements(m, window), 6));
-  // Statement 2's T_max: the same within one window.
+  m[7].maxima = 8;
+  m[4].maxima = 6;
+  m[5].maxima = 3;
+  m[3].maxima = 2;
+  m[2].maxima = 2;
+  m[6].maxima = 1;
+  m[1].maxima = 1;
+  EXPECT_EQ(failing(m), V{1});
+  // 2: T_max spread of tests 1 to 3 just above one window; then a peak out of order.
   m = all_hold();
   m[3].t_max = 2601; // spread 101 > 100
-  EXPECT_FALSE(verdict(paper_statements(m, window), 2));
-  // Statement 5: higher peak with low damping.
+  EXPECT_EQ(failing(m), V{2});
+  m = all_hold();
+  m[2].peak = 0.02;
+  EXPECT_EQ(failing(m), V{2});
+  // 3: test 5's pulse beyond test 3's; then test 5's T_max beyond test 3's.
+  m = all_hold();
+  m[5].pulse = 1350;
+  EXPECT_EQ(failing(m), V{3});
+  m = all_hold();
+  m[5].t_max = 2590;
+  EXPECT_EQ(failing(m), V{3});
+  // 4: 1/6 apart by |4500 - x| / 4500, just inside 20 %, then just outside; the same for 4/7.
+  m = all_hold();
+  m[6].pulse = 3700; // 17.8 %
+  EXPECT_EQ(failing(m), V{});
+  m[6].pulse = 3550; // 21.1 %
+  EXPECT_EQ(failing(m), V{4});
+  m = all_hold();
+  m[7].pulse = 800; // 150 / 800 = 18.8 %
+  EXPECT_EQ(failing(m), V{});
+  m[7].pulse = 850; // 200 / 850 = 23.5 %
+  EXPECT_EQ(failing(m), V{4});
+  // 4: no contact at all in tests 1 and 6 is no evidence for it.
+  m = all_hold();
+  m[1].pulse = m[6].pulse = 0;
+  EXPECT_FALSE(failing(m).empty());
+  EXPECT_NE(std::find(failing(m).begin(), failing(m).end(), 4), failing(m).end());
+  // 5: higher peak with high damping.
   m = all_hold();
   m[7].peak = 0.06;
-  EXPECT_FALSE(verdict(paper_statements(m, window), 5));
+  EXPECT_EQ(failing(m), V{5});
+  // 6: test 6's T_max in the same window as test 1's; then a lower peak.
+  m = all_hold();
+  m[6].t_max = 2500;
+  EXPECT_EQ(failing(m), V{6});
+  m = all_hold();
+  m[6].peak = 0.029;
+  EXPECT_EQ(failing(m), V{6});
+  // 7: incident energies 46 % apart (above 35 %); then responses within a factor 2.
+  m = all_hold();
+  m[4].incident_energy = 1.0;
+  EXPECT_EQ(failing(m), V{7});
+  m = all_hold();
+  m[1].peak = 0.03;
+  m[4].peak = 0.055; // factor 1.83
+  m[1].pulse = 1200; // against 650: factor 1.85
+  m[6].pulse = 1100; // keeps 1/6 within 20 % (8.3 %)
+  m[1].maxima = 1;   // the maxima still grow with the pulse
+  m[6].maxima = 1;
+  const V f = failing(m);
+  EXPECT_NE(std::find(f.begin(), f.end(), 7), f.end());
 }
 
 TEST(Statements, OnlyThoseWhoseTestsRan) {
@@ -94,5 +139,5 @@ TEST(Statements, SpreadIsTheMeanAndTheSampleDeviation) {
   EXPECT_EQ(spread_of({}).n, 0u);
   EXPECT_DOUBLE_EQ(relative_difference(100, 115), 15.0 / 115.0);
   EXPECT_DOUBLE_EQ(relative_difference(115, 100), 15.0 / 115.0);
-  EXPECT_EQ(relative_difference(0, 0), 0.0);
+  EXPECT_TRUE(std::isnan(relative_difference(0, 0)));
 }
