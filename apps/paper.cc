@@ -204,10 +204,14 @@ Study run_study(const Scene& base, const std::vector<int>& tests, int jobs,
                 base.grains.seed);
   });
   run_plot("plot_paper.py", {dir});
+  // Every test's load picture in one call (a start of Python and matplotlib costs 0.8 s).
+  std::vector<std::string> loads;
   for (int id : tests)
-    run_plot("plot_loads.py",
-             {dir + "/test" + std::to_string(id) + "_rings.csv",
-              dir + "/test" + std::to_string(id) + "_loads.png", "test " + std::to_string(id)});
+    for (const std::string& a :
+         {dir + "/test" + std::to_string(id) + "_rings.csv",
+          dir + "/test" + std::to_string(id) + "_loads.png", "test " + std::to_string(id)})
+      loads.push_back(a);
+  run_plot("plot_loads.py", loads);
   std::string figures;
   for (const char* f : {"fig3a.png", "fig3b.png", "fig4.png"})
     if (std::filesystem::exists(dir + "/" + f))

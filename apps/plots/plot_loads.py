@@ -1,7 +1,8 @@
 """Space-time picture of the load on the target: window-averaged force per ring around the
 impact axis, against time.
 
-usage: plot_loads.py RINGS_CSV OUT_PNG TITLE
+usage: plot_loads.py RINGS_CSV OUT_PNG TITLE [RINGS_CSV OUT_PNG TITLE ...]
+(several pictures in one call: one start of Python and matplotlib for all)
 """
 import csv
 import os
@@ -38,10 +39,13 @@ def main(path, out, title):
     fig.tight_layout()
     tmp = out + ".tmp.png"
     fig.savefig(tmp, dpi=110)
+    plt.close(fig)
     os.replace(tmp, out)
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 4:
+    args = sys.argv[1:]
+    if not args or len(args) % 3:
         sys.exit(__doc__)
-    main(*sys.argv[1:])
+    for k in range(0, len(args), 3):
+        main(*args[k:k + 3])
