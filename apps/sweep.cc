@@ -8,9 +8,13 @@
 #include "dem/random.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <iomanip>
 #include <iostream>
+#include <mutex>
+#include <thread>
 
 namespace softimpact::app {
 
@@ -39,7 +43,7 @@ struct Point {
 } // namespace
 
 int sweep_command(const Args& args) {
-  const Options o(args, {"--out", "--test", "--dt", "--cache-dir", "--threads"}, {}, 0);
+  const Options o(args, {"--out", "--test", "--dt", "--cache-dir", "--threads", "--jobs"}, {}, 0);
   if (!o.has("--out"))
     throw UsageError("--out DIR is required");
   const int test = static_cast<int>(o.get_whole("--test", 4, 1, 7));
@@ -54,51 +58,90 @@ int sweep_command(const Args& args) {
   s.threads = static_cast<int>(o.get_whole("--threads", s.threads, 1, 256));
   for (double dt : dts)
     steps_per_window_or_throw(s.impact.window, dt);
+  // Runs side by side, one per core at most: each point's wall time then includes sharing the
+  // machine with the others (on this VM two runs at once keep 80 to 99 % of their speed
+  // alone, docs/performance.md), so the default keeps every run alone.
+  const int jobs = static_cast<int>(o.get_whole("--jobs", 1, 1, 64));
   const std::string dir = o.get("--out");
   make_directory(dir);
   const dem::CompactedCube cube = obtain_cube(s, 23.0, true);
   const dem::Impactor bag = obtain_impactor(s, &cube);
 
+  // The points, and the finest step once more from positions moved by a random 1e-6 r_moy
+  // (the size of the position error of a good step): how far two equally exact runs drift
+  // apart, since a bag of grains is chaotic. No time step can do better than that floor.
   std::vector<Point> pts;
-  for (double dt : dts) {
-    Scene si = s;
-    si.impact.dt = dt;
-    Point p{dt, "ok", {}, ""};
-    try {
-      p.r = run_impact(si, bag, dir, RunFiles{false, false, ""}, "dt " + std::to_string(dt));
-    } catch (const coupling::BlowUpError& e) {
-      p.status = "diverged";
-      p.why = e.what();
-    }
-    std::cerr << "dt " << dt << ": " << p.status << (p.why.empty() ? "" : " (" + p.why + ")")
-              << ", " << p.r.wall_seconds << " s\n";
-    pts.push_back(std::move(p));
-  }
-  if (pts.front().status != "ok")
-    throw std::runtime_error("the finest time step diverged: no reference");
-  const auto& ref = pts.front().r.window_force;
-  // The loading phase: up to the reference's peak window.
-  const std::size_t loading = std::max_element(ref.begin(), ref.end()) - ref.begin() + 1;
-  // A bag of grains is chaotic: moving every grain by a random 1e-6 r_moy (the size of the
-  // position error of a good step), at the finest step, shows how far two equally exact runs
-  // drift apart. No time step can do better than that floor.
-  double floor_all = 0, floor_loading = 0;
+  for (double dt : dts)
+    pts.push_back({dt, "ok", {}, ""});
+  dem::Impactor nudged = bag;
   {
-    Scene si = s;
-    si.impact.dt = dts.front();
-    dem::Impactor nudged = bag;
     dem::Random rng(12345);
     for (std::size_t i = 0; i < nudged.particles.size(); ++i) {
       nudged.particles.x[i] += 1e-6 * rng.uniform(-1, 1);
       nudged.particles.y[i] += 1e-6 * rng.uniform(-1, 1);
       nudged.particles.z[i] += 1e-6 * rng.uniform(-1, 1);
     }
-    const auto r = run_impact(si, nudged, dir, RunFiles{false, false, ""}, "perturbed");
-    floor_all = relative_l2(r.window_force, ref);
-    floor_loading = relative_l2(r.window_force, ref, loading);
-    std::cerr << "perturbed reference: history " << floor_all << ", loading " << floor_loading
-              << "\n";
   }
+  coupling::ImpactResult perturbed;
+  // Jobs: the points from the finest (the longest) down, and the perturbed run second, so that
+  // the two longest runs start first.
+  std::vector<int> order; // point index, or -1 for the perturbed run
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    order.push_back(static_cast<int>(k));
+    if (k == 0)
+      order.push_back(-1);
+  }
+  std::atomic<std::size_t> next{0};
+  std::mutex log;
+  std::vector<std::exception_ptr> errors(order.size());
+  auto worker = [&] {
+    for (std::size_t k; (k = next++) < order.size();) {
+      try {
+        Scene si = s;
+        if (order[k] < 0) {
+          si.impact.dt = dts.front();
+          perturbed =
+              run_impact(si, nudged, dir, RunFiles{false, false, "", jobs == 1}, "perturbed");
+          continue;
+        }
+        Point& p = pts[order[k]];
+        si.impact.dt = p.dt;
+        try {
+          p.r = run_impact(si, bag, dir, RunFiles{false, false, "", jobs == 1},
+                           "dt " + std::to_string(p.dt));
+        } catch (const coupling::BlowUpError& e) {
+          p.status = "diverged";
+          p.why = e.what();
+        }
+        std::lock_guard<std::mutex> lock(log);
+        std::cerr << "dt " << p.dt << ": " << p.status << (p.why.empty() ? "" : " (" + p.why + ")")
+                  << ", " << p.r.wall_seconds << " s\n";
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  try {
+    for (int t = 1; t < jobs && t < static_cast<int>(order.size()); ++t)
+      pool.emplace_back(worker);
+  } catch (...) { // no more threads: the ones started and this one finish the work
+  }
+  worker();
+  for (std::thread& t : pool)
+    t.join();
+  if (pts.front().status != "ok")
+    throw std::runtime_error("the finest time step diverged: no reference");
+  for (const std::exception_ptr& e : errors)
+    if (e)
+      std::rethrow_exception(e);
+  const auto& ref = pts.front().r.window_force;
+  // The loading phase: up to the reference's peak window.
+  const std::size_t loading = std::max_element(ref.begin(), ref.end()) - ref.begin() + 1;
+  const double floor_all = relative_l2(perturbed.window_force, ref);
+  const double floor_loading = relative_l2(perturbed.window_force, ref, loading);
+  std::cerr << "perturbed reference: history " << floor_all << ", loading " << floor_loading
+            << "\n";
   dem::write_atomically(dir + "/sweep.csv", [&](std::ostream& f) {
     f << "test,dt,status,error,loading_error,peak_error,wall_seconds,steps,peak_force,"
          "contact_time,critical_dt_estimate,chaos_floor,chaos_floor_loading\n"

@@ -117,6 +117,11 @@ TEST(Cli, MissingFileAndBadOptionsFailClearly) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("--seeds"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(paper_out));
+  const std::string sweep_out = temp_dir("sweep_jobs") + "/out";
+  r = softimpact("sweep --out " + sweep_out + " --jobs 0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--jobs"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(sweep_out));
   r = softimpact("frobnicate");
   EXPECT_EQ(r.code, 2);
 }
