@@ -58,8 +58,9 @@ int sweep_command(const Args& args) {
   s.threads = static_cast<int>(o.get_whole("--threads", s.threads, 1, 256));
   for (double dt : dts)
     steps_per_window_or_throw(s.impact.window, dt);
-  // Runs side by side, one per core at most: each point's wall time then includes sharing the
-  // machine with the others (on this VM two runs at once keep 80 to 99 % of their speed
+  // Runs side by side, --jobs at a time (one thread each by default; jobs times threads above
+  // the cores oversubscribes them): each point's wall time then includes sharing the machine
+  // with the others (on this VM two runs at once keep 80 to 99 % of their speed
   // alone, docs/performance.md), so the default keeps every run alone.
   const int jobs = static_cast<int>(o.get_whole("--jobs", 1, 1, 64));
   const std::string dir = o.get("--out");
@@ -92,6 +93,9 @@ int sweep_command(const Args& args) {
       order.push_back(-1);
   }
   std::atomic<std::size_t> next{0};
+  // Whether the finest run diverged (then there is no reference, and the perturbed run, when
+  // it has not started yet, is skipped).
+  std::atomic<bool> finest_diverged{false};
   std::mutex log;
   std::vector<std::exception_ptr> errors(order.size());
   auto worker = [&] {
@@ -99,6 +103,8 @@ int sweep_command(const Args& args) {
       try {
         Scene si = s;
         if (order[k] < 0) {
+          if (finest_diverged)
+            continue;
           si.impact.dt = dts.front();
           perturbed =
               run_impact(si, nudged, dir, RunFiles{false, false, "", jobs == 1}, "perturbed");
@@ -112,6 +118,8 @@ int sweep_command(const Args& args) {
         } catch (const coupling::BlowUpError& e) {
           p.status = "diverged";
           p.why = e.what();
+          if (order[k] == 0)
+            finest_diverged = true;
         }
         std::lock_guard<std::mutex> lock(log);
         std::cerr << "dt " << p.dt << ": " << p.status << (p.why.empty() ? "" : " (" + p.why + ")")

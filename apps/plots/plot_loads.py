@@ -47,5 +47,13 @@ if __name__ == "__main__":
     args = sys.argv[1:]
     if not args or len(args) % 3:
         sys.exit(__doc__)
+    # A picture that fails leaves the others to be drawn, and says which one it was.
+    failed = []
     for k in range(0, len(args), 3):
-        main(*args[k:k + 3])
+        try:
+            main(*args[k:k + 3])
+        except Exception as e:  # noqa: BLE001
+            print("plot_loads.py: %s: %s" % (args[k], e), file=sys.stderr)
+            failed.append(args[k + 1])
+    if failed:
+        sys.exit("plot_loads.py: not drawn: " + ", ".join(failed))
