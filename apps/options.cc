@@ -54,12 +54,23 @@ std::string Options::get(const std::string& name, const std::string& fallback) c
   return out;
 }
 
+// A bound as a user typed it: whole numbers in full (2147483647, not 2.14748e+09).
+static std::string bound_text(double b) {
+  std::ostringstream o;
+  if (b == std::floor(b) && std::abs(b) < 9.0e15)
+    o << static_cast<long long>(b);
+  else
+    o << b;
+  return o.str();
+}
+
 static double parse_number(const std::string& name, const std::string& s, double lo, double hi) {
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
   if (s.empty() || *end != '\0' || !std::isfinite(v) || v < lo || v > hi) {
     std::ostringstream o;
-    o << "option " << name << ": '" << s << "' is not a number in [" << lo << ", " << hi << "]";
+    o << "option " << name << ": '" << s << "' is not a number in [" << bound_text(lo) << ", "
+      << bound_text(hi) << "]";
     throw UsageError(o.str());
   }
   return v;

@@ -116,6 +116,7 @@ TEST(Cli, MissingFileAndBadOptionsFailClearly) {
   r = softimpact("paper --out " + paper_out + " --seeds 3,-1");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("--seeds"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("[0, 2147483647]"), std::string::npos) << r.output; // whole bounds
   EXPECT_FALSE(fs::exists(paper_out));
   const std::string sweep_out = temp_dir("sweep_jobs") + "/out";
   r = softimpact("sweep --out " + sweep_out + " --jobs 0");
