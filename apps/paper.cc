@@ -7,7 +7,6 @@
 #include "dem/io.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <exception>
 #include <filesystem>
@@ -42,6 +41,11 @@ Shape shape_of(const coupling::ImpactResult& r) {
       ++s.maxima;
   }
   return s;
+}
+
+// How a run ended, as the report and the ensemble print it.
+std::string stop_label(const coupling::ImpactResult& r) {
+  return r.stop == coupling::StopReason::max_steps ? "step cap" : to_string(r.stop);
 }
 
 // What the statements read of each test.
@@ -83,8 +87,7 @@ std::string report(const std::map<int, SummaryRow>& rows, const std::map<int, Sh
       << 100 * (r.total_mass / t.mass - 1) << std::noshowpos << " % | " << r.incident_energy
       << " | " << r.peak_force << " | " << r.t_max << " | " << r.contact_time << " | "
       << shape.at(id).pulse << " | " << shape.at(id).maxima << " | " << r.rebound_velocity << " | "
-      << (r.stop == coupling::StopReason::max_steps ? "step cap" : to_string(r.stop)) << " | "
-      << r.wall_seconds << " |\n";
+      << stop_label(r) << " | " << r.wall_seconds << " |\n";
   }
   o << "\nDefinitions: *peak* is the largest window force; *t_max* runs from the first contact "
        "to the end of that window; *contact* runs from the first to the last step with any "
@@ -155,12 +158,10 @@ Study run_study(const Scene& base, const std::vector<int>& tests, int jobs,
   };
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return cost(a) > cost(b); });
-  std::atomic<std::size_t> next{0};
   std::mutex log;
-  auto worker = [&] {
-    for (std::size_t k; (k = next++) < order.size();) {
-      Job& j = work[order[k]];
-      try {
+  const std::vector<std::exception_ptr> errors =
+      run_side_by_side(jobs, order.size(), [&](std::size_t k) {
+        Job& j = work[order[k]];
         const std::string label = "test " + std::to_string(j.id);
         j.row.result = run_impact(
             j.scene, j.bag, dir,
@@ -171,20 +172,9 @@ Study run_study(const Scene& base, const std::vector<int>& tests, int jobs,
           std::cerr << label << ": " << j.row.result.steps << " steps, "
                     << j.row.result.wall_seconds << " s\n";
         }
-      } catch (...) {
-        j.error = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  try {
-    for (int t = 1; t < jobs; ++t)
-      pool.emplace_back(worker);
-  } catch (...) { // no more threads: the ones started and this one finish the work
-  }
-  worker();
-  for (std::thread& t : pool)
-    t.join();
+      });
+  for (std::size_t k = 0; k < order.size(); ++k)
+    work[order[k]].error = errors[k];
   std::map<int, SummaryRow> rows;
   std::map<int, Shape> shapes;
   for (Job& j : work) {
@@ -244,8 +234,7 @@ void write_ensemble(const std::string& dir, const std::vector<int>& seeds,
       for (const auto& [id, m] : measures[k]) {
         const coupling::ImpactResult& r = studies[k].rows.at(id).result;
         f << seeds[k] << ',' << id << ',' << m.peak << ',' << m.t_max << ',' << m.pulse << ','
-          << m.maxima << ',' << m.contact << ',' << r.steps << ','
-          << (r.stop == coupling::StopReason::max_steps ? "step cap" : to_string(r.stop)) << '\n';
+          << m.maxima << ',' << m.contact << ',' << r.steps << ',' << stop_label(r) << '\n';
       }
   });
   dem::write_atomically(dir + "/ensemble.md", [&](std::ostream& f) {

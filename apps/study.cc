@@ -4,6 +4,7 @@
 #include "dem/io.h"
 #include "dem/system.h"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <iomanip>
 #include <iostream>
 #include <sstream>
+#include <thread>
 #include <unistd.h>
 
 namespace softimpact::app {
@@ -279,6 +281,31 @@ static std::string executable_dir() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   return ec ? std::string(".") : exe.parent_path().string();
+}
+
+std::vector<std::exception_ptr> run_side_by_side(int jobs, std::size_t count,
+                                                 const std::function<void(std::size_t)>& job) {
+  std::vector<std::exception_ptr> errors(count);
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t k; (k = next++) < count;) {
+      try {
+        job(k);
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  try {
+    for (int t = 1; t < jobs && static_cast<std::size_t>(t) < count; ++t)
+      pool.emplace_back(worker);
+  } catch (...) { // no more threads: the ones started and this one finish the work
+  }
+  worker();
+  for (std::thread& t : pool)
+    t.join();
+  return errors;
 }
 
 bool run_plot(const std::string& name, const std::vector<std::string>& args) {

@@ -5,8 +5,10 @@
 #include "coupling/impact_run.h"
 #include "dem/impactor_builder.h"
 
+#include <exception>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace softimpact::app {
 
@@ -63,6 +65,12 @@ void print_summary(const SummaryRow& row, const PhysicalScales& units);
 
 // Seconds on a monotonic clock.
 double wall_clock();
+
+// Runs job(0), ..., job(count - 1), up to `jobs` at a time (this thread and jobs - 1 more, or
+// fewer if no more threads can be had), taking them in index order. Returns what each job
+// threw (null for those that did not), once all are done.
+std::vector<std::exception_ptr> run_side_by_side(int jobs, std::size_t count,
+                                                 const std::function<void(std::size_t)>& job);
 // Throws UsageError unless the force window is a whole number of time steps.
 void steps_per_window_or_throw(double window, double dt);
 

@@ -14,7 +14,6 @@
 #include <iomanip>
 #include <iostream>
 #include <mutex>
-#include <thread>
 
 namespace softimpact::app {
 
@@ -92,23 +91,20 @@ int sweep_command(const Args& args) {
     if (k == 0)
       order.push_back(-1);
   }
-  std::atomic<std::size_t> next{0};
   // Whether the finest run diverged (then there is no reference, and the perturbed run, when
   // it has not started yet, is skipped).
   std::atomic<bool> finest_diverged{false};
   std::mutex log;
-  std::vector<std::exception_ptr> errors(order.size());
-  auto worker = [&] {
-    for (std::size_t k; (k = next++) < order.size();) {
-      try {
+  const std::vector<std::exception_ptr> errors =
+      run_side_by_side(jobs, order.size(), [&](std::size_t k) {
         Scene si = s;
         if (order[k] < 0) {
           if (finest_diverged)
-            continue;
+            return;
           si.impact.dt = dts.front();
           perturbed =
               run_impact(si, nudged, dir, RunFiles{false, false, "", jobs == 1}, "perturbed");
-          continue;
+          return;
         }
         Point& p = pts[order[k]];
         si.impact.dt = p.dt;
@@ -124,20 +120,7 @@ int sweep_command(const Args& args) {
         std::lock_guard<std::mutex> lock(log);
         std::cerr << "dt " << p.dt << ": " << p.status << (p.why.empty() ? "" : " (" + p.why + ")")
                   << ", " << p.r.wall_seconds << " s\n";
-      } catch (...) {
-        errors[k] = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  try {
-    for (int t = 1; t < jobs && t < static_cast<int>(order.size()); ++t)
-      pool.emplace_back(worker);
-  } catch (...) { // no more threads: the ones started and this one finish the work
-  }
-  worker();
-  for (std::thread& t : pool)
-    t.join();
+      });
   if (pts.front().status != "ok")
     throw std::runtime_error("the finest time step diverged: no reference");
   for (const std::exception_ptr& e : errors)
