@@ -25,13 +25,6 @@ int default_threads() {
   return 1;
 }
 
-double PhysicalScales::time() const {
-  return std::sqrt(mass / stiffness);
-}
-double PhysicalScales::force() const {
-  return stiffness * length;
-}
-
 namespace {
 
 constexpr double big = std::numeric_limits<double>::max();
@@ -111,8 +104,24 @@ void declare(ParameterHandler& prm) {
                     "cap on the impact steps");
   prm.declare_entry("Output directory", d.output_directory, Patterns::Anything(),
                     "where the run writes its files");
-  prm.declare_entry("Target", d.target, Patterns::Selection("rigid plane"),
-                    "what the bag hits (the deal.II plate joins with the coupling issue)");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Target");
+  prm.declare_entry("Type", d.target.type,
+                    Patterns::Selection("rigid plane|spring mass|modal plate|plate"),
+                    "what the bag hits: the paper's rigid plane z = 0, a plane on a spring and "
+                    "mass (the plate's first mode), the plate's modes below the plate file's "
+                    "cut-off with the static correction, or the full deal.II plate (the last "
+                    "three need Units)");
+  prm.declare_entry("Plate file", "", Patterns::Anything(),
+                    "the plate's parameter file (softimpact plate --print-parameters); empty: "
+                    "the default composite coupon");
+  prm.declare_entry("Spring stiffness", "0", Patterns::Double(0, big),
+                    "spring mass: k in N/m; 0: the plate's static centre stiffness");
+  prm.declare_entry("Spring mass", "0", Patterns::Double(0, big),
+                    "spring mass: m in kg; 0: k / (2 pi f1)^2, f1 the plate's first frequency");
+  prm.declare_entry("Coupling rate", "1", Patterns::Integer(1, 100000),
+                    "DEM steps per step of the target (the plate's step is this many DEM steps)");
   prm.leave_subsection();
 
   prm.enter_subsection("Load map");
@@ -181,7 +190,13 @@ Scene extract(ParameterHandler& prm) {
   s.impact.stop_force_fraction = prm.get_double("Stop force fraction");
   s.impact.max_steps = prm.get_integer("Max steps");
   s.output_directory = prm.get("Output directory");
-  s.target = prm.get("Target");
+  prm.leave_subsection();
+  prm.enter_subsection("Target");
+  s.target.type = prm.get("Type");
+  s.target.plate_file = prm.get("Plate file");
+  s.target.spring_stiffness = prm.get_double("Spring stiffness");
+  s.target.spring_mass = prm.get_double("Spring mass");
+  s.target.rate = prm.get_integer("Coupling rate");
   prm.leave_subsection();
   prm.enter_subsection("Load map");
   s.loads.ring_width = prm.get_double("Ring width");
@@ -216,6 +231,9 @@ void cross_check(const Scene& s, const std::string& where) {
   const int set = (s.units.length > 0) + (s.units.mass > 0) + (s.units.stiffness > 0);
   if (set != 0 && set != 3)
     fail("Units: set all of Length, Mass and Stiffness (> 0) or none of them");
+  if (s.target.type != "rigid plane" && set != 3)
+    fail("Target/Type = " + s.target.type +
+         " needs the physical units: set Units/Length, Mass and Stiffness (> 0)");
   if (s.particles_file.empty() != s.joints_file.empty())
     fail("Impactor/Particles file and Joints file go together: set both or neither");
 }

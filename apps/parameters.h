@@ -3,6 +3,8 @@
 // lives here, outside dem/, so the DEM core never sees deal.II.
 #include "coupling/impact_run.h"
 #include "coupling/load_map.h"
+#include "coupling/physical_scales.h"
+#include "coupling/target_choice.h"
 #include "dem/forces.h"
 #include "dem/impactor_builder.h"
 
@@ -17,14 +19,7 @@ struct UsageError : std::runtime_error {
 };
 
 // Optional physical scales; all zero for a non-dimensional run.
-struct PhysicalScales {
-  double length = 0;    // r_moy [m]
-  double mass = 0;      // M_moy [kg]
-  double stiffness = 0; // K_moy [N/m]
-  bool active() const { return length > 0; }
-  double time() const;  // T_c [s]
-  double force() const; // K_moy r_moy [N]
-};
+using coupling::PhysicalScales;
 
 struct Scene {
   dem::GrainParameters grains;
@@ -37,7 +32,7 @@ struct Scene {
   std::string particles_file, joints_file; // load a bag instead of building one
   std::string cache_directory;             // empty: $SOFTIMPACT_CACHE or ~/.cache/softimpact
   std::string output_directory = "softimpact-out";
-  std::string target = "rigid plane";
+  coupling::TargetChoice target;
   int threads = 1; // set from --threads; the results do not depend on it
 };
 

@@ -15,6 +15,11 @@ Scene scene_from(const Options& o) {
 }
 
 void check_scene_files(const Scene& s) {
+  try {
+    coupling::check_target(s.target);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
   if (!s.particles_file.empty()) {
     // Read now so that a bad file fails before any output is made.
     const auto p = dem::read_particles_csv(s.particles_file);

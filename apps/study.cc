@@ -1,6 +1,6 @@
 #include "apps/study.h"
 
-#include "coupling/rigid_plane.h"
+#include "coupling/target_choice.h"
 #include "dem/io.h"
 #include "dem/system.h"
 
@@ -190,11 +190,23 @@ void write_force_csv(const std::string& path, const coupling::ImpactResult& r) {
 
 void write_energy_csv(const std::string& path, const coupling::ImpactResult& r) {
   dem::write_atomically(path, [&](std::ostream& o) {
-    o << "t,kinetic,contact_elastic,joint_elastic,target_elastic,dissipated,total\n"
+    o << "t,kinetic,contact_elastic,joint_elastic,target_elastic,dissipated,target_kinetic,"
+         "target_strain,target_work,total\n"
       << std::setprecision(12);
     for (const auto& l : r.ledger)
       o << l.t << ',' << l.kinetic << ',' << l.contact_elastic << ',' << l.joint_elastic << ','
-        << l.target_elastic << ',' << l.dissipated << ',' << l.total() << '\n';
+        << l.target_elastic << ',' << l.dissipated << ',' << l.target_kinetic << ','
+        << l.target_strain << ',' << l.target_work << ',' << l.total() << '\n';
+  });
+}
+
+void write_deflection_csv(const std::string& path,
+                          const std::vector<std::array<double, 2>>& deflection,
+                          const PhysicalScales& u) {
+  dem::write_atomically(path, [&](std::ostream& o) {
+    o << "t,w,t_s,w_m\n" << std::setprecision(10);
+    for (const auto& d : deflection)
+      o << d[0] << ',' << d[1] << ',' << d[0] * u.time() << ',' << d[1] * u.length << '\n';
   });
 }
 
@@ -244,8 +256,25 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
   sys.joints = bag.joints;
   sys.model = s.contact;
   sys.set_threads(s.threads);
-  coupling::RigidPlane plane;
-  coupling::ImpactRun run(sys, plane, s.impact, s.carve.radius);
+  std::unique_ptr<coupling::BuiltTarget> target;
+  try {
+    target = coupling::build_target(s.target, s.units, s.impact.dt);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  coupling::ImpactRun run(sys, target->target(), s.impact, s.carve.radius);
+  // The deflection under the impact point, at the target's steps (every 10 DEM steps at most).
+  std::vector<std::array<double, 2>> deflection;
+  if (coupling::ElasticTarget* e = target->elastic()) {
+    if (files.progress)
+      std::cout << "target: " << target->describe() << "\n";
+    const long every = std::max(10L, e->exchange_period());
+    run.set_step_observer(
+        [&deflection, e, every, dt = s.impact.dt](long n, const coupling::TargetStep&) {
+          if (n % every == 0)
+            deflection.push_back({{n * dt, e->centre_deflection()}});
+        });
+  }
 
   coupling::LoadMapParameters lp = s.loads;
   const double extent = s.carve.radius + s.carve.shell_half_width;
@@ -268,6 +297,8 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
   line.finish();
   if (files.force)
     write_force_csv(dir + "/" + files.prefix + "force.csv", r);
+  if (!deflection.empty())
+    write_deflection_csv(dir + "/" + files.prefix + "deflection.csv", deflection, s.units);
   if (files.loads) {
     dem::write_atomically(dir + "/" + files.prefix + "rings.csv",
                           [&](std::ostream& o) { map.write_rings_csv(o); });

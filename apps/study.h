@@ -5,6 +5,7 @@
 #include "coupling/impact_run.h"
 #include "dem/impactor_builder.h"
 
+#include <array>
 #include <exception>
 #include <functional>
 #include <string>
@@ -51,6 +52,10 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
 void write_force_csv(const std::string& path, const coupling::ImpactResult& r);
 // energy.csv: the ledger samples.
 void write_energy_csv(const std::string& path, const coupling::ImpactResult& r);
+// t and the downward deflection under the impact point, in T_c and r_moy, then in s and m.
+void write_deflection_csv(const std::string& path,
+                          const std::vector<std::array<double, 2>>& deflection,
+                          const PhysicalScales& units);
 
 struct SummaryRow {
   int test = 0;

@@ -1,5 +1,14 @@
 # The coupling layer: the target interface, the rigid plane, the impact run and the load map.
 # Plain C++ like dem/; the deal.II plate adapter joins when fem/ offers it.
-add_library(softimpact_coupling STATIC rigid_plane.cc load_map.cc impact_run.cc)
+add_library(softimpact_coupling STATIC rigid_plane.cc load_map.cc impact_run.cc physical_scales.cc
+            interface_mesh.cc spring_mass.cc elastic_target.cc)
 target_link_libraries(softimpact_coupling PUBLIC softimpact_dem)
 target_compile_options(softimpact_coupling PRIVATE ${SOFTIMPACT_WARNINGS})
+
+# The deal.II plate as a deformable target: only this library links fem/ (through its
+# deal.II-free plate_model.h), so the rest of coupling/ builds without deal.II.
+if(TARGET softimpact_fem)
+  add_library(softimpact_coupling_plate STATIC plate_body.cc target_choice.cc)
+  target_link_libraries(softimpact_coupling_plate softimpact_coupling softimpact_fem)
+  target_compile_options(softimpact_coupling_plate PRIVATE ${SOFTIMPACT_WARNINGS})
+endif()

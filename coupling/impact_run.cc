@@ -1,5 +1,6 @@
 #include "coupling/impact_run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -21,6 +22,9 @@ const char* to_string(StopReason r) {
 ImpactRun::ImpactRun(dem::DemSystem& system, Target& target, const ImpactParameters& p,
                      double bag_radius)
     : sys_(system), target_(target), p_(p), bag_radius_(bag_radius) {
+  // The ledger samples the target where its own integrator has a state: at its steps.
+  const long period = std::max(1L, target.exchange_period());
+  check_every_ = (p.check_every + period - 1) / period * period;
   auto need = [](bool ok, const std::string& what) {
     if (!ok)
       throw std::invalid_argument(what);
@@ -44,6 +48,7 @@ ImpactRun::ImpactRun(dem::DemSystem& system, Target& target, const ImpactParamet
       << " or allow it explicitly (Allow unstable time step = true) to study the failure";
     throw std::invalid_argument(o.str());
   }
+  target_.prepare(p.dt);
 }
 
 void ImpactRun::place_and_launch() {
@@ -58,12 +63,17 @@ void ImpactRun::place_and_launch() {
 }
 
 LedgerSample ImpactRun::sample(double t, double dissipated) const {
-  return {t,
-          dem::kinetic_energy(sys_.particles),
-          sys_.last_contacts().elastic_energy,
-          sys_.last_joints().elastic_energy,
-          target_step_.tally.elastic_energy,
-          dissipated};
+  const TargetEnergy e = target_.energy();
+  LedgerSample s{t,
+                 dem::kinetic_energy(sys_.particles),
+                 sys_.last_contacts().elastic_energy,
+                 sys_.last_joints().elastic_energy,
+                 target_step_.tally.elastic_energy,
+                 dissipated};
+  s.target_kinetic = e.kinetic;
+  s.target_strain = e.strain;
+  s.target_work = e.work_received;
+  return s;
 }
 
 void ImpactRun::blow_up(long step, double t, const std::string& what) const {
@@ -72,6 +82,98 @@ void ImpactRun::blow_up(long step, double t, const std::string& what) const {
     << p_.dt << ", estimated critical step " << stability_.critical_dt
     << (p_.dt > stability_.critical_dt ? " (exceeded: reduce the time step)" : "");
   throw BlowUpError(o.str());
+}
+
+StopRule::StopRule(const ImpactParameters& p, long per_window, double window)
+    : stop_after_(p.stop_after_release), fraction_(p.stop_force_fraction), per_window_(per_window),
+      // Whole windows: this many quiet ones in a row span Delta T_arret.
+      quiet_needed_(
+          std::max(1L, static_cast<long>(std::ceil(p.stop_after_release / window - 1e-9)))) {}
+
+bool StopRule::done(long n, double t, const WindowAverage& windows, double first_contact,
+                    double last_contact, StopReason& why) {
+  bool unloaded = false;
+  if (fraction_ > 0 && n % per_window_ == 0 && first_contact >= 0) {
+    const double F = windows.force(windows.size() - 1);
+    peak_window_ = std::max(peak_window_, F);
+    // A pulling target load (the law as written lets the dashpot pull) is load too.
+    quiet_ = std::abs(F) <= fraction_ * peak_window_ ? quiet_ + 1 : 0;
+    unloaded = peak_window_ > 0 && quiet_ >= quiet_needed_;
+  }
+  const bool released = first_contact >= 0 && t - last_contact >= stop_after_;
+  if (released || unloaded)
+    why = released ? StopReason::released : StopReason::unloaded;
+  return released || unloaded;
+}
+
+double ImpactRun::step(long n) {
+  const double dt = p_.dt;
+  dem::ParticleSet& q = sys_.particles;
+  try {
+    sys_.begin_step(dt);
+  } catch (const std::runtime_error& e) { // the contact search met a non-finite position
+    blow_up(n, n * dt, e.what());
+  }
+  target_.move_surface(n * dt);
+  sys_.compute_internal_forces();
+  target_.add_contact_forces(q, sys_.dashpot_velocities(), sys_.model, target_step_);
+  sys_.end_step(dt);
+  target_.take_impulses(sys_.events().impulses, q, dt);
+  // Impulse of target contacts that opened or closed inside the step (forces.h): part of
+  // what the target received, spread as a force over the step.
+  double event_impulse = 0;
+  for (const dem::ImpulseCorrection& c : sys_.events().impulses)
+    if (c.j == dem::wall_index) {
+      event_impulse += c.jz;
+      if (load_map_)
+        load_map_->add_impulse(n, q.x[c.i], q.y[c.i], c.jz);
+    }
+  return target_step_.normal_force + event_impulse / dt;
+}
+
+void ImpactRun::check(long n, double t, double e0, ImpactResult& r) const {
+  const dem::ParticleSet& q = sys_.particles;
+  const long bad = dem::find_non_finite(q);
+  if (bad >= 0)
+    blow_up(n, t, "particle " + std::to_string(bad) + " has a non-finite position or velocity");
+  const LedgerSample s = r.ledger.back();
+  if (!std::isfinite(s.total()))
+    blow_up(n, t, "the energy ledger is not finite (the target's state diverged)");
+  if (s.total() > e0 * (1.0 + p_.energy_growth_limit)) {
+    const std::size_t i = dem::fastest_particle(q);
+    std::ostringstream o;
+    o << "total energy grew to " << s.total() / e0 << " times its initial value; fastest "
+      << "particle " << i << " at speed "
+      << std::sqrt(q.vx[i] * q.vx[i] + q.vy[i] * q.vy[i] + q.vz[i] * q.vz[i]);
+    blow_up(n, t, o.str());
+  }
+}
+
+void ImpactRun::finish(ImpactResult& r, const WindowAverage& windows, double vz_before,
+                       double dissipated) const {
+  const dem::ParticleSet& q = sys_.particles;
+  for (std::size_t k = 0; k < windows.size(); ++k) {
+    r.window_time.push_back(windows.time(k));
+    r.window_force.push_back(windows.force(k));
+    if (windows.force(k) > r.peak_force) {
+      r.peak_force = windows.force(k);
+      r.peak_time = windows.time(k);
+    }
+  }
+  if (r.first_contact >= 0) {
+    r.contact_time = r.last_contact - r.first_contact;
+    r.t_max = r.peak_time - r.first_contact;
+  }
+  const double vz_after = dem::momentum(q).z / r.total_mass;
+  r.momentum_change = r.total_mass * (vz_after - vz_before);
+  r.rebound_velocity = vz_after;
+  r.target_impulse = target_.impulse_taken();
+  const LedgerSample last = sample(r.steps * p_.dt, dissipated);
+  const double e0 = r.ledger.front().total();
+  r.ledger.push_back(last);
+  r.ledger_max_error = std::max(r.ledger_max_error, std::abs(last.total() - e0) / e0);
+  r.neighbor_rebuilds = sys_.neighbors.rebuild_count();
+  r.memory_bytes = sys_.memory_bytes();
 }
 
 ImpactResult ImpactRun::run() {
@@ -89,8 +191,8 @@ ImpactResult ImpactRun::run() {
   const double dt = p_.dt;
   sys_.initialise_forces();
   target_.add_contact_forces(q, sys_.dashpot_velocities(), sys_.model, target_step_);
-  double power = sys_.last_contacts().dissipated_power + target_step_.tally.dissipated_power;
-  double dissipated = 0;
+  DissipationIntegral dissipated(sys_.last_contacts().dissipated_power +
+                                 target_step_.tally.dissipated_power);
   const LedgerSample first = sample(0, 0);
   const double e0 = first.total();
   r.ledger.push_back(first);
@@ -103,38 +205,13 @@ ImpactResult ImpactRun::run() {
   double expected =
       std::min<double>(p_.max_steps, (approach + contact_guess + p_.stop_after_release) / dt);
 
-  // The unloaded rule looks at whole windows: this many quiet ones in a row span Delta T_arret.
-  const long quiet_needed =
-      std::max(1L, static_cast<long>(std::ceil(p_.stop_after_release / windows.window() - 1e-9)));
-  long quiet_windows = 0;
-  double peak_window = 0;
+  StopRule stop(p_, windows.per_window(), windows.window());
   long n = 0;
   for (n = 1; n <= p_.max_steps; ++n) {
-    try {
-      sys_.begin_step(dt);
-    } catch (const std::runtime_error& e) { // the contact search met a non-finite position
-      blow_up(n, n * dt, e.what());
-    }
-    sys_.compute_internal_forces();
-    target_.add_contact_forces(q, sys_.dashpot_velocities(), sys_.model, target_step_);
-    sys_.end_step(dt);
-    target_.advance(dt);
-
+    const double f = step(n);
     const double t = n * dt;
-    // Impulse of target contacts that opened or closed inside the step (forces.h): part of
-    // what the target received, spread as a force over the step.
-    double event_impulse = 0;
-    for (const dem::ImpulseCorrection& c : sys_.events().impulses)
-      if (c.j == dem::wall_index) {
-        event_impulse += c.jz;
-        if (load_map_)
-          load_map_->add_impulse(n, q.x[c.i], q.y[c.i], c.jz);
-      }
-    const double f = target_step_.normal_force + event_impulse / dt;
-    const double next_power =
-        sys_.last_contacts().dissipated_power + target_step_.tally.dissipated_power;
-    dissipated += 0.5 * dt * (power + next_power) + sys_.events().dissipated_energy;
-    power = next_power;
+    dissipated.add(dt, sys_.last_contacts().dissipated_power + target_step_.tally.dissipated_power,
+                   sys_.events().dissipated_energy);
     windows.add(n, f);
     r.step_force.push_back(f);
     r.impulse += dt * f;
@@ -147,68 +224,25 @@ ImpactResult ImpactRun::run() {
         r.first_contact = t;
       r.last_contact = t;
     }
-
-    if (n % p_.check_every == 0) {
-      const long bad = dem::find_non_finite(q);
-      if (bad >= 0)
-        blow_up(n, t, "particle " + std::to_string(bad) + " has a non-finite position or velocity");
-      const LedgerSample s = sample(t, dissipated);
-      r.ledger.push_back(s);
-      const double err = std::abs(s.total() - e0) / e0;
-      r.ledger_max_error = std::max(r.ledger_max_error, err);
-      if (s.total() > e0 * (1.0 + p_.energy_growth_limit)) {
-        const std::size_t i = dem::fastest_particle(q);
-        std::ostringstream o;
-        o << "total energy grew to " << s.total() / e0 << " times its initial value; fastest "
-          << "particle " << i << " at speed "
-          << std::sqrt(q.vx[i] * q.vx[i] + q.vy[i] * q.vy[i] + q.vz[i] * q.vz[i]);
-        blow_up(n, t, o.str());
-      }
+    if (n % check_every_ == 0) {
+      r.ledger.push_back(sample(t, dissipated.value()));
+      r.ledger_max_error =
+          std::max(r.ledger_max_error, std::abs(r.ledger.back().total() - e0) / e0);
+      check(n, t, e0, r);
       if (progress_)
         progress_({n, t, f, r.first_contact >= 0 && t - r.last_contact < p_.stop_after_release,
                    expected});
     }
-    bool unloaded = false;
-    if (p_.stop_force_fraction > 0 && n % windows.per_window() == 0 && r.first_contact >= 0) {
-      const double F = windows.force(windows.size() - 1);
-      peak_window = std::max(peak_window, F);
-      // A pulling target load (the law as written lets the dashpot pull) is load too.
-      quiet_windows = std::abs(F) <= p_.stop_force_fraction * peak_window ? quiet_windows + 1 : 0;
-      unloaded = peak_window > 0 && quiet_windows >= quiet_needed;
-    }
-    const bool released = r.first_contact >= 0 && t - r.last_contact >= p_.stop_after_release;
     if (r.first_contact >= 0 && target_step_.contacts.empty() && t - r.last_contact < dt * 1.5)
       expected = std::min<double>(p_.max_steps, n + p_.stop_after_release / dt);
-    if (released || unloaded) {
-      r.stop = released ? StopReason::released : StopReason::unloaded;
+    if (stop.done(n, t, windows, r.first_contact, r.last_contact, r.stop))
       break;
-    }
   }
   r.steps = std::min(n, p_.max_steps);
-
-  for (std::size_t k = 0; k < windows.size(); ++k) {
-    r.window_time.push_back(windows.time(k));
-    r.window_force.push_back(windows.force(k));
-    if (windows.force(k) > r.peak_force) {
-      r.peak_force = windows.force(k);
-      r.peak_time = windows.time(k);
-    }
-  }
-  if (r.first_contact >= 0) {
-    r.contact_time = r.last_contact - r.first_contact;
-    r.t_max = r.peak_time - r.first_contact;
-  }
-  const double vz_after = dem::momentum(q).z / r.total_mass;
-  r.momentum_change = r.total_mass * (vz_after - vz_before);
-  r.rebound_velocity = vz_after;
-  const LedgerSample last = sample(r.steps * dt, dissipated);
-  r.ledger.push_back(last);
-  r.ledger_max_error = std::max(r.ledger_max_error, std::abs(last.total() - e0) / e0);
+  finish(r, windows, vz_before, dissipated.value());
   r.wall_seconds = std::chrono::duration<double>(clock::now() - start).count();
   r.particle_steps_per_second =
       r.wall_seconds > 0 ? q.size() * double(r.steps) / r.wall_seconds : 0;
-  r.neighbor_rebuilds = sys_.neighbors.rebuild_count();
-  r.memory_bytes = sys_.memory_bytes();
   return r;
 }
 

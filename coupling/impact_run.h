@@ -34,15 +34,49 @@ struct ImpactParameters {
 };
 
 // Energy ledger at one instant: kinetic + elastic (contacts, joints, target contacts)
-// + dissipated must stay equal to the initial total.
+// + dissipated + the target's own kinetic and strain energy must stay equal to the initial
+// total. target_work is what the target's loads did on it (its energy's source).
 struct LedgerSample {
   double t, kinetic, contact_elastic, joint_elastic, target_elastic, dissipated;
+  double target_kinetic = 0, target_strain = 0, target_work = 0;
   double total() const {
-    return kinetic + contact_elastic + joint_elastic + target_elastic + dissipated;
+    return kinetic + contact_elastic + joint_elastic + target_elastic + dissipated +
+           target_kinetic + target_strain;
   }
 };
 
+// The dissipated energy: the dashpots' power integrated by the trapezoid, plus the event
+// corrections' work.
+class DissipationIntegral {
+public:
+  explicit DissipationIntegral(double power) : power_(power) {}
+  void add(double dt, double next_power, double event_work) {
+    value_ += 0.5 * dt * (power_ + next_power) + event_work;
+    power_ = next_power;
+  }
+  double value() const { return value_; }
+
+private:
+  double power_, value_ = 0;
+};
+
 enum class StopReason { released, unloaded, max_steps };
+
+// When a run has seen all it needs: the paper's rule (no target force for Delta T_arret after
+// the last contact) and, with a stop fraction f > 0, whole windows at most f times the peak
+// window for as long.
+class StopRule {
+public:
+  StopRule(const ImpactParameters& p, long per_window, double window);
+  // After step n (time t): true once the run may stop, with the reason in `why`.
+  bool done(long n, double t, const WindowAverage& windows, double first_contact,
+            double last_contact, StopReason& why);
+
+private:
+  double stop_after_, fraction_;
+  long per_window_, quiet_needed_, quiet_ = 0;
+  double peak_window_ = 0;
+};
 
 struct ImpactResult {
   double total_mass = 0, incident_energy = 0;
@@ -53,6 +87,7 @@ struct ImpactResult {
   double first_contact = -1, last_contact = -1;
   double contact_time = 0;     // last_contact - first_contact
   double impulse = 0;          // sum of dt F_n
+  double target_impulse = 0;   // what the target took by its own account (NaN: rigid, none)
   double momentum_change = 0;  // M_T (v_z,after - v_z,before) of the impactor
   double rebound_velocity = 0; // centre-of-mass v_z at the end (> 0: away from the target)
   long steps = 0;
@@ -97,13 +132,20 @@ public:
 
 private:
   void place_and_launch();
+  // One step of the impactor against the target; returns the step's target force (with the
+  // event impulses spread over the step).
+  double step(long n);
   LedgerSample sample(double t, double dissipated) const;
+  void check(long n, double t, double e0, ImpactResult& r) const;
+  void finish(ImpactResult& r, const WindowAverage& windows, double vz_before,
+              double dissipated) const;
   [[noreturn]] void blow_up(long step, double t, const std::string& what) const;
 
   dem::DemSystem& sys_;
   Target& target_;
   ImpactParameters p_;
   double bag_radius_;
+  long check_every_;
   TargetStep target_step_;
   std::function<void(const Progress&)> progress_;
   std::function<void(long, const TargetStep&)> observer_;

@@ -436,20 +436,20 @@ inline double plane_gap(const ParticleSet& p, const PlaneWall& w, std::size_t i)
   return w.nx * p.x[i] + w.ny * p.y[i] + w.nz * p.z[i] - w.offset;
 }
 
-// Contact of grain i with the wall (eqs. 2, 5, 8), with its event correction.
-inline void wall_contact(ParticleSet& p, const VelocityView& v, const PlaneWall& w,
-                         const ContactModel& model, std::size_t i, double reach, ForceTally& t,
-                         std::vector<WallContact>* contacts) {
+// Contact of grain i with a surface of normal n (eqs. 2, 5, 8) at overlap delta, growing at
+// delta_dot, with its event correction. reach bounds how far the gap can close in one step.
+inline void surface_contact(ParticleSet& p, const VelocityView& v, double nx, double ny, double nz,
+                            double delta, double delta_dot, const ContactModel& model,
+                            std::size_t i, double reach, ForceTally& t,
+                            std::vector<WallContact>* contacts) {
   EventCorrections* events = v.events;
   auto record = [&](const EventImpulse& e) {
-    events->impulses.push_back({static_cast<std::uint32_t>(i), wall_index, e.impulse * w.nx,
-                                e.impulse * w.ny, e.impulse * w.nz});
+    events->impulses.push_back({static_cast<std::uint32_t>(i), wall_index, e.impulse * nx,
+                                e.impulse * ny, e.impulse * nz});
     events->dissipated_energy += e.work;
   };
-  const double delta = p.radius[i] - plane_gap(p, w, i);
   if (delta <= 0) {
     if (events && delta > -reach) {
-      const double delta_dot = -(w.nx * v.x[i] + w.ny * v.y[i] + w.nz * v.z[i]);
       if (delta_dot < 0 && delta - v.dt * delta_dot > 0) {
         const double k = p.stiffness[i];
         const double c = damping_coefficient(model.alpha, k, p.mass[i]);
@@ -458,21 +458,28 @@ inline void wall_contact(ParticleSet& p, const VelocityView& v, const PlaneWall&
     }
     return;
   }
-  const double delta_dot = -(w.nx * v.x[i] + w.ny * v.y[i] + w.nz * v.z[i]);
   const double k = p.stiffness[i];
   const double c = damping_coefficient(model.alpha, k, p.mass[i]);
   const double f = contact_force(k, c, delta, delta_dot, model.min_force);
   if (events && delta_dot > 0 && delta < v.dt * delta_dot)
     record(closing_correction(c, delta, delta_dot, model.min_force, v.dt));
-  p.fx[i] += f * w.nx;
-  p.fy[i] += f * w.ny;
-  p.fz[i] += f * w.nz;
+  p.fx[i] += f * nx;
+  p.fy[i] += f * ny;
+  p.fz[i] += f * nz;
   if (contacts)
     contacts->push_back({static_cast<std::uint32_t>(i), f});
   t.elastic_energy += 0.5 * k * delta * delta;
   t.dissipated_power += (f - k * delta) * delta_dot;
   t.overlap_sum += delta;
   ++t.active;
+}
+
+inline void wall_contact(ParticleSet& p, const VelocityView& v, const PlaneWall& w,
+                         const ContactModel& model, std::size_t i, double reach, ForceTally& t,
+                         std::vector<WallContact>* contacts) {
+  const double delta = p.radius[i] - plane_gap(p, w, i);
+  const double delta_dot = -(w.nx * v.x[i] + w.ny * v.y[i] + w.nz * v.z[i]);
+  surface_contact(p, v, w.nx, w.ny, w.nz, delta, delta_dot, model, i, reach, t, contacts);
 }
 
 } // namespace
@@ -514,6 +521,20 @@ ForceTally WallContacts::add_forces(ParticleSet& p, VelocityView v, const PlaneW
   ForceTally t;
   for (std::uint32_t i : near_)
     wall_contact(p, v, w, model, i, reach, t, contacts);
+  return t;
+}
+
+ForceTally add_surface_forces(ParticleSet& p, VelocityView v,
+                              const std::vector<SurfaceSample>& samples, double surface_speed,
+                              const ContactModel& model, std::vector<WallContact>* contacts) {
+  ForceTally t;
+  const double reach = (v.max_speed + surface_speed) * v.dt;
+  for (const SurfaceSample& s : samples) {
+    const std::size_t i = s.grain;
+    const double delta = p.radius[i] - (p.z[i] - s.height);
+    const double delta_dot = s.velocity - v.z[i];
+    surface_contact(p, v, 0.0, 0.0, 1.0, delta, delta_dot, model, i, reach, t, contacts);
+  }
   return t;
 }
 

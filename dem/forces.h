@@ -167,4 +167,20 @@ private:
   std::vector<std::uint32_t> near_;
 };
 
+// A deformable target's surface as one grain sees it: the height of the surface under the
+// grain and its upward velocity there.
+struct SurfaceSample {
+  std::uint32_t grain;
+  double height, velocity;
+};
+
+// Contact of the sampled grains with a nearly flat surface moving along z (eqs. 2, 5, 8 with
+// the overlap and its rate taken relative to the surface): the normal is +z, which neglects
+// the slope of the deflected surface (an error of the order of the slope squared, 1e-4 for a
+// plate deflected 0.7 mm over 30 mm). surface_speed bounds |velocity| over the samples, for the
+// event corrections' reach. Grains left out are taken to be out of reach.
+ForceTally add_surface_forces(ParticleSet& p, VelocityView v,
+                              const std::vector<SurfaceSample>& samples, double surface_speed,
+                              const ContactModel& model, std::vector<WallContact>* contacts);
+
 } // namespace softimpact::dem

@@ -1,4 +1,4 @@
-// Parameters of the plate model, all SI. Plain C++ so that plate_target.h can expose it without
+// Parameters of the plate model, all SI. Plain C++ so that plate_model.h can expose it without
 // deal.II. Reading from a .prm file (deal.II ParameterHandler) lives in plate_parameters.cc.
 #pragma once
 

@@ -1,5 +1,5 @@
 // The deal.II plate: a 3D linear-elastic solid of Q2 hexahedra on a p4est-distributed mesh with
-// PETSc algebra. Internal header (includes deal.II): the coupling layer uses plate_target.h.
+// PETSc algebra. Internal header (includes deal.II): the coupling layer uses plate_model.h.
 #pragma once
 
 #include <deal.II/base/mpi.h>
@@ -120,6 +120,17 @@ public:
   std::vector<double> compute_modes_below(double f_cut);
   unsigned int n_modes() const { return static_cast<unsigned int>(modes_.size()); }
 
+  // ---- the top face as the coupling's interface mesh ---------------------------------------
+  // x and y of the top face's cell vertices, increasing (the same on every rank). Node (i, j)
+  // of the face's Q2 grid (i along x over 2 cells + 1 nodes) is number j * nx + i.
+  const std::vector<double>& top_x_vertices() const { return top_xv_; }
+  const std::vector<double>& top_y_vertices() const { return top_yv_; }
+  // Nodal forces along z on the top face's nodes (the same vector on every rank), replacing
+  // the point load of the next steps.
+  void set_top_face_load(const std::vector<double>& fz);
+  // Displacement and velocity along z of every top-face node, on every rank (collective).
+  void top_face_motion(std::vector<double>& w, std::vector<double>& w_dot) const;
+
   // ---- output -----------------------------------------------------------------------------
   // Writes dir/plate_NNNN.{vtu,pvtu} (displacement, velocity, applied load, stress) and
   // returns the pvtu file name (relative to dir).
@@ -138,6 +149,7 @@ private:
   void step_newmark(const Vector& f);
   void step_modal(const Vector& f);
   void sync_ghosts() const;
+  void index_top_face();
   dealii::Utilities::MPI::RemotePointEvaluation<dim, dim>&
   evaluation_cache(const std::vector<Point3>& points) const;
   std::vector<Vec3> values_at(const Vector& ghosted, const std::vector<Point3>& points) const;
@@ -175,6 +187,11 @@ private:
   std::vector<Vector> modes_;
   std::vector<double> omega_;
   std::vector<double> q_, qdot_;
+
+  std::vector<double> top_xv_, top_yv_;
+  // This rank's owned z dofs of the top face and their interface node numbers.
+  std::vector<dealii::types::global_dof_index> top_dofs_;
+  std::vector<unsigned int> top_nodes_;
 
   mutable std::unique_ptr<dealii::Utilities::MPI::RemotePointEvaluation<dim, dim>> eval_cache_;
   mutable std::vector<Point3> eval_points_;

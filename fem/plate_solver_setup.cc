@@ -54,6 +54,7 @@ PlateSolver::PlateSolver(const PlateParameters& parameters, MPI_Comm communicato
   make_mesh();
   setup_dofs();
   assemble_matrices();
+  index_top_face();
 }
 
 PlateSolver::~PlateSolver() = default;
@@ -146,6 +147,12 @@ void PlateSolver::make_mesh() {
     steps[1] = uniform_steps(prm_.length_y, prm_.cells_y);
   }
   steps[2] = z_steps;
+  for (unsigned int axis = 0; axis < 2; ++axis) {
+    std::vector<double>& v = axis == 0 ? top_xv_ : top_yv_;
+    v = {0.0};
+    for (const double h : steps[axis])
+      v.push_back(v.back() + h);
+  }
 
   // Built serially, labelled, then handed to p4est: every rank holds the same coarse mesh.
   Triangulation<dim> coarse;

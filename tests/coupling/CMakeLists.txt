@@ -1,4 +1,27 @@
-add_executable(test_coupling test_impact.cc)
+add_executable(test_coupling test_impact.cc test_interface_mesh.cc test_elastic_target.cc)
 target_link_libraries(test_coupling PRIVATE softimpact_coupling GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(test_coupling PROPERTIES LABELS coupling)
+
+# The plate behind the exchange: needs MPI (the plate tests' main), 1 and 2 ranks.
+if(TARGET softimpact_coupling_plate)
+  add_executable(test_coupling_plate test_plate_coupling.cc ${CMAKE_SOURCE_DIR}/tests/fem/fem_test_main.cc)
+  target_link_libraries(test_coupling_plate softimpact_coupling_plate GTest::gtest)
+  target_include_directories(test_coupling_plate PRIVATE ${CMAKE_SOURCE_DIR})
+  deal_ii_setup_target(test_coupling_plate)
+  set(_mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  if(NOT MPIEXEC_EXECUTABLE)
+    find_program(MPIEXEC_EXECUTABLE NAMES mpiexec mpirun)
+  endif()
+  add_test(NAME coupling_plate_exchange_np1
+           COMMAND test_coupling_plate --gtest_filter=PlateExchange.*)
+  add_test(NAME coupling_plate_exchange_np2
+           COMMAND ${MPIEXEC_EXECUTABLE} -np 2 --oversubscribe $<TARGET_FILE:test_coupling_plate>
+                   --gtest_filter=PlateExchange.*)
+  add_test(NAME coupling_plate_impedance
+           COMMAND test_coupling_plate --gtest_filter=PlateImpact.*)
+  set_tests_properties(coupling_plate_exchange_np1 coupling_plate_impedance PROPERTIES
+                       LABELS "coupling;fem" ENVIRONMENT "${_mpi_env}" TIMEOUT 600)
+  set_tests_properties(coupling_plate_exchange_np2 PROPERTIES
+                       LABELS "coupling;fem" ENVIRONMENT "${_mpi_env}" PROCESSORS 2 TIMEOUT 600)
+endif()

@@ -7,7 +7,7 @@
 #include <random>
 
 #include "fem/plate_solver.h"
-#include "fem/plate_target.h"
+#include "fem/plate_model.h"
 #include "plate_test_util.h"
 
 using namespace softimpact::fem;

@@ -1,4 +1,5 @@
-// The plate as a coupling target: point forces in, top-face displacement and velocity out.
+// The deal.II plate behind a deal.II-free face: point forces or top-face nodal forces in,
+// top-face displacement and velocity out (the coupling's PlateBody drives it).
 // deal.II-free (pimpl): including this header does not pull in deal.II or MPI.
 // MPI must be initialised by the caller (every rank constructs the model and calls every
 // member: they are collective). Units SI. Top face at z = 0.
@@ -14,6 +15,19 @@
 namespace softimpact::fem {
 
 class PlateSolver;
+
+// Initialises MPI (and PETSc) for the rest of the process unless the caller already did: a
+// program that builds a plate need not know about MPI. Idempotent.
+void ensure_mpi();
+
+// The plate reduced to a spring and mass: the static stiffness at the top-face centre (point
+// load, deflection read at the mid-plane centre: the top-face point under a point force is
+// singular in the 3D solid) and the first natural frequency.
+struct SpringEquivalent {
+  double stiffness; // [N/m]
+  double frequency; // [Hz]
+};
+SpringEquivalent spring_equivalent(const PlateParameters& p);
 
 class PlateModel {
 public:
@@ -35,6 +49,18 @@ public:
   // Displacement and velocity of the top face at this rank's points (z is set to 0).
   void evaluate_top_surface(const std::vector<Vec3>& points, std::vector<Vec3>& displacement,
                             std::vector<Vec3>& velocity) const;
+
+  // The top face as an interface mesh (plate_solver.h): its cell vertices along x and y, nodal
+  // forces along z on its Q2 nodes (the same vector on every rank), and the nodes' motion.
+  const std::vector<double>& top_x_vertices() const;
+  const std::vector<double>& top_y_vertices() const;
+  void set_top_face_load(const std::vector<double>& fz);
+  void top_face_motion(std::vector<double>& w, std::vector<double>& w_dot) const;
+  // Starts the dynamics for steps of dt with the file's method (or auto's choice, as advance()
+  // would) and returns its stable step [s]: the explicit critical step, or infinity for
+  // Newmark and modal.
+  double start(double dt);
+  const PlateParameters& parameters() const;
 
   double kinetic_energy() const;
   double strain_energy() const;

@@ -1,0 +1,31 @@
+#pragma once
+// The structure behind a deformable target, as the exchange sees it: its top face as an
+// interface mesh, a step under nodal loads held constant over the step, and the motion of the
+// face's nodes. SI units; the face's coordinates are measured from the impact point (the bag
+// falls on x = y = 0). The plate (fem/) and the spring-mass plane implement it.
+#include "coupling/interface_mesh.h"
+
+#include <string>
+#include <vector>
+
+namespace softimpact::coupling {
+
+class ElasticBody {
+public:
+  virtual ~ElasticBody() = default;
+  virtual std::string name() const = 0;
+  virtual const InterfaceMesh& interface() const = 0; // [m]
+  // One step of dt [s] under nodal forces along z [N], one per interface node, held constant
+  // over the step (the impulse of the step divided by dt: momentum is handed over exactly).
+  virtual void advance(double dt, const std::vector<double>& nodal_force) = 0;
+  // Displacement [m] and velocity [m/s] along z of the interface nodes, now.
+  virtual void surface(std::vector<double>& w, std::vector<double>& w_dot) const = 0;
+  virtual double kinetic_energy() const = 0; // [J]
+  virtual double strain_energy() const = 0;  // [J]
+  virtual double work_received() const = 0;  // sum of load . displacement increment [J]
+  // Largest stable step of its integrator [s]; infinity when unconditionally stable.
+  virtual double stable_step() const = 0;
+  virtual double mass() const = 0; // [kg]
+};
+
+} // namespace softimpact::coupling

@@ -1,0 +1,69 @@
+#pragma once
+// A deformable target: the top face of an elastic body (the plate, or a plane on a spring),
+// exchanged with the DEM impactor on the body's interface mesh.
+//
+// The exchange, every `rate` DEM steps (one step of the body, Delta = rate dt):
+// - The body receives the impulse the impactor received from it over those DEM steps, with
+//   the opposite sign: the velocity-Verlet kicks' halves of each step's force (dt/2 F_{j-1} +
+//   dt/2 F_j) and the event impulses, spread to the nodes with the face's shape functions. It
+//   advances by Delta under that impulse divided by Delta, held constant over its step.
+//   Momentum is therefore handed over exactly, step by step, at any rate.
+// - Between two of its steps the DEM sees the surface predicted in time from the body's last
+//   state: w(T + tau) = w + tau w' + tau^2/2 a, a = (w'(T) - w'(T - Delta)) / Delta. No force
+//   lags: the load of a body step is the one the impactor felt over that same step, and the
+//   predicted surface is off by O(Delta^3) in position, so the coupling is second order in
+//   Delta (docs/coupling.md: measured).
+#include "coupling/elastic_body.h"
+#include "coupling/physical_scales.h"
+#include "coupling/target.h"
+
+namespace softimpact::coupling {
+
+class ElasticTarget final : public Target {
+public:
+  // rate: DEM steps per step of the body (>= 1).
+  ElasticTarget(ElasticBody& body, const PhysicalScales& scales, long rate = 1);
+
+  std::string name() const override { return body_.name(); }
+  void prepare(double dt) override;
+  void move_surface(double t) override;
+  void add_contact_forces(dem::ParticleSet& p, dem::VelocityView v, const dem::ContactModel& model,
+                          TargetStep& out) override;
+  void take_impulses(const std::vector<dem::ImpulseCorrection>& events, const dem::ParticleSet& p,
+                     double dt) override;
+  TargetEnergy energy() const override;
+  double impulse_taken() const override { return impulse_taken_; }
+  long exchange_period() const override { return rate_; }
+
+  // Downward deflection of the face at the impact point at the body's last step, in r_moy.
+  double centre_deflection() const;
+  // The face's nodes and their displacement along z at the body's last step, in r_moy.
+  const InterfaceMesh& mesh() const { return mesh_; }
+  const std::vector<double>& nodal_displacement() const { return u_; }
+  ElasticBody& body() { return body_; }
+  // Grain-steps at which a grain near the face's plane was beyond its edge (and so missed it).
+  long grains_past_edge() const { return passed_edge_; }
+
+private:
+  void pull_surface();
+  void collect_samples(const dem::ParticleSet& p, double reach);
+
+  ElasticBody& body_;
+  PhysicalScales scales_;
+  long rate_;
+  InterfaceMesh mesh_; // in r_moy, from the impact point
+  double dt_ = 0;
+  long sub_steps_ = 0, body_steps_ = 0;
+  bool initial_forces_ = true;
+  // At the body's last step: displacement, velocity and the predictor's acceleration (DEM
+  // units); at the DEM's current time: the predicted height and velocity.
+  std::vector<double> u_, v_, a_, height_, velocity_;
+  double height_top_ = 0, speed_max_ = 0;
+  std::vector<double> force_prev_, force_, impulse_; // nodal, on the target, along +z
+  double impulse_taken_ = 0;
+  long passed_edge_ = 0;
+  std::vector<dem::SurfaceSample> samples_;
+  std::vector<dem::WallContact> scratch_;
+};
+
+} // namespace softimpact::coupling

@@ -1,0 +1,41 @@
+#include "coupling/plate_body.h"
+
+#include "fem/plate_model.h"
+
+namespace softimpact::coupling {
+
+PlateBody::PlateBody(fem::PlateModel& plate, double dt)
+    : plate_(plate), stable_step_(plate.start(dt)) {
+  const auto& x = plate.top_x_vertices();
+  const auto& y = plate.top_y_vertices();
+  mesh_ =
+      InterfaceMesh(x, y).rescaled(0.5 * (x.front() + x.back()), 0.5 * (y.front() + y.back()), 1.0);
+}
+
+std::string PlateBody::name() const {
+  return "plate";
+}
+
+void PlateBody::advance(double dt, const std::vector<double>& nodal_force) {
+  plate_.set_top_face_load(nodal_force);
+  plate_.advance(dt);
+}
+
+void PlateBody::surface(std::vector<double>& w, std::vector<double>& w_dot) const {
+  plate_.top_face_motion(w, w_dot);
+}
+
+double PlateBody::kinetic_energy() const {
+  return plate_.kinetic_energy();
+}
+double PlateBody::strain_energy() const {
+  return plate_.strain_energy();
+}
+double PlateBody::work_received() const {
+  return plate_.work_received();
+}
+double PlateBody::mass() const {
+  return plate_.mass();
+}
+
+} // namespace softimpact::coupling

@@ -1,0 +1,36 @@
+#pragma once
+// The deal.II plate (fem/) as the structure behind a deformable target: its top face is the
+// interface mesh, centred on the impact point (the centre of the face). deal.II-free: the
+// plate is reached through fem/plate_model.h. Every rank runs the same DEM and exchange (the
+// DEM is replicated), so the nodal loads and the face's motion are the same on every rank.
+#include "coupling/elastic_body.h"
+
+#include <memory>
+
+namespace softimpact::fem {
+class PlateModel;
+}
+
+namespace softimpact::coupling {
+
+class PlateBody final : public ElasticBody {
+public:
+  // dt: the body's step [s], fixed for the run (it chooses the plate's method).
+  PlateBody(fem::PlateModel& plate, double dt);
+  std::string name() const override;
+  const InterfaceMesh& interface() const override { return mesh_; }
+  void advance(double dt, const std::vector<double>& nodal_force) override;
+  void surface(std::vector<double>& w, std::vector<double>& w_dot) const override;
+  double kinetic_energy() const override;
+  double strain_energy() const override;
+  double work_received() const override;
+  double stable_step() const override { return stable_step_; }
+  double mass() const override;
+
+private:
+  fem::PlateModel& plate_;
+  InterfaceMesh mesh_;
+  double stable_step_;
+};
+
+} // namespace softimpact::coupling

@@ -1,0 +1,115 @@
+#include "coupling/target_choice.h"
+
+#include "coupling/plate_body.h"
+#include "coupling/rigid_plane.h"
+#include "coupling/spring_mass.h"
+#include "fem/plate_model.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace softimpact::coupling {
+
+namespace {
+
+class BuiltRigid final : public BuiltTarget {
+public:
+  Target& target() override { return plane_; }
+  std::string describe() const override { return "rigid plane z = 0"; }
+
+private:
+  RigidPlane plane_;
+};
+
+fem::PlateParameters plate_parameters(const TargetChoice& c) {
+  return c.plate_file.empty() ? fem::PlateParameters{} : fem::read_plate_parameters(c.plate_file);
+}
+
+class BuiltSpring final : public BuiltTarget {
+public:
+  BuiltSpring(const TargetChoice& c, const PhysicalScales& u) {
+    double k = c.spring_stiffness, m = c.spring_mass;
+    std::ostringstream o;
+    if (k == 0 || m == 0) {
+      const fem::SpringEquivalent e = fem::spring_equivalent(plate_parameters(c));
+      o << "from the plate: static centre stiffness " << e.stiffness << " N/m, first mode "
+        << e.frequency << " Hz; ";
+      if (k == 0)
+        k = e.stiffness;
+      if (m == 0)
+        m = k / std::pow(2 * M_PI * e.frequency, 2);
+    }
+    o << "spring " << k << " N/m, mass " << m << " kg, coupling rate " << c.rate;
+    what_ = o.str();
+    body_ = std::make_unique<SpringMass>(k, m);
+    target_ = std::make_unique<ElasticTarget>(*body_, u, c.rate);
+  }
+  Target& target() override { return *target_; }
+  ElasticTarget* elastic() override { return target_.get(); }
+  std::string describe() const override { return "spring mass: " + what_; }
+
+private:
+  std::unique_ptr<SpringMass> body_;
+  std::unique_ptr<ElasticTarget> target_;
+  std::string what_;
+};
+
+class BuiltPlate final : public BuiltTarget {
+public:
+  BuiltPlate(const fem::PlateParameters& p, const TargetChoice& c, const PhysicalScales& u,
+             double dt)
+      : plate_(p), body_(plate_, c.rate * dt * u.time()), target_(body_, u, c.rate) {
+    std::ostringstream o;
+    o << "plate: " << plate_.mass() << " kg, stepping every " << c.rate << " DEM step(s) ("
+      << c.rate * dt * u.time() << " s)";
+    what_ = o.str();
+  }
+  Target& target() override { return target_; }
+  ElasticTarget* elastic() override { return &target_; }
+  std::string describe() const override { return what_ + "; " + plate_.method_used(); }
+
+private:
+  fem::PlateModel plate_;
+  PlateBody body_;
+  ElasticTarget target_;
+  std::string what_;
+};
+
+} // namespace
+
+void check_target(const TargetChoice& c) {
+  if (c.type == "rigid plane" || c.plate_file.empty())
+    return;
+  try {
+    fem::read_plate_parameters(c.plate_file);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument("Target/Plate file = " + c.plate_file + ": " + e.what());
+  }
+}
+
+std::unique_ptr<BuiltTarget> build_target(const TargetChoice& c, const PhysicalScales& u,
+                                          double dt) {
+  if (c.type == "rigid plane")
+    return std::make_unique<BuiltRigid>();
+  if (!u.active())
+    throw std::invalid_argument("Target/Type = " + c.type +
+                                " needs the scene's physical units (Units: Length, Mass and "
+                                "Stiffness > 0), which set the plate's scale");
+  if (c.rate < 1)
+    throw std::invalid_argument("Target/Coupling rate = " + std::to_string(c.rate) +
+                                " must be >= 1");
+  if (c.type == "spring mass")
+    return std::make_unique<BuiltSpring>(c, u);
+  if (c.type == "plate" || c.type == "modal plate") {
+    fem::PlateParameters p = plate_parameters(c);
+    // The modal rung: the plate's modes below the file's cut-off plus the static correction.
+    if (c.type == "modal plate")
+      p.method = fem::TimeMethod::modal;
+    return std::make_unique<BuiltPlate>(p, c, u, dt);
+  }
+  throw std::invalid_argument("Target/Type = " + c.type +
+                              " is not one of: rigid plane, spring mass, modal plate, plate");
+}
+
+} // namespace softimpact::coupling

@@ -1,0 +1,40 @@
+#pragma once
+// The target a scene asks for (its Target section), built with everything it owns: the rigid
+// plane of the paper, a plane on a spring and mass, or the deal.II plate, each of the last two
+// exchanged with the impactor through an ElasticTarget.
+#include "coupling/elastic_target.h"
+#include "coupling/physical_scales.h"
+#include "coupling/target.h"
+
+#include <memory>
+#include <string>
+
+namespace softimpact::coupling {
+
+struct TargetChoice {
+  std::string type = "rigid plane"; // rigid plane | spring mass | modal plate | plate
+  std::string plate_file;           // the plate's parameter file; empty: the default coupon
+  double spring_stiffness = 0;      // [N/m]; 0: the plate's static centre stiffness
+  double spring_mass = 0;           // [kg]; 0: the mass that gives the plate's first frequency
+  long rate = 1;                    // DEM steps per target step
+};
+
+class BuiltTarget {
+public:
+  virtual ~BuiltTarget() = default;
+  virtual Target& target() = 0;
+  // The deformable target's exchange, or null for the rigid plane.
+  virtual ElasticTarget* elastic() { return nullptr; }
+  // One line on what was built and why (spring constants, the plate's method).
+  virtual std::string describe() const = 0;
+};
+
+// Reads what the choice names (the plate file) so that a bad one fails before any output;
+// throws std::invalid_argument naming the entry.
+void check_target(const TargetChoice& choice);
+
+// dt: the DEM step in T_c. Throws std::invalid_argument naming the entry for a bad choice.
+std::unique_ptr<BuiltTarget> build_target(const TargetChoice& choice, const PhysicalScales& units,
+                                          double dt);
+
+} // namespace softimpact::coupling

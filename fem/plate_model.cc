@@ -1,0 +1,138 @@
+#include "plate_model.h"
+
+#include "plate_solver.h"
+
+#include <cmath>
+#include <limits>
+
+namespace softimpact::fem {
+namespace {
+std::vector<Point3> to_points(const std::vector<PlateModel::Vec3>& p, bool on_top) {
+  std::vector<Point3> out;
+  out.reserve(p.size());
+  for (const auto& x : p)
+    out.emplace_back(x[0], x[1], on_top ? 0.0 : x[2]);
+  return out;
+}
+std::vector<Vec3> to_tensors(const std::vector<PlateModel::Vec3>& f) {
+  std::vector<Vec3> out(f.size());
+  for (std::size_t i = 0; i < f.size(); ++i)
+    for (unsigned int c = 0; c < 3; ++c)
+      out[i][c] = f[i][c];
+  return out;
+}
+void to_arrays(const std::vector<Vec3>& in, std::vector<PlateModel::Vec3>& out) {
+  out.resize(in.size());
+  for (std::size_t i = 0; i < in.size(); ++i)
+    for (unsigned int c = 0; c < 3; ++c)
+      out[i][c] = in[i][c];
+}
+} // namespace
+
+void ensure_mpi() {
+  int ready = 0;
+  MPI_Initialized(&ready);
+  if (ready)
+    return;
+  static int argc = 1;
+  static char name[] = "softimpact";
+  static char* args[] = {name, nullptr};
+  static char** argv = args;
+  // Finalised at exit, after every plate (local objects) is gone.
+  static dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+}
+
+SpringEquivalent spring_equivalent(const PlateParameters& parameters) {
+  ensure_mpi();
+  PlateParameters p = parameters;
+  p.static_load = StaticLoadType::point;
+  p.load_magnitude = 1.0e3;
+  PlateSolver plate(p, MPI_COMM_WORLD);
+  plate.set_load_pattern(plate.assemble_static_load());
+  plate.set_pattern_scale(1.0);
+  plate.solve_static();
+  const Point3 mid(0.5 * p.length_x, 0.5 * p.length_y, -0.5 * p.thickness);
+  const double w = std::abs(plate.displacement_at({mid})[0][2]);
+  const double f1 = plate.compute_modes(1).at(0);
+  return {p.load_magnitude / w, f1};
+}
+
+PlateModel::PlateModel(const PlateParameters& parameters) {
+  ensure_mpi();
+  solver_ = std::make_unique<PlateSolver>(parameters, MPI_COMM_WORLD);
+}
+PlateModel::PlateModel(const std::string& prm_file) : PlateModel(read_plate_parameters(prm_file)) {}
+PlateModel::~PlateModel() = default;
+
+void PlateModel::set_point_forces(const std::vector<Vec3>& points,
+                                  const std::vector<Vec3>& forces) {
+  // Contact points lie on the top face up to the contact overlap: they are projected onto
+  // z = 0 (a point a hair above the face would otherwise be outside the solid).
+  solver_->set_point_forces(to_points(points, true), to_tensors(forces));
+}
+
+void PlateModel::advance(double dt) {
+  if (solver_->time_step() != dt)
+    start(dt);
+  solver_->advance();
+}
+
+void PlateModel::evaluate_top_surface(const std::vector<Vec3>& points,
+                                      std::vector<Vec3>& displacement,
+                                      std::vector<Vec3>& velocity) const {
+  const auto p = to_points(points, true);
+  to_arrays(solver_->displacement_at(p), displacement);
+  to_arrays(solver_->velocity_at(p), velocity);
+}
+
+const std::vector<double>& PlateModel::top_x_vertices() const {
+  return solver_->top_x_vertices();
+}
+const std::vector<double>& PlateModel::top_y_vertices() const {
+  return solver_->top_y_vertices();
+}
+void PlateModel::set_top_face_load(const std::vector<double>& fz) {
+  solver_->set_top_face_load(fz);
+}
+void PlateModel::top_face_motion(std::vector<double>& w, std::vector<double>& w_dot) const {
+  solver_->top_face_motion(w, w_dot);
+}
+double PlateModel::start(double dt) {
+  const TimeMethod asked = solver_->parameters().method;
+  // Newmark and modal need no explicit critical step (a power iteration): skip it.
+  const double dt_crit = asked == TimeMethod::newmark || asked == TimeMethod::modal
+                             ? std::numeric_limits<double>::infinity()
+                             : solver_->critical_time_step();
+  const TimeMethod m = choose_time_method(solver_->parameters(), dt, dt_crit, &method_reason_);
+  solver_->start_dynamics(m, dt);
+  return m == TimeMethod::explicit_central_difference ? dt_crit
+                                                      : std::numeric_limits<double>::infinity();
+}
+
+const PlateParameters& PlateModel::parameters() const {
+  return solver_->parameters();
+}
+
+double PlateModel::kinetic_energy() const {
+  return solver_->kinetic_energy();
+}
+double PlateModel::strain_energy() const {
+  return solver_->strain_energy();
+}
+double PlateModel::work_received() const {
+  return solver_->work_received();
+}
+double PlateModel::critical_time_step() {
+  return solver_->critical_time_step();
+}
+double PlateModel::time() const {
+  return solver_->time();
+}
+double PlateModel::mass() const {
+  return solver_->mass();
+}
+std::string PlateModel::method_used() const {
+  return std::string(to_string(solver_->method())) + " (" + method_reason_ + ")";
+}
+
+} // namespace softimpact::fem

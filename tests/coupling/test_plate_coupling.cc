@@ -1,0 +1,156 @@
+// The deal.II plate behind the exchange: the interface mesh is the plate's own top face (forces
+// mapped conservatively, motion interpolated consistently, on 1 and 2 ranks), and a grain on a
+// large thin plate meets the closed form of the infinite plate's point impedance (oracles.md).
+#include "coupling/elastic_target.h"
+#include "coupling/impact_run.h"
+#include "coupling/plate_body.h"
+#include "fem/plate_model.h"
+#include "fem/plate_solver.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace softimpact;
+
+namespace {
+
+fem::PlateParameters small_coupon() {
+  fem::PlateParameters p;
+  p.material = fem::MaterialType::isotropic;
+  p.thickness = 0.004;
+  p.cells_x = 6;
+  p.cells_y = 4;
+  p.support = fem::SupportType::clamped_window;
+  return p;
+}
+
+// Random points on the face, a third of them on cell edges and vertices.
+std::vector<std::array<double, 2>> face_points(const coupling::InterfaceMesh& m,
+                                               const std::vector<double>& xv,
+                                               const std::vector<double>& yv, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  const double x0 = 0.5 * (xv.front() + xv.back()), y0 = 0.5 * (yv.front() + yv.back());
+  std::uniform_real_distribution<double> ux(xv.front() - x0, xv.back() - x0),
+      uy(yv.front() - y0, yv.back() - y0);
+  std::uniform_int_distribution<std::size_t> ix(0, xv.size() - 1), iy(0, yv.size() - 1);
+  std::vector<std::array<double, 2>> p;
+  for (int k = 0; k < 90; ++k) {
+    double x = ux(rng), y = uy(rng);
+    if (k % 3 == 1)
+      x = xv[ix(rng)] - x0;
+    if (k % 6 == 2)
+      y = yv[iy(rng)] - y0;
+    EXPECT_TRUE(m.contains(x, y));
+    p.push_back({{x, y}});
+  }
+  return p;
+}
+
+} // namespace
+
+TEST(PlateExchange, NodalForcesKeepForceAndMomentOnThePlate) {
+  fem::PlateModel plate(small_coupon());
+  coupling::PlateBody body(plate, 1e-7);
+  const coupling::InterfaceMesh& m = body.interface();
+  const auto& xv = plate.top_x_vertices();
+  const auto& yv = plate.top_y_vertices();
+  const double x0 = 0.5 * (xv.front() + xv.back()), y0 = 0.5 * (yv.front() + yv.back());
+  std::vector<double> nodal(m.size(), 0.0);
+  double f = 0, mx = 0, my = 0, scale = 0;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> uf(-5, 50);
+  for (const auto& p : face_points(m, xv, yv, 7)) {
+    const double fz = uf(rng);
+    m.spread(p[0], p[1], fz, nodal);
+    f += fz;
+    mx += (p[1] + y0) * fz; // about the plate's origin: the solver's frame
+    my += -(p[0] + x0) * fz;
+    scale += std::abs(fz);
+  }
+  plate.set_top_face_load(nodal);
+  fem::PlateSolver& s = plate.solver();
+  const auto F = s.total_force(s.point_load());
+  const auto M = s.total_moment(s.point_load(), fem::Point3(0, 0, 0));
+  EXPECT_NEAR(F[2], f, 1e-13 * scale);
+  EXPECT_NEAR(F[0], 0.0, 1e-13 * scale);
+  EXPECT_NEAR(M[0], mx, 1e-13 * scale * 0.15);
+  EXPECT_NEAR(M[1], my, 1e-13 * scale * 0.15);
+  EXPECT_NEAR(M[2], 0.0, 1e-13 * scale * 0.15);
+}
+
+TEST(PlateExchange, BiquadraticTopFaceFieldIsSeenExactly) {
+  fem::PlateModel plate(small_coupon());
+  coupling::PlateBody body(plate, 1e-7);
+  const auto& xv = plate.top_x_vertices();
+  const auto& yv = plate.top_y_vertices();
+  const double x0 = 0.5 * (xv.front() + xv.back()), y0 = 0.5 * (yv.front() + yv.back());
+  // x, y in the solver's frame; a field of Q2's space on the top face.
+  auto field = [](double x, double y) {
+    return 1e-4 * (1 + 20 * x - 30 * y + 300 * x * y - 400 * x * x + 500 * y * y +
+                   2000 * x * x * y - 3000 * x * y * y + 90000 * x * x * y * y);
+  };
+  plate.solver().interpolate_displacement([&](const fem::Point3& p) {
+    fem::Vec3 u;
+    u[2] = field(p[0], p[1]);
+    return u;
+  });
+  std::vector<double> w, w_dot;
+  body.surface(w, w_dot);
+  for (const auto& p : face_points(body.interface(), xv, yv, 9))
+    EXPECT_NEAR(body.interface().interpolate(w, p[0], p[1]), field(p[0] + x0, p[1] + y0), 1e-17)
+        << p[0] << ", " << p[1];
+}
+
+TEST(PlateImpact, GrainOnALargeThinPlateSeesThePointImpedance) {
+  // A 1 mm aluminium plate, 0.3 m square: Z = 8 sqrt(D rho h). A mass m on a contact spring k
+  // (no contact damping) meets it at v0; zeta = sqrt(k m) / (2 Z) = 0.3 at w = sqrt(k/m) =
+  // 5000 rad/s. Checks of the set-up: flexural wavelength at w 0.11 m, 11 elements of 10 mm
+  // (10 thicknesses); group speed 176 m/s, so the first reflection from the edges returns to
+  // the centre after 1.7 ms against a contact of 0.66 ms; k = 1.04e5 N/m against the solid's
+  // local stiffness under one element, of order E h = 7e7 N/m.
+  fem::PlateParameters pp;
+  pp.material = fem::MaterialType::isotropic;
+  pp.length_x = pp.length_y = 0.3;
+  pp.thickness = 0.001;
+  pp.cells_x = pp.cells_y = 30;
+  pp.layers_isotropic = 1;
+  pp.support = fem::SupportType::simply_supported;
+  pp.method = fem::TimeMethod::newmark;
+  const double D = pp.young * std::pow(pp.thickness, 3) / (12 * (1 - pp.poisson * pp.poisson));
+  const double Z = 8 * std::sqrt(D * pp.density_isotropic * pp.thickness);
+  const double zeta = 0.3, w = 5000.0;
+  const double k = 2 * Z * zeta * w, m = k / (w * w);
+  // DEM units: the grain is one of radius 1, mass 1 and stiffness 1 (r_moy = 1 mm, M = m,
+  // K = k, so T_c = 1 / w).
+  const coupling::PhysicalScales scales{1e-3, m, k};
+  const double dt = 0.005; // T_c
+  const long rate = 5;     // the plate steps every 5 us (Newmark)
+  fem::PlateModel plate(pp);
+  coupling::PlateBody body(plate, rate * dt * scales.time());
+  coupling::ElasticTarget target(body, scales, rate);
+  dem::DemSystem s;
+  s.particles.add(0, 0, 0, 1.0, 1.0, 1.0);
+  s.model.alpha = 0;
+  coupling::ImpactParameters p;
+  p.speed = 1.0 / scales.velocity(); // 1 m/s
+  p.dt = dt;
+  p.gap = 0.02;
+  p.window = 1.0;
+  p.stop_after_release = 0.5;
+  p.max_steps = 2000;
+  coupling::ImpactRun run(s, target, p, 1.0);
+  const auto r = run.run();
+  ASSERT_EQ(r.stop, coupling::StopReason::released);
+  const double wd = std::sqrt(1 - zeta * zeta); // w_d / w, and T_c = 1 / w
+  const double contact = M_PI / wd, e = std::exp(-M_PI * zeta / wd);
+  RecordProperty("contact_time", std::to_string(r.contact_time / contact));
+  RecordProperty("restitution", std::to_string(r.rebound_velocity / p.speed / e));
+  EXPECT_NEAR(r.contact_time / contact, 1.0, 0.03);
+  EXPECT_NEAR(r.rebound_velocity / p.speed / e, 1.0, 0.03);
+  // The impulse the plate took is the grain's momentum change.
+  EXPECT_NEAR(r.target_impulse / r.momentum_change, 1.0, 1e-9);
+  std::cout << "contact time " << r.contact_time << " (closed form " << contact << "), restitution "
+            << r.rebound_velocity / p.speed << " (" << e << ")\n";
+}
