@@ -77,6 +77,12 @@ int run_command(const Args& args) {
   if (s.particles_file.empty())
     cube = obtain_cube(s, s.carve.radius, true);
   const dem::Impactor bag = obtain_impactor(s, s.particles_file.empty() ? &cube : nullptr);
+  // Under mpirun (a plate target) every rank runs the same impactor; rank 0 alone writes.
+  if (!coupling::writes_output(s.target)) {
+    std::cout.setstate(std::ios::failbit);
+    run_impact(s, bag, dir, RunFiles{false, false, "", false}, "impact");
+    return 0;
+  }
   make_directory(dir);
   SummaryRow row{0,
                  s.carve.radius,
@@ -91,8 +97,8 @@ int run_command(const Args& args) {
   write_energy_csv(dir + "/energy.csv", row.result);
   run_plot("plot_loads.py", {dir + "/rings.csv", dir + "/loads.png", "scene"});
   print_summary(row, s.units);
-  std::cout << "wrote " << dir
-            << "/summary.csv, force.csv, energy.csv, rings.csv, grid.csv, loads.png\n";
+  std::cout << "wrote " << dir << "/summary.csv, force.csv, energy.csv, rings.csv, grid.csv, "
+            << (s.target.type == "rigid plane" ? "" : "deflection.csv, ") << "loads.png\n";
   return 0;
 }
 

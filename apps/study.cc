@@ -297,7 +297,7 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
   line.finish();
   if (files.force)
     write_force_csv(dir + "/" + files.prefix + "force.csv", r);
-  if (!deflection.empty())
+  if (files.force && !deflection.empty())
     write_deflection_csv(dir + "/" + files.prefix + "deflection.csv", deflection, s.units);
   if (files.loads) {
     dem::write_atomically(dir + "/" + files.prefix + "rings.csv",

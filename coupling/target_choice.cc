@@ -78,6 +78,10 @@ private:
 
 } // namespace
 
+bool writes_output(const TargetChoice& c) {
+  return !(c.type == "plate" || c.type == "modal plate") || fem::process_rank() == 0;
+}
+
 void check_target(const TargetChoice& c) {
   if (c.type == "rigid plane" || c.plate_file.empty())
     return;

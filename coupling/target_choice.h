@@ -33,6 +33,10 @@ public:
 // throws std::invalid_argument naming the entry.
 void check_target(const TargetChoice& choice);
 
+// Whether this process writes the run's output: always for the rigid plane and the spring
+// mass; for a plate, the MPI rank 0 (under mpirun every rank runs the same DEM and exchange).
+bool writes_output(const TargetChoice& choice);
+
 // dt: the DEM step in T_c. Throws std::invalid_argument naming the entry for a bad choice.
 std::unique_ptr<BuiltTarget> build_target(const TargetChoice& choice, const PhysicalScales& units,
                                           double dt);

@@ -42,6 +42,13 @@ void ensure_mpi() {
   static dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
 }
 
+int process_rank() {
+  ensure_mpi();
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  return rank;
+}
+
 SpringEquivalent spring_equivalent(const PlateParameters& parameters) {
   ensure_mpi();
   PlateParameters p = parameters;

@@ -20,6 +20,17 @@ if(TARGET softimpact_coupling_plate)
                    --gtest_filter=PlateExchange.*)
   add_test(NAME coupling_plate_impedance
            COMMAND test_coupling_plate --gtest_filter=PlateImpact.*)
+  add_test(NAME coupling_plate_ranks_np1
+           COMMAND test_coupling_plate --gtest_filter=PlateRanks.*)
+  add_test(NAME coupling_plate_ranks_np2
+           COMMAND ${MPIEXEC_EXECUTABLE} -np 2 --oversubscribe $<TARGET_FILE:test_coupling_plate>
+                   --gtest_filter=PlateRanks.*)
+  set(_ranks_env "${_mpi_env};SOFTIMPACT_RANKS_FILE=${CMAKE_CURRENT_BINARY_DIR}/small_bag_force_np1.txt")
+  set_tests_properties(coupling_plate_ranks_np1 PROPERTIES LABELS "coupling;fem"
+                       ENVIRONMENT "${_ranks_env}" FIXTURES_SETUP one_rank_history TIMEOUT 600)
+  set_tests_properties(coupling_plate_ranks_np2 PROPERTIES LABELS "coupling;fem"
+                       ENVIRONMENT "${_ranks_env}" FIXTURES_REQUIRED one_rank_history
+                       PROCESSORS 2 TIMEOUT 600)
   set_tests_properties(coupling_plate_exchange_np1 coupling_plate_impedance PROPERTIES
                        LABELS "coupling;fem" ENVIRONMENT "${_mpi_env}" TIMEOUT 600)
   set_tests_properties(coupling_plate_exchange_np2 PROPERTIES

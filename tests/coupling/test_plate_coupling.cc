@@ -4,12 +4,18 @@
 #include "coupling/elastic_target.h"
 #include "coupling/impact_run.h"
 #include "coupling/plate_body.h"
+#include "dem/impactor_builder.h"
 #include "fem/plate_model.h"
 #include "fem/plate_solver.h"
 
+#include <mpi.h>
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <random>
 
 using namespace softimpact;
@@ -153,4 +159,77 @@ TEST(PlateImpact, GrainOnALargeThinPlateSeesThePointImpedance) {
   EXPECT_NEAR(r.target_impulse / r.momentum_change, 1.0, 1e-9);
   std::cout << "contact time " << r.contact_time << " (closed form " << contact << "), restitution "
             << r.rebound_velocity / p.speed << " (" << e << ")\n";
+}
+
+namespace {
+
+// A small bag (R = 4 r_moy of 1 mm glass beads) on a coarse aluminium coupon, explicit plate.
+std::vector<double> small_bag_on_plate() {
+  dem::GrainParameters g;
+  dem::CompactionParameters c;
+  c.grains_per_side = 9;
+  const dem::Impactor imp = dem::carve(dem::compact(g, c), dem::CarveParameters{4.0, 1.5, 0.0});
+  dem::DemSystem s;
+  s.particles = imp.particles;
+  s.joints = imp.joints;
+  s.model.alpha = 0.01;
+  const coupling::PhysicalScales units = coupling::glass_bead_scales();
+  fem::PlateParameters pp = small_coupon();
+  pp.thickness = 0.001; // compliant: the plate takes part
+  fem::PlateModel plate(pp);
+  coupling::PlateBody body(plate, 0.1 * units.time());
+  coupling::ElasticTarget target(body, units, 1);
+  coupling::ImpactParameters p;
+  p.speed = 0.02;
+  p.dt = 0.1;
+  p.gap = 2.0; // the lowest grains start 0.5 above the face
+  p.window = 10.0;
+  p.max_steps = 2500;
+  coupling::ImpactRun run(s, target, p, 4.0);
+  const auto r = run.run();
+  EXPECT_NEAR(r.target_impulse / r.momentum_change, 1.0, 1e-9);
+  EXPECT_GT(r.peak_force, 0);
+  return r.step_force;
+}
+
+} // namespace
+
+TEST(PlateRanks, SmallBagForceHistoryIsTheSameOnOneAndTwoRanks) {
+  // The 1-rank run leaves its history in SOFTIMPACT_RANKS_FILE; the 2-rank run (a ctest that
+  // requires the first) compares with it.
+  const char* file = std::getenv("SOFTIMPACT_RANKS_FILE");
+  ASSERT_NE(file, nullptr) << "set SOFTIMPACT_RANKS_FILE";
+  const std::vector<double> f = small_bag_on_plate();
+  int ranks = 1, rank = 0;
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  if (ranks == 1) {
+    std::ofstream out(file);
+    out.precision(17);
+    for (double x : f)
+      out << x << '\n';
+    ASSERT_TRUE(out.good());
+    return;
+  }
+  std::ifstream in(file);
+  ASSERT_TRUE(in.good()) << "run the 1-rank test first: " << file;
+  std::vector<double> one;
+  for (double x; in >> x;)
+    one.push_back(x);
+  ASSERT_EQ(one.size(), f.size());
+  // The loading phase, to the peak: beyond it the bag's chaos amplifies the round-off of the
+  // plate's parallel sums (PETSc adds the ranks' parts in another order) by about ten every
+  // 300 steps, as it does any last-bit change (docs/coupling.md).
+  const std::size_t top = static_cast<std::size_t>(
+      std::max_element(one.begin(), one.end(), [](double a, double b) { return a < b; }) -
+      one.begin());
+  double err = 0;
+  for (std::size_t n = 0; n <= top; ++n)
+    err = std::max(err, std::abs(one[n] - f[n]));
+  const double peak = one[top];
+  ASSERT_GT(peak, 0);
+  if (rank == 0)
+    std::cout << "2 ranks against 1, steps 0 to " << top << " (the peak): largest force "
+              << "difference " << err / peak << " of the peak\n";
+  EXPECT_LE(err, 1e-10 * peak);
 }
