@@ -5,7 +5,7 @@ gtest_discover_tests(test_coupling PROPERTIES LABELS coupling)
 
 # The plate behind the exchange: needs MPI (the plate tests' main), 1 and 2 ranks.
 if(TARGET softimpact_coupling_plate)
-  add_executable(test_coupling_plate test_plate_coupling.cc ${CMAKE_SOURCE_DIR}/tests/fem/fem_test_main.cc)
+  add_executable(test_coupling_plate test_plate_coupling.cc test_plate_ladder.cc ${CMAKE_SOURCE_DIR}/tests/fem/fem_test_main.cc)
   target_link_libraries(test_coupling_plate softimpact_coupling_plate GTest::gtest)
   target_include_directories(test_coupling_plate PRIVATE ${CMAKE_SOURCE_DIR})
   deal_ii_setup_target(test_coupling_plate)
@@ -31,7 +31,8 @@ if(TARGET softimpact_coupling_plate)
   set_tests_properties(coupling_plate_ranks_np2 PROPERTIES LABELS "coupling;fem"
                        ENVIRONMENT "${_ranks_env}" FIXTURES_REQUIRED one_rank_history
                        PROCESSORS 2 TIMEOUT 600)
-  set_tests_properties(coupling_plate_exchange_np1 coupling_plate_impedance PROPERTIES
+  add_test(NAME coupling_plate_ladder COMMAND test_coupling_plate --gtest_filter=PlateLadder.*)
+  set_tests_properties(coupling_plate_exchange_np1 coupling_plate_impedance coupling_plate_ladder PROPERTIES
                        LABELS "coupling;fem" ENVIRONMENT "${_mpi_env}" TIMEOUT 600)
   set_tests_properties(coupling_plate_exchange_np2 PROPERTIES
                        LABELS "coupling;fem" ENVIRONMENT "${_mpi_env}" PROCESSORS 2 TIMEOUT 600)

@@ -150,7 +150,7 @@ coupling::ImpactResult bag_on_spring(double dt, double alpha, long rate,
   coupling::ImpactParameters p;
   p.speed = 0.02;
   p.dt = dt;
-  p.gap = 2.0; // the lowest grains start 0.5 above the face
+  p.gap = 3.0; // R + e + the largest grain radius stays below R + 3: clear of the face
   p.window = 10.0;
   p.stop_after_release = 20.0;
   p.check_every = 10;

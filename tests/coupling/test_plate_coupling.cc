@@ -182,7 +182,7 @@ std::vector<double> small_bag_on_plate() {
   coupling::ImpactParameters p;
   p.speed = 0.02;
   p.dt = 0.1;
-  p.gap = 2.0; // the lowest grains start 0.5 above the face
+  p.gap = 3.0; // R + e + the largest grain radius stays below R + 3: clear of the face
   p.window = 10.0;
   p.max_steps = 2500;
   coupling::ImpactRun run(s, target, p, 4.0);

@@ -1,0 +1,112 @@
+// The rungs of the model ladder against each other on a bag (the size of the paper's test-4
+// bag, R = 9, of 1 mm glass beads at 20 m/s, carved from a small cube) and an aluminium coupon
+// clamped over its window. The bag is chaotic, so each comparison is on the loading phase (to
+// the peak window), which a last-bit change moves by far less than the whole history.
+#include "coupling/elastic_target.h"
+#include "coupling/impact_run.h"
+#include "coupling/plate_body.h"
+#include "coupling/rigid_plane.h"
+#include "dem/impactor_builder.h"
+#include "fem/plate_model.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+using namespace softimpact;
+
+namespace {
+
+const dem::CompactedCube& cube() {
+  static const dem::CompactedCube c = [] {
+    dem::GrainParameters g;
+    dem::CompactionParameters p;
+    p.grains_per_side = 14;
+    return dem::compact(g, p);
+  }();
+  return c;
+}
+
+fem::PlateParameters aluminium_coupon() {
+  fem::PlateParameters p;
+  p.material = fem::MaterialType::isotropic;
+  p.thickness = 0.001;
+  p.layers_isotropic = 1;
+  p.method = fem::TimeMethod::newmark; // the explicit limit (67 ns) is below the DEM step
+  return p;
+}
+
+struct LadderRun {
+  coupling::ImpactResult r;
+  std::vector<double> deflection; // centre, per DEM step, in r_moy
+};
+
+LadderRun impact(coupling::Target& target, coupling::ElasticTarget* elastic, long max_steps) {
+  const dem::Impactor imp = dem::carve(cube(), dem::CarveParameters{9.0, 1.5, 0.0});
+  dem::DemSystem s;
+  s.particles = imp.particles;
+  s.joints = imp.joints;
+  s.model.alpha = 0.01;
+  coupling::ImpactParameters p;
+  p.speed = 0.02;
+  p.dt = 0.1;
+  p.gap = 3.0;     // R + e + the largest grain radius stays below R + 3: clear of the face
+  p.window = 20.0; // five windows to the peak
+  p.max_steps = max_steps;
+  coupling::ImpactRun run(s, target, p, 9.0);
+  LadderRun out;
+  if (elastic)
+    run.set_step_observer([&](long, const coupling::TargetStep&) {
+      out.deflection.push_back(elastic->centre_deflection());
+    });
+  out.r = run.run();
+  EXPECT_EQ(out.r.step_force.front(), 0.0); // the bag starts clear of the target
+  return out;
+}
+
+LadderRun on_plate(const fem::PlateParameters& pp, long rate, long max_steps) {
+  const coupling::PhysicalScales units = coupling::glass_bead_scales();
+  fem::PlateModel plate(pp);
+  coupling::PlateBody body(plate, rate * 0.1 * units.time());
+  coupling::ElasticTarget target(body, units, rate);
+  LadderRun r = impact(target, &target, max_steps);
+  EXPECT_NEAR(r.r.target_impulse / r.r.momentum_change, 1.0, 1e-9);
+  return r;
+}
+
+// Largest difference of the windows up to the reference's peak window, over that peak.
+double loading_difference(const coupling::ImpactResult& a, const coupling::ImpactResult& ref) {
+  const std::size_t top =
+      static_cast<std::size_t>(std::max_element(ref.window_force.begin(), ref.window_force.end()) -
+                               ref.window_force.begin());
+  double d = 0;
+  for (std::size_t k = 0; k <= top && k < a.window_force.size(); ++k)
+    d = std::max(d, std::abs(a.window_force[k] - ref.window_force[k]));
+  return d / ref.window_force[top];
+}
+
+constexpr long loading_steps = 3500; // approach 25 T_c, peak near 280 T_c
+
+} // namespace
+
+TEST(PlateLadder, StiffPlateReproducesTheRigidPlane) {
+  // A 4 mm aluminium coupon with its moduli multiplied by 1000 and then 1e6 (same mass): its
+  // compliance, in series with the bag's, falls by 1000 each time, and so must the difference
+  // from the rigid plane (a perturbation of the speed by 1e-14 moves the loading phase by
+  // 5e-11 of the peak: the chaos does not reach it).
+  coupling::RigidPlane plane;
+  const LadderRun rigid = impact(plane, nullptr, loading_steps);
+  double d[2];
+  const double factor[2] = {1e3, 1e6};
+  for (int k = 0; k < 2; ++k) {
+    fem::PlateParameters stiff = aluminium_coupon();
+    stiff.thickness = 0.004;
+    stiff.young *= factor[k];
+    d[k] = loading_difference(on_plate(stiff, 1, loading_steps).r, rigid.r);
+    std::cout << "plate moduli x " << factor[k] << " against the rigid plane: loading phase within "
+              << d[k] << " of the peak\n";
+  }
+  EXPECT_LT(d[0], 0.01);
+  EXPECT_LT(d[1], d[0] / 100);
+}
