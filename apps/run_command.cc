@@ -64,13 +64,22 @@ int build_command(const Args& args) {
 }
 
 int run_command(const Args& args) {
-  const Options o(args, {"--out", "--cache-dir", "--threads"}, {}, 1);
+  const Options o(args, {"--out", "--cache-dir", "--threads", "--target", "--rate"}, {}, 1);
   if (o.positional().empty())
     throw UsageError("run needs a parameter file (softimpact run FILE.prm)");
   Scene s = read_scene(o.positional()[0]);
   if (o.has("--cache-dir"))
     s.cache_directory = o.get("--cache-dir");
   s.threads = static_cast<int>(o.get_whole("--threads", s.threads, 1, 256));
+  // The same scene on another rung of the ladder, or exchanged at another rate.
+  if (o.has("--target")) {
+    const std::string t = o.get("--target");
+    if (t != "rigid plane" && t != "spring mass" && t != "modal plate" && t != "plate")
+      throw UsageError("--target '" + t +
+                       "' is not one of: 'rigid plane', 'spring mass', 'modal plate', plate");
+    s.target.type = t;
+  }
+  s.target.rate = o.get_whole("--rate", s.target.rate, 1, 100000);
   const std::string dir = o.get("--out", s.output_directory);
   check_scene_files(s);
   dem::CompactedCube cube;
