@@ -92,7 +92,7 @@ int run_command(const Args& args) {
     run_impact(s, bag, dir, RunFiles{false, false, "", false}, "impact");
     return 0;
   }
-  make_directory(dir);
+  // run_impact makes the directory once the run is set up (a refused target leaves nothing).
   SummaryRow row{0,
                  s.carve.radius,
                  s.impact.speed,

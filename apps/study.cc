@@ -262,7 +262,15 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
-  coupling::ImpactRun run(sys, target->target(), s.impact, s.carve.radius);
+  coupling::ImpactRun run = [&] {
+    try {
+      return coupling::ImpactRun(sys, target->target(), s.impact, s.carve.radius);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what()); // a scene the run refuses: before any output
+    }
+  }();
+  if (files.force || files.loads)
+    make_directory(dir);
   // The deflection under the impact point, at the target's steps (every 10 DEM steps at most).
   std::vector<std::array<double, 2>> deflection;
   if (coupling::ElasticTarget* e = target->elastic()) {

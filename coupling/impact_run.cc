@@ -48,7 +48,32 @@ ImpactRun::ImpactRun(dem::DemSystem& system, Target& target, const ImpactParamet
       << " or allow it explicitly (Allow unstable time step = true) to study the failure";
     throw std::invalid_argument(o.str());
   }
+  check_exchange_rate();
   target_.prepare(p.dt);
+}
+
+void ImpactRun::check_exchange_rate() const {
+  const long period = target_.exchange_period();
+  if (period <= 1 || p_.allow_unstable_dt)
+    return;
+  // The exchange predicts the surface over the target's step Delta: measured stable while
+  // Delta times the fastest grain-on-target contact frequency stays below about 1 (it
+  // diverged at 1.1 on the two-degree-of-freedom case, docs/coupling.md); half that is allowed.
+  const dem::ParticleSet& q = sys_.particles;
+  double omega = 0;
+  for (std::size_t i = 0; i < q.size(); ++i)
+    omega = std::max(omega, std::sqrt(q.stiffness[i] / q.mass[i]));
+  const double step = period * p_.dt;
+  if (step * omega <= exchange_limit)
+    return;
+  std::ostringstream o;
+  o << "the target steps every " << period << " DEM steps (Delta = " << step
+    << " T_c), but the exchange is stable only while Delta times the fastest grain-on-target "
+       "contact frequency ("
+    << omega << " / T_c) stays below " << exchange_limit << ": use a coupling rate <= "
+    << std::max(1L, static_cast<long>(exchange_limit / (omega * p_.dt)))
+    << " or allow it explicitly (Allow unstable time step = true) to study the failure";
+  throw std::invalid_argument(o.str());
 }
 
 void ImpactRun::place_and_launch() {

@@ -132,6 +132,7 @@ public:
 
 private:
   void place_and_launch();
+  void check_exchange_rate() const;
   // One step of the impactor against the target; returns the step's target force (with the
   // event impulses spread over the step).
   double step(long n);
@@ -154,5 +155,9 @@ private:
 };
 
 const char* to_string(StopReason r);
+
+// Largest Delta omega of the exchange with a target that steps every n DEM steps (Delta = n dt,
+// omega the fastest grain-on-target contact frequency): half the measured limit of stability.
+constexpr double exchange_limit = 0.5;
 
 } // namespace softimpact::coupling

@@ -8,7 +8,7 @@ out=${1:?usage: bench-coupled.sh OUT [path/to/softimpact]}
 bin=${2:-build/bin/softimpact}
 scene=scenes/coupled_plate.prm
 mkdir -p "$out"
-rungs=("rigid plane:1" "spring mass:1" "plate:1" "modal plate:10")
+rungs=("rigid plane:1" "spring mass:1" "plate:1" "modal plate:3")
 printf 'rung,rate,wall_s,steps,peak_N,t_max_ms,impulse_Ns,ledger_error,max_deflection_mm\n' > "$out/bench.csv"
 for r in "${rungs[@]}"; do
   type=${r%%:*}

@@ -190,3 +190,26 @@ TEST(SpringMassTarget, LedgerWithTheTargetsEnergyClosesAtSecondOrder) {
   EXPECT_LT(err[0], 0.01);
   EXPECT_LT(err[1], err[0] / 2.5); // order 2 gives 4; events and sampling leave some slack
 }
+
+TEST(SpringMassTarget, RefusesARatePastTheStableRangeAndFailsThereWhenAllowed) {
+  // The grain's contact frequency is 1 / T_c; dt = 0.005: a rate of 100 is Delta omega = 0.5,
+  // allowed; 160 (0.8) is refused; allowed explicitly, the exchange diverges there.
+  auto run = [](long rate, bool allow) {
+    dem::DemSystem s = single_grain();
+    coupling::SpringMass body(plate_stiffness, plate_mass);
+    coupling::ElasticTarget target(body, unit_scales, rate);
+    coupling::ImpactParameters p;
+    p.speed = v0;
+    p.dt = 0.005;
+    p.gap = gap;
+    p.window = 1.0;
+    p.stop_after_release = 1.0;
+    p.max_steps = 4000;
+    p.allow_unstable_dt = allow;
+    coupling::ImpactRun r(s, target, p, 1.0);
+    return r.run();
+  };
+  EXPECT_NO_THROW(run(100, false));
+  EXPECT_THROW(run(160, false), std::invalid_argument);
+  EXPECT_THROW(run(160, true), coupling::BlowUpError);
+}
