@@ -35,3 +35,9 @@ print(f'{rung},{rate},{float(t1) - float(t0):.1f},{s["steps"]},{float(s["peak_fo
 PY
 done
 column -s, -t "$out/bench.csv"
+plots=("$out/coupling_rungs.png")
+for r in "${rungs[@]}"; do
+  type=${r%%:*}
+  plots+=("$out/${type// /_}" "$type (every ${r##*:} step(s))")
+done
+/usr/bin/python3 "$(dirname "$0")/../apps/plots/plot_coupling.py" "${plots[@]}" && echo "wrote $out/coupling_rungs.png"

@@ -228,8 +228,16 @@ TEST(PlateRanks, SmallBagForceHistoryIsTheSameOnOneAndTwoRanks) {
     err = std::max(err, std::abs(one[n] - f[n]));
   const double peak = one[top];
   ASSERT_GT(peak, 0);
-  if (rank == 0)
+  if (rank == 0) {
     std::cout << "2 ranks against 1, steps 0 to " << top << " (the peak): largest force "
-              << "difference " << err / peak << " of the peak\n";
+              << "difference " << err / peak << " of the peak; after it, up to step";
+    double later = err;
+    for (std::size_t n = top; n < f.size(); ++n) {
+      later = std::max(later, std::abs(one[n] - f[n]));
+      if ((n + 1) % 500 == 0)
+        std::cout << " " << n + 1 << ": " << later / peak;
+    }
+    std::cout << "\n";
+  }
   EXPECT_LE(err, 1e-10 * peak);
 }
