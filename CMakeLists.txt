@@ -55,6 +55,13 @@ endif()
 set(SOFTIMPACT_WARNINGS -Wall -Wextra -Wpedantic)
 
 enable_testing()
+# MPI tests (fem/, and the plate behind the coupling) run as root in CI: OpenMPI needs these in
+# their ENVIRONMENT, set per test and never globally.
+set(SOFTIMPACT_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+if(NOT MPIEXEC_EXECUTABLE)
+  find_program(MPIEXEC_EXECUTABLE NAMES mpiexec mpirun)
+endif()
+
 if(SOFTIMPACT_FEM_ONLY)
   add_subdirectory(fem)
   add_subdirectory(tests/fem)

@@ -9,10 +9,6 @@ if(TARGET softimpact_coupling_plate)
   target_link_libraries(test_coupling_plate softimpact_coupling_plate GTest::gtest)
   target_include_directories(test_coupling_plate PRIVATE ${CMAKE_SOURCE_DIR})
   deal_ii_setup_target(test_coupling_plate)
-  set(_mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
-  if(NOT MPIEXEC_EXECUTABLE)
-    find_program(MPIEXEC_EXECUTABLE NAMES mpiexec mpirun)
-  endif()
   add_test(NAME coupling_plate_exchange_np1
            COMMAND test_coupling_plate --gtest_filter=PlateExchange.*)
   add_test(NAME coupling_plate_exchange_np2
@@ -25,7 +21,7 @@ if(TARGET softimpact_coupling_plate)
   add_test(NAME coupling_plate_ranks_np2
            COMMAND ${MPIEXEC_EXECUTABLE} -np 2 --oversubscribe $<TARGET_FILE:test_coupling_plate>
                    --gtest_filter=PlateRanks.*)
-  set(_ranks_env "${_mpi_env};SOFTIMPACT_RANKS_FILE=${CMAKE_CURRENT_BINARY_DIR}/small_bag_force_np1.txt")
+  set(_ranks_env "${SOFTIMPACT_MPI_ENV};SOFTIMPACT_RANKS_FILE=${CMAKE_CURRENT_BINARY_DIR}/small_bag_force_np1.txt")
   set_tests_properties(coupling_plate_ranks_np1 PROPERTIES LABELS "coupling;fem"
                        ENVIRONMENT "${_ranks_env}" FIXTURES_SETUP one_rank_history TIMEOUT 600)
   set_tests_properties(coupling_plate_ranks_np2 PROPERTIES LABELS "coupling;fem"
@@ -33,7 +29,7 @@ if(TARGET softimpact_coupling_plate)
                        PROCESSORS 2 TIMEOUT 600)
   add_test(NAME coupling_plate_ladder COMMAND test_coupling_plate --gtest_filter=PlateLadder.*)
   set_tests_properties(coupling_plate_exchange_np1 coupling_plate_impedance coupling_plate_ladder PROPERTIES
-                       LABELS "coupling;fem" ENVIRONMENT "${_mpi_env}" TIMEOUT 600)
+                       LABELS "coupling;fem" ENVIRONMENT "${SOFTIMPACT_MPI_ENV}" TIMEOUT 600)
   set_tests_properties(coupling_plate_exchange_np2 PROPERTIES
-                       LABELS "coupling;fem" ENVIRONMENT "${_mpi_env}" PROCESSORS 2 TIMEOUT 600)
+                       LABELS "coupling;fem" ENVIRONMENT "${SOFTIMPACT_MPI_ENV}" PROCESSORS 2 TIMEOUT 600)
 endif()

@@ -4,6 +4,7 @@
 #include "coupling/impact_run.h"
 #include "coupling/spring_mass.h"
 #include "dem/impactor_builder.h"
+#include "test_bags.h"
 
 #include <gtest/gtest.h>
 
@@ -127,25 +128,11 @@ TEST(SpringMassTarget, CouplingRateErrorFallsAtSecondOrder) {
 
 namespace {
 
-const dem::CompactedCube& small_cube() {
-  static const dem::CompactedCube cube = [] {
-    dem::GrainParameters g;
-    dem::CompactionParameters c;
-    c.grains_per_side = 9;
-    return dem::compact(g, c);
-  }();
-  return cube;
-}
-
 // A small bag (R = 4, about 270 grains, M about 270) on a plane of comparable mass whose
 // spring is as stiff as the bag's contact: the target matters.
 coupling::ImpactResult bag_on_spring(double dt, double alpha, long rate,
                                      coupling::SpringMass& body) {
-  const dem::Impactor imp = dem::carve(small_cube(), dem::CarveParameters{4.0, 1.5, 0.0});
-  dem::DemSystem s;
-  s.particles = imp.particles;
-  s.joints = imp.joints;
-  s.model.alpha = alpha;
+  dem::DemSystem s = test::carved_bag(4.0, alpha);
   coupling::ElasticTarget target(body, unit_scales, rate);
   coupling::ImpactParameters p;
   p.speed = 0.02;

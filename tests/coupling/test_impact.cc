@@ -5,6 +5,7 @@
 #include "coupling/window_average.h"
 #include "dem/contact_law.h"
 #include "dem/impactor_builder.h"
+#include "test_bags.h"
 
 #include <gtest/gtest.h>
 
@@ -19,23 +20,8 @@ using namespace softimpact;
 
 namespace {
 
-const dem::CompactedCube& small_cube() {
-  static const dem::CompactedCube cube = [] {
-    dem::GrainParameters g;
-    dem::CompactionParameters c;
-    c.grains_per_side = 9;
-    return dem::compact(g, c);
-  }();
-  return cube;
-}
-
 dem::DemSystem small_bag(double alpha, double radius = 4.0) {
-  const dem::Impactor imp = dem::carve(small_cube(), dem::CarveParameters{radius, 1.5, 0.0});
-  dem::DemSystem s;
-  s.particles = imp.particles;
-  s.joints = imp.joints;
-  s.model.alpha = alpha;
-  return s;
+  return test::carved_bag(radius, alpha);
 }
 
 dem::DemSystem single_grain() {

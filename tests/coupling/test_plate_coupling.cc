@@ -7,6 +7,7 @@
 #include "dem/impactor_builder.h"
 #include "fem/plate_model.h"
 #include "fem/plate_solver.h"
+#include "test_bags.h"
 
 #include <mpi.h>
 
@@ -165,14 +166,7 @@ namespace {
 
 // A small bag (R = 4 r_moy of 1 mm glass beads) on a coarse aluminium coupon, explicit plate.
 std::vector<double> small_bag_on_plate() {
-  dem::GrainParameters g;
-  dem::CompactionParameters c;
-  c.grains_per_side = 9;
-  const dem::Impactor imp = dem::carve(dem::compact(g, c), dem::CarveParameters{4.0, 1.5, 0.0});
-  dem::DemSystem s;
-  s.particles = imp.particles;
-  s.joints = imp.joints;
-  s.model.alpha = 0.01;
+  dem::DemSystem s = test::carved_bag(4.0, 0.01);
   const coupling::PhysicalScales units = coupling::glass_bead_scales();
   fem::PlateParameters pp = small_coupon();
   pp.thickness = 0.001; // compliant: the plate takes part

@@ -8,6 +8,7 @@
 #include "coupling/rigid_plane.h"
 #include "dem/impactor_builder.h"
 #include "fem/plate_model.h"
+#include "test_bags.h"
 
 #include <gtest/gtest.h>
 
@@ -17,16 +18,6 @@
 using namespace softimpact;
 
 namespace {
-
-const dem::CompactedCube& cube() {
-  static const dem::CompactedCube c = [] {
-    dem::GrainParameters g;
-    dem::CompactionParameters p;
-    p.grains_per_side = 14;
-    return dem::compact(g, p);
-  }();
-  return c;
-}
 
 fem::PlateParameters aluminium_coupon() {
   fem::PlateParameters p;
@@ -43,11 +34,7 @@ struct LadderRun {
 };
 
 LadderRun impact(coupling::Target& target, coupling::ElasticTarget* elastic, long max_steps) {
-  const dem::Impactor imp = dem::carve(cube(), dem::CarveParameters{9.0, 1.5, 0.0});
-  dem::DemSystem s;
-  s.particles = imp.particles;
-  s.joints = imp.joints;
-  s.model.alpha = 0.01;
+  dem::DemSystem s = test::carved_bag(9.0, 0.01, 14);
   coupling::ImpactParameters p;
   p.speed = 0.02;
   p.dt = 0.1;

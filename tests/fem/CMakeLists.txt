@@ -11,10 +11,6 @@ target_link_libraries(fem_tests softimpact_fem GTest::gtest)
 target_include_directories(fem_tests PRIVATE ${CMAKE_SOURCE_DIR})
 deal_ii_setup_target(fem_tests)
 
-set(_mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
-if(NOT MPIEXEC_EXECUTABLE)
-  find_program(MPIEXEC_EXECUTABLE NAMES mpiexec mpirun)
-endif()
 
 # name filter ranks
 function(softimpact_fem_test name filter ranks)
@@ -26,7 +22,7 @@ function(softimpact_fem_test name filter ranks)
                      --gtest_filter=${filter})
   endif()
   # Serial runs initialise MPI too (singleton), which also needs the root permission.
-  set_tests_properties(${name} PROPERTIES LABELS fem ENVIRONMENT "${_mpi_env}" PROCESSORS ${ranks}
+  set_tests_properties(${name} PROPERTIES LABELS fem ENVIRONMENT "${SOFTIMPACT_MPI_ENV}" PROCESSORS ${ranks}
                                           TIMEOUT 600)
 endfunction()
 
