@@ -182,3 +182,68 @@ TEST(Cli, SmallSceneRunsEndToEnd) {
   for (const auto& e : fs::directory_iterator(d + "/out"))
     EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
 }
+
+namespace {
+
+// The small scene in physical units (1 mm glass beads, T_c = 1 us) with a Target section.
+std::string target_scene(const std::string& dir, const std::string& target) {
+  return small_scene(dir) +
+         "subsection Units\n  set Length = 0.001\n  set Mass = 1.0471975511966e-05\n"
+         "  set Stiffness = 10471975.511966\nend\nsubsection Target\n" +
+         target + "end\n";
+}
+
+} // namespace
+
+TEST(Cli, DeformableTargetWithoutUnitsIsRefusedBeforeAnyOutput) {
+  const std::string d = temp_dir("target_units");
+  const auto r =
+      softimpact("run " + write(d + "/s.prm",
+                                small_scene(d) + "subsection Target\n  set Type = plate\nend\n"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("Target/Type = plate"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("Units"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/out"));
+}
+
+TEST(Cli, BadTargetChoicesAreNamed) {
+  const std::string d = temp_dir("target_bad");
+  const std::string scene = write(d + "/s.prm", target_scene(d, "  set Type = spring mass\n"));
+  auto r = softimpact("run " + scene + " --target wood");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--target 'wood'"), std::string::npos) << r.output;
+  r = softimpact("run " +
+                 write(d + "/p.prm", target_scene(d, "  set Type = plate\n  set Plate file = " + d +
+                                                         "/missing.prm\n")));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("Target/Plate file"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/out"));
+}
+
+TEST(Cli, SpringMassRunWritesTheDeflectionAndRefusesAnUnstableRate) {
+  const std::string d = temp_dir("target_spring");
+  const std::string scene =
+      write(d + "/s.prm", target_scene(d, "  set Type = spring mass\n  set Spring stiffness = "
+                                          "2e5\n  set Spring mass = 0.002\n"));
+  // A rate of 100 DEM steps (10 T_c) is far past the exchange's stable range.
+  auto r = softimpact("run " + scene + " --rate 100");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("use a coupling rate <="), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/out"));
+  r = softimpact("run " + scene);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("target: spring mass"), std::string::npos) << r.output;
+  std::ifstream in(d + "/out/deflection.csv");
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header, "t,w,t_s,w_m");
+  double largest = 0;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    std::string cell;
+    for (int c = 0; c < 2 && std::getline(row, cell, ','); ++c)
+      if (c == 1)
+        largest = std::max(largest, std::stod(cell));
+  }
+  EXPECT_GT(largest, 0.0); // the bag pushed the plane down
+}
