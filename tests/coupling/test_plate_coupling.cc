@@ -110,13 +110,19 @@ TEST(PlateExchange, BiquadraticTopFaceFieldIsSeenExactly) {
         << p[0] << ", " << p[1];
 }
 
-TEST(PlateImpact, GrainOnALargeThinPlateSeesThePointImpedance) {
-  // A 1 mm aluminium plate, 0.3 m square: Z = 8 sqrt(D rho h). A mass m on a contact spring k
-  // (no contact damping) meets it at v0; zeta = sqrt(k m) / (2 Z) = 0.3 at w = sqrt(k/m) =
-  // 5000 rad/s. Checks of the set-up: flexural wavelength at w 0.11 m, 11 elements of 10 mm
-  // (10 thicknesses); group speed 176 m/s, so the first reflection from the edges returns to
-  // the centre after 1.7 ms against a contact of 0.66 ms; k = 1.04e5 N/m against the solid's
-  // local stiffness under one element, of order E h = 7e7 N/m.
+namespace {
+
+// A 1 mm aluminium plate, 0.3 m square: Z = 8 sqrt(D rho h). A mass m on a contact spring k (no
+// contact damping) meets it at v0 = 1 m/s; zeta = sqrt(k m) / (2 Z) = 0.3 at w = sqrt(k/m) =
+// 5000 rad/s. Checks of the set-up: flexural wavelength at w 0.11 m, 11 elements of 10 mm (10
+// thicknesses); group speed 176 m/s, so the first reflection from the edges returns to the
+// centre after 1.7 ms against a contact of 0.66 ms; k = 1.04e5 N/m against the solid's local
+// stiffness under one element, of order E h = 7e7 N/m. The grain is one of radius 1, mass 1 and
+// stiffness 1 in DEM units (r_moy = 1 mm, M = m, K = k, so T_c = 1 / w); the plate steps by
+// Newmark every `rate` DEM steps of dt.
+constexpr double impedance_zeta = 0.3;
+
+coupling::ImpactResult grain_on_thin_plate(double dt, long rate) {
   fem::PlateParameters pp;
   pp.material = fem::MaterialType::isotropic;
   pp.length_x = pp.length_y = 0.3;
@@ -127,13 +133,9 @@ TEST(PlateImpact, GrainOnALargeThinPlateSeesThePointImpedance) {
   pp.method = fem::TimeMethod::newmark;
   const double D = pp.young * std::pow(pp.thickness, 3) / (12 * (1 - pp.poisson * pp.poisson));
   const double Z = 8 * std::sqrt(D * pp.density_isotropic * pp.thickness);
-  const double zeta = 0.3, w = 5000.0;
-  const double k = 2 * Z * zeta * w, m = k / (w * w);
-  // DEM units: the grain is one of radius 1, mass 1 and stiffness 1 (r_moy = 1 mm, M = m,
-  // K = k, so T_c = 1 / w).
+  const double w = 5000.0;
+  const double k = 2 * Z * impedance_zeta * w, m = k / (w * w);
   const coupling::PhysicalScales scales{1e-3, m, k};
-  const double dt = 0.005; // T_c
-  const long rate = 5;     // the plate steps every 5 us (Newmark)
   fem::PlateModel plate(pp);
   coupling::PlateBody body(plate, rate * dt * scales.time());
   coupling::ElasticTarget target(body, scales, rate);
@@ -146,20 +148,38 @@ TEST(PlateImpact, GrainOnALargeThinPlateSeesThePointImpedance) {
   p.gap = 0.02;
   p.window = 1.0;
   p.stop_after_release = 0.5;
-  p.max_steps = 2000;
+  p.max_steps = static_cast<long>(10.0 / dt);
+  p.check_every = 10;
   coupling::ImpactRun run(s, target, p, 1.0);
   const auto r = run.run();
-  ASSERT_EQ(r.stop, coupling::StopReason::released);
-  const double wd = std::sqrt(1 - zeta * zeta); // w_d / w, and T_c = 1 / w
-  const double contact = M_PI / wd, e = std::exp(-M_PI * zeta / wd);
-  RecordProperty("contact_time", std::to_string(r.contact_time / contact));
-  RecordProperty("restitution", std::to_string(r.rebound_velocity / p.speed / e));
-  EXPECT_NEAR(r.contact_time / contact, 1.0, 0.03);
-  EXPECT_NEAR(r.rebound_velocity / p.speed / e, 1.0, 0.03);
+  EXPECT_EQ(r.stop, coupling::StopReason::released);
   // The impulse the plate took is the grain's momentum change.
   EXPECT_NEAR(r.target_impulse / r.momentum_change, 1.0, 1e-9);
+  return r;
+}
+
+} // namespace
+
+TEST(PlateImpact, GrainOnALargeThinPlateSeesThePointImpedance) {
+  const double dt = 0.005;
+  const auto r = grain_on_thin_plate(dt, 5);                        // the plate steps every 5 us
+  const double wd = std::sqrt(1 - impedance_zeta * impedance_zeta); // w_d / w; T_c = 1 / w
+  const double contact = M_PI / wd, e = std::exp(-M_PI * impedance_zeta / wd);
+  const double v0 = r.incident_energy > 0 ? std::sqrt(2 * r.incident_energy / r.total_mass) : 0;
+  EXPECT_NEAR(r.contact_time / contact, 1.0, 0.03);
+  EXPECT_NEAR(r.rebound_velocity / v0 / e, 1.0, 0.03);
   std::cout << "contact time " << r.contact_time << " (closed form " << contact << "), restitution "
-            << r.rebound_velocity / p.speed << " (" << e << ")\n";
+            << r.rebound_velocity / v0 << " (" << e << ")\n";
+}
+
+TEST(PlateImpact, LedgerWithThePlateClosesAtSecondOrder) {
+  // Grain kinetic + contact elastic + plate kinetic and strain against the incident energy,
+  // with the DEM step and the plate's step halved together.
+  const auto coarse = grain_on_thin_plate(0.01, 5), fine = grain_on_thin_plate(0.005, 5);
+  std::cout << "ledger error " << coarse.ledger_max_error << " at dt = 0.01, "
+            << fine.ledger_max_error << " at 0.005\n";
+  EXPECT_LT(coarse.ledger_max_error, 0.01);
+  EXPECT_LT(fine.ledger_max_error, coarse.ledger_max_error / 3.0);
 }
 
 namespace {
