@@ -303,6 +303,15 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
     });
   coupling::ImpactResult r = run.run();
   line.finish();
+  if (const coupling::ElasticTarget* e = target->elastic(); e && files.progress) {
+    double deepest = 0;
+    for (const auto& d : deflection)
+      deepest = std::max(deepest, d[1]);
+    std::cout << "  target took an impulse of " << r.target_impulse << " (impactor momentum change "
+              << r.momentum_change << "); largest deflection " << deepest
+              << " r_moy = " << deepest * s.units.length * 1e3 << " mm; " << e->grains_past_edge()
+              << " grain-steps beyond the face's edge (grains that missed it)\n";
+  }
   if (files.force)
     write_force_csv(dir + "/" + files.prefix + "force.csv", r);
   if (files.force && !deflection.empty())
