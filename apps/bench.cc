@@ -1,6 +1,7 @@
 // `softimpact bench`: DEM throughput, side by side with LAMMPS (Debian's `lmp`, when
 // installed) on the same bag, laws, dt and step count; thread and size scaling; memory.
 // A benchmark, not a test: the ratios come from runs made one after the other in one call.
+#include "apps/child_process.h"
 #include "apps/commands.h"
 #include "apps/parameters.h"
 #include "apps/study.h"
@@ -60,7 +61,7 @@ constexpr int rest_bins = 64;
 
 LammpsRun run_lammps(const dem::Impactor& bag, const Scene& s, long steps, const std::string& dir) {
   LammpsRun out;
-  if (std::system("command -v lmp > /dev/null 2>&1") != 0) {
+  if (!on_path("lmp")) {
     out.why = "lmp not installed (apt-get install lammps)";
     return out;
   }
@@ -136,8 +137,7 @@ LammpsRun run_lammps(const dem::Impactor& bag, const Scene& s, long steps, const
        << "\nthermo_modify format float %.17g lost ignore\n"
        << "run " << steps << "\n";
   }
-  const std::string cmd = "cd '" + dir + "' && lmp -in in.bag -log log.lammps -screen none";
-  if (std::system(cmd.c_str()) != 0) {
+  if (run_program({"lmp", "-in", "in.bag", "-log", "log.lammps", "-screen", "none"}, dir) != 0) {
     out.why = "lmp failed: see " + dir + "/log.lammps";
     return out;
   }

@@ -1,5 +1,7 @@
 #include "apps/study.h"
 
+#include "apps/child_process.h"
+
 #include "coupling/target_choice.h"
 #include "dem/io.h"
 #include "dem/system.h"
@@ -368,10 +370,9 @@ bool run_plot(const std::string& name, const std::vector<std::string>& args) {
               << " (no python3 with matplotlib found at build time, or script missing)\n";
     return false;
   }
-  std::string cmd = "'" + python + "' '" + script + "'";
-  for (const auto& a : args)
-    cmd += " '" + a + "'";
-  const int rc = std::system(cmd.c_str());
+  std::vector<std::string> argv = {python, script};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const int rc = run_program(argv);
   if (rc != 0)
     std::cerr << "warning: plotting script " << name << " failed (exit " << rc << ")\n";
   return rc == 0;

@@ -10,3 +10,9 @@ add_executable(test_statements test_statements.cc)
 target_link_libraries(test_statements softimpact_app GTest::gtest_main)
 deal_ii_setup_target(test_statements)
 gtest_discover_tests(test_statements PROPERTIES LABELS apps)
+
+# Child processes from an argument vector, with hostile paths.
+add_executable(test_child_process test_child_process.cc)
+target_link_libraries(test_child_process softimpact_app GTest::gtest_main)
+deal_ii_setup_target(test_child_process)
+gtest_discover_tests(test_child_process PROPERTIES LABELS apps)

@@ -247,3 +247,24 @@ TEST(Cli, SpringMassRunWritesTheDeflectionAndRefusesAnUnstableRate) {
   }
   EXPECT_GT(largest, 0.0); // the bag pushed the plane down
 }
+
+namespace {
+// The test's own shell (popen) needs the argument quoted; softimpact must not need it.
+std::string shell_quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s)
+    q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+} // namespace
+
+TEST(Cli, HostileOutputPathRunsNothing) {
+  const std::string d = temp_dir("hostile");
+  const std::string out = d + "/o'; touch " + d + "/pwned; echo '$(touch " + d + "/pwned2)";
+  const auto r =
+      softimpact("run " + write(d + "/s.prm", small_scene(d)) + " --out " + shell_quoted(out));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out + "/summary.csv"));
+  EXPECT_FALSE(fs::exists(d + "/pwned"));
+  EXPECT_FALSE(fs::exists(d + "/pwned2"));
+}

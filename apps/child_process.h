@@ -1,0 +1,18 @@
+#pragma once
+// Child processes (the plotting scripts, LAMMPS) start from an argument vector: no shell ever
+// parses a path or a value, so a directory named `x'; rm -rf ~; '` is just a directory.
+#include <string>
+#include <vector>
+
+namespace softimpact::app {
+
+// Runs argv[0] (looked up on the PATH when it has no slash) with argv, in working_directory
+// if not empty, with its standard output and error sent to /dev/null if quiet; waits for it.
+// Returns its exit status, or -1 if it could not start or was ended by a signal.
+int run_program(const std::vector<std::string>& argv, const std::string& working_directory = "",
+                bool quiet = false);
+
+// Whether an executable of this name is on the PATH.
+bool on_path(const std::string& name);
+
+} // namespace softimpact::app
