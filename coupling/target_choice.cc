@@ -63,6 +63,13 @@ public:
     std::ostringstream o;
     o << "plate: " << plate_.mass() << " kg, stepping every " << c.rate << " DEM step(s) ("
       << c.rate * dt * u.time() << " s)";
+    // A unit grain's contact rings at 1 / (2 pi T_c); modes above the cut-off answer it
+    // quasi-statically, without inertia (docs/coupling.md: the modal rung's force error).
+    const double contact_hz = 1.0 / (2 * M_PI * u.time());
+    if (p.method == fem::TimeMethod::modal && contact_hz > p.frequency_cutoff)
+      o << "; warning: a grain's contact rings at " << contact_hz / 1e3
+        << " kHz, above the modal cut-off of " << p.frequency_cutoff / 1e3
+        << " kHz: the face has no inertia there and the force can be off by several per cent";
     what_ = o.str();
   }
   Target& target() override { return target_; }
