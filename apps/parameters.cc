@@ -107,8 +107,7 @@ void declare(ParameterHandler& prm) {
   prm.leave_subsection();
 
   prm.enter_subsection("Target");
-  prm.declare_entry("Type", d.target.type,
-                    Patterns::Selection("rigid plane|spring mass|modal plate|plate"),
+  prm.declare_entry("Type", d.target.type, Patterns::Selection(coupling::target_types_joined("|")),
                     "what the bag hits: the paper's rigid plane z = 0, a plane on a spring and "
                     "mass (the plate's first mode), the plate's modes below the plate file's "
                     "cut-off with the static correction, or the full deal.II plate (the last "

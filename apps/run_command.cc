@@ -74,9 +74,9 @@ int run_command(const Args& args) {
   // The same scene on another rung of the ladder, or exchanged at another rate.
   if (o.has("--target")) {
     const std::string t = o.get("--target");
-    if (t != "rigid plane" && t != "spring mass" && t != "modal plate" && t != "plate")
+    if (!coupling::is_target_type(t))
       throw UsageError("--target '" + t +
-                       "' is not one of: 'rigid plane', 'spring mass', 'modal plate', plate");
+                       "' is not one of: " + coupling::target_types_joined(", "));
     s.target.type = t;
   }
   s.target.rate = o.get_whole("--rate", s.target.rate, 1, 100000);

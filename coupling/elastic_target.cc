@@ -135,15 +135,15 @@ void ElasticTarget::take_impulses(const std::vector<dem::ImpulseCorrection>& eve
     return;
   // The body's step: the impulse as a force held over it, in N.
   const double step = rate_ * dt;
-  std::vector<double> load(impulse_.size());
+  load_.resize(impulse_.size());
   const double to_newton = scales_.force() / step;
-  for (std::size_t k = 0; k < load.size(); ++k)
-    load[k] = impulse_[k] * to_newton;
-  body_.advance(step * scales_.time(), load);
-  const std::vector<double> v_old = v_;
+  for (std::size_t k = 0; k < load_.size(); ++k)
+    load_[k] = impulse_[k] * to_newton;
+  body_.advance(step * scales_.time(), load_);
+  v_old_ = v_;
   pull_surface();
   for (std::size_t k = 0; k < a_.size(); ++k)
-    a_[k] = (v_[k] - v_old[k]) / step;
+    a_[k] = (v_[k] - v_old_[k]) / step;
   std::fill(impulse_.begin(), impulse_.end(), 0.0);
   sub_steps_ = 0;
   ++body_steps_;

@@ -60,6 +60,7 @@ private:
   std::vector<double> u_, v_, a_, height_, velocity_;
   double height_top_ = 0, speed_max_ = 0;
   std::vector<double> force_prev_, force_, impulse_; // nodal, on the target, along +z
+  std::vector<double> load_, v_old_;                 // scratch of the body's step
   double impulse_taken_ = 0;
   long passed_edge_ = 0;
   std::vector<dem::SurfaceSample> samples_;

@@ -59,10 +59,7 @@ void ImpactRun::check_exchange_rate() const {
   // The exchange predicts the surface over the target's step Delta: measured stable while
   // Delta times the fastest grain-on-target contact frequency stays below about 1 (it
   // diverged at 1.1 on the two-degree-of-freedom case, docs/coupling.md); half that is allowed.
-  const dem::ParticleSet& q = sys_.particles;
-  double omega = 0;
-  for (std::size_t i = 0; i < q.size(); ++i)
-    omega = std::max(omega, std::sqrt(q.stiffness[i] / q.mass[i]));
+  const double omega = stability_.omega_wall;
   const double step = period * p_.dt;
   if (step * omega <= exchange_limit)
     return;
@@ -156,6 +153,12 @@ double ImpactRun::step(long n) {
   return target_step_.normal_force + event_impulse / dt;
 }
 
+void ImpactRun::record(ImpactResult& r, const LedgerSample& s) {
+  const double e0 = r.ledger.front().total();
+  r.ledger.push_back(s);
+  r.ledger_max_error = std::max(r.ledger_max_error, std::abs(s.total() - e0) / e0);
+}
+
 void ImpactRun::check(long n, double t, double e0, ImpactResult& r) const {
   const dem::ParticleSet& q = sys_.particles;
   const long bad = dem::find_non_finite(q);
@@ -193,10 +196,7 @@ void ImpactRun::finish(ImpactResult& r, const WindowAverage& windows, double vz_
   r.momentum_change = r.total_mass * (vz_after - vz_before);
   r.rebound_velocity = vz_after;
   r.target_impulse = target_.impulse_taken();
-  const LedgerSample last = sample(r.steps * p_.dt, dissipated);
-  const double e0 = r.ledger.front().total();
-  r.ledger.push_back(last);
-  r.ledger_max_error = std::max(r.ledger_max_error, std::abs(last.total() - e0) / e0);
+  record(r, sample(r.steps * p_.dt, dissipated));
   r.neighbor_rebuilds = sys_.neighbors.rebuild_count();
   r.memory_bytes = sys_.memory_bytes();
 }
@@ -250,9 +250,7 @@ ImpactResult ImpactRun::run() {
       r.last_contact = t;
     }
     if (n % check_every_ == 0) {
-      r.ledger.push_back(sample(t, dissipated.value()));
-      r.ledger_max_error =
-          std::max(r.ledger_max_error, std::abs(r.ledger.back().total() - e0) / e0);
+      record(r, sample(t, dissipated.value()));
       check(n, t, e0, r);
       if (progress_)
         progress_({n, t, f, r.first_contact >= 0 && t - r.last_contact < p_.stop_after_release,

@@ -137,6 +137,8 @@ private:
   // event impulses spread over the step).
   double step(long n);
   LedgerSample sample(double t, double dissipated) const;
+  // Appends a ledger sample and its error against the first sample.
+  static void record(ImpactResult& r, const LedgerSample& s);
   void check(long n, double t, double e0, ImpactResult& r) const;
   void finish(ImpactResult& r, const WindowAverage& windows, double vz_before,
               double dissipated) const;

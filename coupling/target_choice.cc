@@ -5,6 +5,7 @@
 #include "coupling/spring_mass.h"
 #include "fem/plate_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -85,8 +86,30 @@ private:
 
 } // namespace
 
+const std::vector<std::string>& target_types() {
+  static const std::vector<std::string> types = {"rigid plane", "spring mass", "modal plate",
+                                                 "plate"};
+  return types;
+}
+
+std::string target_types_joined(const std::string& separator) {
+  std::string out;
+  for (const std::string& t : target_types())
+    out += (out.empty() ? "" : separator) + t;
+  return out;
+}
+
+bool is_target_type(const std::string& type) {
+  const auto& t = target_types();
+  return std::find(t.begin(), t.end(), type) != t.end();
+}
+
+bool is_plate_type(const std::string& type) {
+  return type == "plate" || type == "modal plate";
+}
+
 bool writes_output(const TargetChoice& c) {
-  return !(c.type == "plate" || c.type == "modal plate") || fem::process_rank() == 0;
+  return !is_plate_type(c.type) || fem::process_rank() == 0;
 }
 
 void check_target(const TargetChoice& c) {
@@ -112,7 +135,7 @@ std::unique_ptr<BuiltTarget> build_target(const TargetChoice& c, const PhysicalS
                                 " must be >= 1");
   if (c.type == "spring mass")
     return std::make_unique<BuiltSpring>(c, u);
-  if (c.type == "plate" || c.type == "modal plate") {
+  if (is_plate_type(c.type)) {
     fem::PlateParameters p = plate_parameters(c);
     // The modal rung: the plate's modes below the file's cut-off plus the static correction.
     if (c.type == "modal plate")
@@ -120,7 +143,7 @@ std::unique_ptr<BuiltTarget> build_target(const TargetChoice& c, const PhysicalS
     return std::make_unique<BuiltPlate>(p, c, u, dt);
   }
   throw std::invalid_argument("Target/Type = " + c.type +
-                              " is not one of: rigid plane, spring mass, modal plate, plate");
+                              " is not one of: " + target_types_joined(", "));
 }
 
 } // namespace softimpact::coupling

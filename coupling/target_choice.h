@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace softimpact::coupling {
 
@@ -18,6 +19,14 @@ struct TargetChoice {
   double spring_mass = 0;           // [kg]; 0: the mass that gives the plate's first frequency
   long rate = 1;                    // DEM steps per target step
 };
+
+// The rungs a scene may name, in the ladder's order, and the same joined for messages and
+// patterns ("rigid plane|spring mass|modal plate|plate").
+const std::vector<std::string>& target_types();
+std::string target_types_joined(const std::string& separator);
+// Whether a type names a rung (and one that needs the deal.II plate, run on MPI).
+bool is_target_type(const std::string& type);
+bool is_plate_type(const std::string& type);
 
 class BuiltTarget {
 public:

@@ -40,8 +40,8 @@ StabilityEstimate estimate_critical_time_step(const ParticleSet& p, const JointS
   s.omega_max = std::sqrt(worst);
   s.critical_dt = 2.0 / s.omega_max;
   const double omega_pair = std::sqrt(series_stiffness(kmax, kmax) / equivalent_mass(mmin, mmin));
-  const double omega_wall = has_wall ? std::sqrt(kmax / mmin) : 0.0;
-  s.single_contact_dt = 2.0 / std::max(omega_pair, omega_wall);
+  s.omega_wall = has_wall ? std::sqrt(kmax / mmin) : 0.0;
+  s.single_contact_dt = 2.0 / std::max(omega_pair, s.omega_wall);
   std::ostringstream o;
   o << "particle " << worst_i << " (mass " << p.mass[worst_i] << ", stiffness "
     << p.stiffness[worst_i] << ", " << joint_count[worst_i]

@@ -15,6 +15,7 @@ struct StabilityEstimate {
   double omega_max = 0;         // bound on the highest angular frequency
   double critical_dt = 0;       // 2 / omega_max
   double single_contact_dt = 0; // 2 / omega of the stiffest single contact, for reference
+  double omega_wall = 0;        // sqrt(K / m) of the stiffest, lightest grain on a wall (0: none)
   std::string limiting;         // what sets the bound, in words
 };
 

@@ -52,7 +52,7 @@ void PlateSolver::set_top_face_load(const std::vector<double>& fz) {
   const std::size_t nodes = (2 * top_xv_.size() - 1) * (2 * top_yv_.size() - 1);
   if (fz.size() != nodes)
     throw std::invalid_argument("set_top_face_load: one force per top-face node is needed");
-  point_load_.reinit(owned_, comm_);
+  point_load_ = 0; // sized at setup: no vector is made per step
   for (std::size_t k = 0; k < top_dofs_.size(); ++k)
     point_load_[top_dofs_[k]] = fz[top_nodes_[k]];
   point_load_.compress(VectorOperation::insert);
