@@ -110,8 +110,9 @@ void declare(ParameterHandler& prm) {
   prm.declare_entry("Type", d.target.type, Patterns::Selection(coupling::target_types_joined("|")),
                     "what the bag hits: the paper's rigid plane z = 0, a plane on a spring and "
                     "mass (the plate's first mode), the plate's modes below the plate file's "
-                    "cut-off with the static correction, or the full deal.II plate (the last "
-                    "three need Units)");
+                    "cut-off with the residual flexibility of the rest, the full deal.II plate, "
+                    "or auto: the cheapest rung expected within Tolerance (all but the first "
+                    "need Units)");
   prm.declare_entry("Plate file", "", Patterns::Anything(),
                     "the plate's parameter file (softimpact plate --print-parameters); empty: "
                     "the default composite coupon");
@@ -121,6 +122,9 @@ void declare(ParameterHandler& prm) {
                     "spring mass: m in kg; 0: k / (2 pi f1)^2, f1 the plate's first frequency");
   prm.declare_entry("Coupling rate", "1", Patterns::Integer(1, 100000),
                     "DEM steps per step of the target (the plate's step is this many DEM steps)");
+  prm.declare_entry("Tolerance", "0.01", Patterns::Double(1e-6, 1),
+                    "auto: the relative error of the peak force the scene accepts against the "
+                    "full plate");
   prm.leave_subsection();
 
   prm.enter_subsection("Load map");
@@ -196,6 +200,7 @@ Scene extract(ParameterHandler& prm) {
   s.target.spring_stiffness = prm.get_double("Spring stiffness");
   s.target.spring_mass = prm.get_double("Spring mass");
   s.target.rate = prm.get_integer("Coupling rate");
+  s.target.tolerance = prm.get_double("Tolerance");
   prm.leave_subsection();
   prm.enter_subsection("Load map");
   s.loads.ring_width = prm.get_double("Ring width");

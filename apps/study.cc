@@ -260,7 +260,9 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
   sys.set_threads(s.threads);
   std::unique_ptr<coupling::BuiltTarget> target;
   try {
-    target = coupling::build_target(s.target, s.units, s.impact.dt);
+    target =
+        coupling::build_target(s.target, s.units, s.impact.dt,
+                               {dem::total_mass(sys.particles), s.carve.radius, s.impact.speed});
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
@@ -275,9 +277,9 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
     make_directory(dir);
   // The deflection under the impact point, at the target's steps (every 10 DEM steps at most).
   std::vector<std::array<double, 2>> deflection;
+  if (files.progress && (target->elastic() || s.target.type == "auto"))
+    std::cout << "target: " << target->describe() << "\n";
   if (coupling::ElasticTarget* e = target->elastic()) {
-    if (files.progress)
-      std::cout << "target: " << target->describe() << "\n";
     const long every = std::max(10L, e->exchange_period());
     run.set_step_observer(
         [&deflection, e, every, dt = s.impact.dt](long n, const coupling::TargetStep&) {

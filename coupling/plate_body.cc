@@ -4,13 +4,15 @@
 
 namespace softimpact::coupling {
 
-PlateBody::PlateBody(fem::PlateModel& plate, double dt)
-    : plate_(plate), stable_step_(plate.start(dt)) {
+InterfaceMesh top_face_mesh(const fem::PlateModel& plate) {
   const auto& x = plate.top_x_vertices();
   const auto& y = plate.top_y_vertices();
-  mesh_ =
-      InterfaceMesh(x, y).rescaled(0.5 * (x.front() + x.back()), 0.5 * (y.front() + y.back()), 1.0);
+  return InterfaceMesh(x, y).rescaled(0.5 * (x.front() + x.back()), 0.5 * (y.front() + y.back()),
+                                      1.0);
 }
+
+PlateBody::PlateBody(fem::PlateModel& plate, double dt)
+    : plate_(plate), mesh_(top_face_mesh(plate)), stable_step_(plate.start(dt)) {}
 
 std::string PlateBody::name() const {
   return "plate";

@@ -13,6 +13,9 @@ class PlateModel;
 
 namespace softimpact::coupling {
 
+// The plate's top face as an interface mesh, measured from its centre (the impact point).
+InterfaceMesh top_face_mesh(const fem::PlateModel& plate);
+
 class PlateBody final : public ElasticBody {
 public:
   // dt: the body's step [s], fixed for the run (it chooses the plate's method).

@@ -1,5 +1,7 @@
 #include "coupling/spring_mass.h"
 
+#include "coupling/oscillator.h"
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -13,14 +15,9 @@ SpringMass::SpringMass(double stiffness, double mass) : k_(stiffness), mass_(mas
 }
 
 void SpringMass::advance(double dt, const std::vector<double>& nodal_force) {
-  // Exact for a constant force f: oscillation about the static position f / k.
-  const double f = nodal_force.at(0);
-  const double us = f / k_, c = std::cos(omega_ * dt), s = std::sin(omega_ * dt);
-  const double u = us + (u_ - us) * c + v_ / omega_ * s;
-  const double v = -(u_ - us) * omega_ * s + v_ * c;
-  work_ += f * (u - u_);
-  u_ = u;
-  v_ = v;
+  const double f = nodal_force.at(0), u_old = u_;
+  oscillator_step(u_, v_, omega_, f / k_, dt);
+  work_ += f * (u_ - u_old);
 }
 
 void SpringMass::surface(std::vector<double>& w, std::vector<double>& w_dot) const {

@@ -1,5 +1,7 @@
 #include "coupling/target_choice.h"
 
+#include "coupling/modal_plate.h"
+#include "coupling/model_ladder.h"
 #include "coupling/plate_body.h"
 #include "coupling/rigid_plane.h"
 #include "coupling/spring_mass.h"
@@ -56,6 +58,40 @@ private:
   std::string what_;
 };
 
+// The modal rung: the plate reduced on its top face (coupling/modal_plate.h); the deal.II
+// plate is needed only to make the reduction.
+class BuiltModal final : public BuiltTarget {
+public:
+  BuiltModal(const fem::PlateParameters& p, const TargetChoice& c, const PhysicalScales& u)
+      : body_(reduce(p)), target_(body_, u, c.rate) {
+    std::ostringstream o;
+    o << "modal plate: " << body_.modes() << " modes below " << p.frequency_cutoff / 1e3
+      << " kHz and the residual flexibility of the rest on " << body_.interface().size()
+      << " top-face nodes, " << body_.mass() << " kg, stepping every " << c.rate << " DEM step(s)";
+    // A unit grain's contact rings at 1 / (2 pi T_c); modes above the cut-off answer it
+    // quasi-statically, without inertia (docs/coupling.md: the modal rung's force error).
+    const double contact_hz = 1.0 / (2 * M_PI * u.time());
+    if (contact_hz > p.frequency_cutoff)
+      o << "; a grain's contact rings at " << contact_hz / 1e3
+        << " kHz, above the cut-off: the face has no inertia there";
+    what_ = o.str();
+  }
+  Target& target() override { return target_; }
+  ElasticTarget* elastic() override { return &target_; }
+  std::string describe() const override { return what_; }
+
+private:
+  static ModalPlate reduce(const fem::PlateParameters& p) {
+    fem::PlateModel plate(p);
+    fem::TopFaceModes m = plate.top_face_modes(p.frequency_cutoff);
+    return ModalPlate(top_face_mesh(plate), std::move(m.omega), std::move(m.shape),
+                      std::move(m.flexibility), plate.mass());
+  }
+  ModalPlate body_;
+  ElasticTarget target_;
+  std::string what_;
+};
+
 class BuiltPlate final : public BuiltTarget {
 public:
   BuiltPlate(const fem::PlateParameters& p, const TargetChoice& c, const PhysicalScales& u,
@@ -64,13 +100,6 @@ public:
     std::ostringstream o;
     o << "plate: " << plate_.mass() << " kg, stepping every " << c.rate << " DEM step(s) ("
       << c.rate * dt * u.time() << " s)";
-    // A unit grain's contact rings at 1 / (2 pi T_c); modes above the cut-off answer it
-    // quasi-statically, without inertia (docs/coupling.md: the modal rung's force error).
-    const double contact_hz = 1.0 / (2 * M_PI * u.time());
-    if (p.method == fem::TimeMethod::modal && contact_hz > p.frequency_cutoff)
-      o << "; warning: a grain's contact rings at " << contact_hz / 1e3
-        << " kHz, above the modal cut-off of " << p.frequency_cutoff / 1e3
-        << " kHz: the face has no inertia there and the force can be off by several per cent";
     what_ = o.str();
   }
   Target& target() override { return target_; }
@@ -88,7 +117,7 @@ private:
 
 const std::vector<std::string>& target_types() {
   static const std::vector<std::string> types = {"rigid plane", "spring mass", "modal plate",
-                                                 "plate"};
+                                                 "plate", "auto"};
   return types;
 }
 
@@ -105,7 +134,7 @@ bool is_target_type(const std::string& type) {
 }
 
 bool is_plate_type(const std::string& type) {
-  return type == "plate" || type == "modal plate";
+  return type == "plate" || type == "modal plate" || type == "auto";
 }
 
 bool writes_output(const TargetChoice& c) {
@@ -122,8 +151,45 @@ void check_target(const TargetChoice& c) {
   }
 }
 
-std::unique_ptr<BuiltTarget> build_target(const TargetChoice& c, const PhysicalScales& u,
-                                          double dt) {
+namespace {
+
+// A built rung behind auto's reasons.
+class BuiltAuto final : public BuiltTarget {
+public:
+  BuiltAuto(std::unique_ptr<BuiltTarget> rung, std::string reasons)
+      : rung_(std::move(rung)), reasons_(std::move(reasons)) {}
+  Target& target() override { return rung_->target(); }
+  ElasticTarget* elastic() override { return rung_->elastic(); }
+  std::string describe() const override { return reasons_ + "\n" + rung_->describe(); }
+
+private:
+  std::unique_ptr<BuiltTarget> rung_;
+  std::string reasons_;
+};
+
+LadderCriteria criteria(const TargetChoice& c, const PhysicalScales& u, const BagScale& bag) {
+  const fem::SpringEquivalent e = fem::spring_equivalent(plate_parameters(c));
+  LadderCriteria k;
+  k.impactor_mass = bag.mass * u.mass;
+  k.plate_mass = e.free_mass;
+  k.contact_time = expected_contact_time(bag.radius, bag.speed) * u.time();
+  k.first_period = 1.0 / e.frequency;
+  k.bag_stiffness = k.impactor_mass * std::pow(M_PI / k.contact_time, 2);
+  k.plate_stiffness = e.stiffness;
+  return k;
+}
+
+} // namespace
+
+std::unique_ptr<BuiltTarget> build_target(const TargetChoice& c, const PhysicalScales& u, double dt,
+                                          const BagScale& bag) {
+  if (c.type == "auto" && u.active() && c.rate >= 1) {
+    const LadderCriteria k = criteria(c, u, bag);
+    const LadderChoice pick = choose_rung(k, c.tolerance);
+    TargetChoice rung = c;
+    rung.type = pick.rung;
+    return std::make_unique<BuiltAuto>(build_target(rung, u, dt, bag), describe(k, pick));
+  }
   if (c.type == "rigid plane")
     return std::make_unique<BuiltRigid>();
   if (!u.active())
@@ -135,13 +201,10 @@ std::unique_ptr<BuiltTarget> build_target(const TargetChoice& c, const PhysicalS
                                 " must be >= 1");
   if (c.type == "spring mass")
     return std::make_unique<BuiltSpring>(c, u);
-  if (is_plate_type(c.type)) {
-    fem::PlateParameters p = plate_parameters(c);
-    // The modal rung: the plate's modes below the file's cut-off plus the static correction.
-    if (c.type == "modal plate")
-      p.method = fem::TimeMethod::modal;
-    return std::make_unique<BuiltPlate>(p, c, u, dt);
-  }
+  if (c.type == "modal plate")
+    return std::make_unique<BuiltModal>(plate_parameters(c), c, u);
+  if (c.type == "plate")
+    return std::make_unique<BuiltPlate>(plate_parameters(c), c, u, dt);
   throw std::invalid_argument("Target/Type = " + c.type +
                               " is not one of: " + target_types_joined(", "));
 }

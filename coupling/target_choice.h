@@ -13,15 +13,21 @@
 namespace softimpact::coupling {
 
 struct TargetChoice {
-  std::string type = "rigid plane"; // rigid plane | spring mass | modal plate | plate
+  std::string type = "rigid plane"; // rigid plane | spring mass | modal plate | plate | auto
   std::string plate_file;           // the plate's parameter file; empty: the default coupon
   double spring_stiffness = 0;      // [N/m]; 0: the plate's static centre stiffness
   double spring_mass = 0;           // [kg]; 0: the mass that gives the plate's first frequency
   long rate = 1;                    // DEM steps per target step
+  double tolerance = 0.01;          // auto: the peak-force error the scene accepts
 };
 
-// The rungs a scene may name, in the ladder's order, and the same joined for messages and
-// patterns ("rigid plane|spring mass|modal plate|plate").
+// The impactor as auto's criteria see it, in DEM units (M_moy, r_moy, r_moy / T_c).
+struct BagScale {
+  double mass = 0, radius = 0, speed = 0;
+};
+
+// What a scene may name: the rungs in the ladder's order, then auto; and the same joined for
+// messages and patterns ("rigid plane|spring mass|modal plate|plate|auto").
 const std::vector<std::string>& target_types();
 std::string target_types_joined(const std::string& separator);
 // Whether a type names a rung (and one that needs the deal.II plate, run on MPI).
@@ -46,8 +52,10 @@ void check_target(const TargetChoice& choice);
 // mass; for a plate, the MPI rank 0 (under mpirun every rank runs the same DEM and exchange).
 bool writes_output(const TargetChoice& choice);
 
-// dt: the DEM step in T_c. Throws std::invalid_argument naming the entry for a bad choice.
+// dt: the DEM step in T_c. auto picks its rung from the bag and the plate (model_ladder.h)
+// and describe() starts with its reasons. Throws std::invalid_argument naming the entry for a
+// bad choice.
 std::unique_ptr<BuiltTarget> build_target(const TargetChoice& choice, const PhysicalScales& units,
-                                          double dt);
+                                          double dt, const BagScale& bag);
 
 } // namespace softimpact::coupling

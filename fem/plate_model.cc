@@ -61,7 +61,10 @@ SpringEquivalent spring_equivalent(const PlateParameters& parameters) {
   const Point3 mid(0.5 * p.length_x, 0.5 * p.length_y, -0.5 * p.thickness);
   const double w = std::abs(plate.displacement_at({mid})[0][2]);
   const double f1 = plate.compute_modes(1).at(0);
-  return {p.load_magnitude / w, f1};
+  const double free_share = p.support == SupportType::clamped_window
+                                ? p.window_x * p.window_y / (p.length_x * p.length_y)
+                                : 1.0;
+  return {p.load_magnitude / w, f1, plate.mass() * free_share};
 }
 
 PlateModel::PlateModel(const PlateParameters& parameters) {
@@ -114,6 +117,10 @@ double PlateModel::start(double dt) {
   solver_->start_dynamics(m, dt);
   return m == TimeMethod::explicit_central_difference ? dt_crit
                                                       : std::numeric_limits<double>::infinity();
+}
+
+TopFaceModes PlateModel::top_face_modes(double frequency_cutoff) {
+  return solver_->top_face_modes(frequency_cutoff);
 }
 
 const PlateParameters& PlateModel::parameters() const {

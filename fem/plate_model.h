@@ -29,8 +29,21 @@ int process_rank();
 struct SpringEquivalent {
   double stiffness; // [N/m]
   double frequency; // [Hz]
+  double free_mass; // of the span free to move (the clamped window's, or the whole plate) [kg]
 };
 SpringEquivalent spring_equivalent(const PlateParameters& p);
+
+// The plate reduced on its top face (the mode-acceleration method): a load f on the face's
+// nodes moves them by sum_i shape_i q_i + G f, with q_i'' + omega_i^2 q_i = shape_i . f for the
+// modes below the cut-off, and G = P K^-1 P^T - sum_i shape_i shape_i^T / omega_i^2 the
+// residual flexibility of the modes above it (they answer quasi-statically). Nodes numbered as
+// PlateModel::top_face_motion's.
+struct TopFaceModes {
+  std::size_t nodes = 0;
+  std::vector<double> omega;              // [rad/s], increasing
+  std::vector<std::vector<double>> shape; // per mode, z on each node (M-orthonormal) [kg^-1/2]
+  std::vector<double> flexibility;        // G(i, j) at [j * nodes + i] [m/N], symmetric
+};
 
 class PlateModel {
 public:
@@ -64,6 +77,9 @@ public:
   // Newmark and modal.
   double start(double dt);
   const PlateParameters& parameters() const;
+  // The reduction above for the modes below frequency_cutoff [Hz] (collective; one static
+  // solve per free top-face node).
+  TopFaceModes top_face_modes(double frequency_cutoff);
 
   double kinetic_energy() const;
   double strain_energy() const;

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "material_tensors.h"
+#include "plate_model.h"
 #include "plate_parameters.h"
 
 namespace dealii::Utilities::MPI {
@@ -130,6 +131,8 @@ public:
   void set_top_face_load(const std::vector<double>& fz);
   // Displacement and velocity along z of every top-face node, on every rank (collective).
   void top_face_motion(std::vector<double>& w, std::vector<double>& w_dot) const;
+  // The modes below f_cut and the residual flexibility on the top face (plate_model.h).
+  TopFaceModes top_face_modes(double f_cut);
 
   // ---- output -----------------------------------------------------------------------------
   // Writes dir/plate_NNNN.{vtu,pvtu} (displacement, velocity, applied load, stress) and
@@ -150,6 +153,9 @@ private:
   void step_modal(const Vector& f);
   void sync_ghosts() const;
   void index_top_face();
+  std::size_t top_face_nodes() const;
+  // z of a vector on every top-face node, on every rank (collective).
+  std::vector<double> on_top_face(const Vector& x) const;
   dealii::Utilities::MPI::RemotePointEvaluation<dim, dim>&
   evaluation_cache(const std::vector<Point3>& points) const;
   std::vector<Vec3> values_at(const Vector& ghosted, const std::vector<Point3>& points) const;

@@ -204,9 +204,10 @@ std::vector<double> PlateSolver::compute_modes(unsigned int n) {
 }
 
 std::vector<double> PlateSolver::compute_modes_below(double f_cut) {
-  for (unsigned int n = 8;; n *= 2) {
+  constexpr unsigned int most = 256;
+  for (unsigned int n = 8;;) {
     const auto hz = compute_modes(n);
-    if (hz.back() > f_cut || n >= 256) {
+    if (hz.back() > f_cut || n >= most) {
       unsigned int keep = 0;
       while (keep < hz.size() && hz[keep] <= f_cut)
         ++keep;
@@ -215,6 +216,10 @@ std::vector<double> PlateSolver::compute_modes_below(double f_cut) {
       omega_.resize(keep);
       return std::vector<double>(hz.begin(), hz.begin() + keep);
     }
+    // Each batch starts afresh: guess the count below f_cut from this one (a plate's flexural
+    // modes grow about linearly with the frequency), with a margin, rather than doubling.
+    const double guess = 1.5 * n * f_cut / std::max(hz.back(), 1.0);
+    n = std::min(most, std::max(2 * n, static_cast<unsigned int>(std::ceil(guess))));
   }
 }
 

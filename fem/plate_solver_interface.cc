@@ -2,6 +2,7 @@
 // and nodal motion out. The exchange maps points to these nodes on its side (coupling/), once
 // per step, instead of a RemotePointEvaluation per step here.
 #include <deal.II/dofs/dof_tools.h>
+#include <deal.II/lac/petsc_solver.h>
 
 #include <algorithm>
 #include <cmath>
@@ -48,9 +49,12 @@ void PlateSolver::index_top_face() {
   }
 }
 
+std::size_t PlateSolver::top_face_nodes() const {
+  return (2 * top_xv_.size() - 1) * (2 * top_yv_.size() - 1);
+}
+
 void PlateSolver::set_top_face_load(const std::vector<double>& fz) {
-  const std::size_t nodes = (2 * top_xv_.size() - 1) * (2 * top_yv_.size() - 1);
-  if (fz.size() != nodes)
+  if (fz.size() != top_face_nodes())
     throw std::invalid_argument("set_top_face_load: one force per top-face node is needed");
   point_load_ = 0; // sized at setup: no vector is made per step
   for (std::size_t k = 0; k < top_dofs_.size(); ++k)
@@ -58,18 +62,65 @@ void PlateSolver::set_top_face_load(const std::vector<double>& fz) {
   point_load_.compress(VectorOperation::insert);
 }
 
-void PlateSolver::top_face_motion(std::vector<double>& w, std::vector<double>& w_dot) const {
-  const std::size_t nodes = (2 * top_xv_.size() - 1) * (2 * top_yv_.size() - 1);
-  std::vector<double> both(2 * nodes, 0.0);
-  for (std::size_t k = 0; k < top_dofs_.size(); ++k) {
-    both[top_nodes_[k]] = u_[top_dofs_[k]];
-    both[nodes + top_nodes_[k]] = v_[top_dofs_[k]];
-  }
+std::vector<double> PlateSolver::on_top_face(const Vector& x) const {
+  std::vector<double> mine(top_face_nodes(), 0.0), all(top_face_nodes());
+  for (std::size_t k = 0; k < top_dofs_.size(); ++k)
+    mine[top_nodes_[k]] = x[top_dofs_[k]];
   // Each dof is owned by one rank: the sum puts every node's value on every rank.
-  std::vector<double> all(2 * nodes);
-  Utilities::MPI::sum(both, comm_, all);
-  w.assign(all.begin(), all.begin() + nodes);
-  w_dot.assign(all.begin() + nodes, all.end());
+  Utilities::MPI::sum(mine, comm_, all);
+  return all;
+}
+
+void PlateSolver::top_face_motion(std::vector<double>& w, std::vector<double>& w_dot) const {
+  w = on_top_face(u_);
+  w_dot = on_top_face(v_);
+}
+
+TopFaceModes PlateSolver::top_face_modes(double f_cut) {
+  compute_modes_below(f_cut);
+  TopFaceModes out;
+  const std::size_t n = out.nodes = top_face_nodes();
+  out.omega = omega_;
+  for (const Vector& phi : modes_)
+    out.shape.push_back(on_top_face(phi));
+
+  // Nodes free to move (a clamped node's column of K^-1 is zero), and where this rank holds them.
+  std::vector<int> local(n, -1);
+  std::vector<double> mine(n, 0.0), free_node(n);
+  for (std::size_t k = 0; k < top_dofs_.size(); ++k) {
+    local[top_nodes_[k]] = static_cast<int>(k);
+    mine[top_nodes_[k]] = constraints_.is_constrained(top_dofs_[k]) ? 0.0 : 1.0;
+  }
+  Utilities::MPI::sum(mine, comm_, free_node);
+
+  // Columns of K^-1 on the face: a unit load on each free node, one back-substitution each.
+  SolverControl control(1, 0);
+  PETScWrappers::SparseDirectMUMPS solver(control, comm_);
+  solver.set_symmetric_mode(true);
+  Vector load(owned_, comm_), x(owned_, comm_);
+  std::vector<double> columns(n * n, 0.0);
+  for (std::size_t j = 0; j < n; ++j) {
+    if (free_node[j] == 0.0)
+      continue;
+    load = 0;
+    if (local[j] >= 0)
+      load[top_dofs_[local[j]]] = 1.0;
+    load.compress(VectorOperation::insert);
+    solver.solve(stiffness_, x, load);
+    for (std::size_t k = 0; k < top_dofs_.size(); ++k)
+      columns[j * n + top_nodes_[k]] = x[top_dofs_[k]];
+  }
+  out.flexibility.resize(n * n);
+  Utilities::MPI::sum(columns, comm_, out.flexibility);
+  // Less the kept modes' static share: what is left is the modes above the cut-off.
+  for (std::size_t m = 0; m < out.omega.size(); ++m) {
+    const std::vector<double>& s = out.shape[m];
+    const double c = 1.0 / (out.omega[m] * out.omega[m]);
+    for (std::size_t j = 0; j < n; ++j)
+      for (std::size_t i = 0; i < n; ++i)
+        out.flexibility[j * n + i] -= c * s[i] * s[j];
+  }
+  return out;
 }
 
 } // namespace softimpact::fem

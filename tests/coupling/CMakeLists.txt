@@ -1,4 +1,5 @@
-add_executable(test_coupling test_impact.cc test_interface_mesh.cc test_elastic_target.cc)
+add_executable(test_coupling test_impact.cc test_interface_mesh.cc test_elastic_target.cc
+               test_modal_plate.cc test_model_ladder.cc)
 target_link_libraries(test_coupling PRIVATE softimpact_coupling GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(test_coupling PROPERTIES LABELS coupling)
@@ -16,6 +17,7 @@ if(TARGET softimpact_coupling_plate)
                    --gtest_filter=PlateExchange.*)
   add_test(NAME coupling_plate_impedance
            COMMAND test_coupling_plate --gtest_filter=PlateImpact.*)
+  add_test(NAME coupling_plate_modal COMMAND test_coupling_plate --gtest_filter=PlateModal.*)
   add_test(NAME coupling_plate_ranks_np1
            COMMAND test_coupling_plate --gtest_filter=PlateRanks.*)
   add_test(NAME coupling_plate_ranks_np2
@@ -28,7 +30,8 @@ if(TARGET softimpact_coupling_plate)
                        ENVIRONMENT "${_ranks_env}" FIXTURES_REQUIRED one_rank_history
                        PROCESSORS 2 TIMEOUT 600)
   add_test(NAME coupling_plate_ladder COMMAND test_coupling_plate --gtest_filter=PlateLadder.*)
-  set_tests_properties(coupling_plate_exchange_np1 coupling_plate_impedance coupling_plate_ladder PROPERTIES
+  set_tests_properties(coupling_plate_exchange_np1 coupling_plate_impedance coupling_plate_modal
+                       coupling_plate_ladder PROPERTIES
                        LABELS "coupling;fem" ENVIRONMENT "${SOFTIMPACT_MPI_ENV}" TIMEOUT 600)
   set_tests_properties(coupling_plate_exchange_np2 PROPERTIES
                        LABELS "coupling;fem" ENVIRONMENT "${SOFTIMPACT_MPI_ENV}" PROCESSORS 2 TIMEOUT 600)

@@ -3,6 +3,7 @@
 // large thin plate meets the closed form of the infinite plate's point impedance (oracles.md).
 #include "coupling/elastic_target.h"
 #include "coupling/impact_run.h"
+#include "coupling/modal_plate.h"
 #include "coupling/plate_body.h"
 #include "dem/impactor_builder.h"
 #include "fem/plate_model.h"
@@ -254,4 +255,45 @@ TEST(PlateRanks, SmallBagForceHistoryIsTheSameOnOneAndTwoRanks) {
     std::cout << "\n";
   }
   EXPECT_LE(err, 1e-10 * peak);
+}
+
+TEST(PlateModal, ReductionFollowsTheFullPlateUnderALoadBelowItsCutOff) {
+  // The modal rung's body (modes below 50 kHz and the residual flexibility on the top face)
+  // against the full plate (Newmark) under a half-sine point load at the centre lasting two
+  // first periods, then free vibration. The load's spectrum lies far below the cut-off, so the
+  // modes above it answer quasi-statically to within (f / f_cut)^2 of their share, and
+  // Newmark's period error, (omega_1 dt)^2 / 12 = 8e-5 per period at 200 steps a period, is as
+  // small: the two agree to 1 % of the largest deflection and in energy after the pulse.
+  fem::PlateParameters pp = small_coupon();
+  pp.method = fem::TimeMethod::newmark;
+  fem::PlateModel full(pp);
+  fem::TopFaceModes reduced = full.top_face_modes(pp.frequency_cutoff);
+  ASSERT_GT(reduced.omega.size(), 3u);
+  const double period = 2 * M_PI / reduced.omega[0], dt = period / 200, pulse = 2 * period;
+  coupling::ModalPlate modal(coupling::top_face_mesh(full), reduced.omega, reduced.shape,
+                             reduced.flexibility, full.mass());
+  coupling::PlateBody plate(full, dt);
+  const coupling::InterfaceMesh& face = modal.interface();
+  std::vector<double> f(face.size()), w_full, w_modal, v;
+  double worst = 0, largest = 0;
+  for (int step = 0; step < 600; ++step) {
+    const double t = (step + 0.5) * dt,
+                 amplitude = t < pulse ? 500.0 * std::sin(M_PI * t / pulse) : 0.0;
+    std::fill(f.begin(), f.end(), 0.0);
+    face.spread(0.0, 0.0, -amplitude, f);
+    plate.advance(dt, f);
+    modal.advance(dt, f);
+    plate.surface(w_full, v);
+    modal.surface(w_modal, v);
+    const double a = face.interpolate(w_full, 0, 0), b = face.interpolate(w_modal, 0, 0);
+    worst = std::max(worst, std::abs(a - b));
+    largest = std::max(largest, std::abs(a));
+  }
+  std::cout << reduced.omega.size() << " modes; first at " << 1 / period
+            << " Hz; largest centre deflection " << largest << " m, modal off by " << worst << "\n";
+  EXPECT_GT(largest, 0.0);
+  EXPECT_LT(worst, 0.01 * largest);
+  const double e_full = plate.kinetic_energy() + plate.strain_energy();
+  const double e_modal = modal.kinetic_energy() + modal.strain_energy();
+  EXPECT_NEAR(e_modal / e_full, 1.0, 0.01);
 }

@@ -1,0 +1,90 @@
+#include "coupling/modal_plate.h"
+
+#include "coupling/oscillator.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace softimpact::coupling {
+
+ModalPlate::ModalPlate(InterfaceMesh face, std::vector<double> omega,
+                       std::vector<std::vector<double>> shape, std::vector<double> flexibility,
+                       double mass)
+    : mesh_(std::move(face)), omega_(std::move(omega)), shape_(std::move(shape)),
+      flexibility_(std::move(flexibility)), mass_(mass) {
+  const std::size_t n = mesh_.size();
+  if (shape_.size() != omega_.size() || flexibility_.size() != n * n)
+    throw std::invalid_argument("modal plate: one shape per mode and a nodes x nodes "
+                                "flexibility are needed");
+  for (std::size_t m = 0; m < omega_.size(); ++m)
+    if (!(omega_[m] > 0) || !std::isfinite(omega_[m]) || shape_[m].size() != n)
+      throw std::invalid_argument("modal plate: mode " + std::to_string(m) +
+                                  " needs a finite frequency > 0 and a value on every node");
+  q_.assign(omega_.size(), 0.0);
+  q_dot_.assign(omega_.size(), 0.0);
+  w_.assign(n, 0.0);
+  w_dot_.assign(n, 0.0);
+  quasi_static_.assign(n, 0.0);
+  load_.assign(n, 0.0);
+}
+
+void ModalPlate::advance(double dt, const std::vector<double>& f) {
+  const std::size_t n = mesh_.size();
+  if (f.size() != n)
+    throw std::invalid_argument("modal plate: one force per node is needed");
+  // The bag loads a patch of the face: work on its nodes only.
+  loaded_.clear();
+  for (std::size_t j = 0; j < n; ++j)
+    if (f[j] != 0.0)
+      loaded_.push_back(j);
+  for (std::size_t m = 0; m < omega_.size(); ++m) {
+    double p = 0;
+    for (std::size_t j : loaded_)
+      p += shape_[m][j] * f[j];
+    oscillator_step(q_[m], q_dot_[m], omega_[m], p / (omega_[m] * omega_[m]), dt);
+  }
+  std::vector<double>& g = next_static_;
+  g.assign(n, 0.0);
+  for (std::size_t j : loaded_) {
+    const double* column = &flexibility_[j * n];
+    for (std::size_t i = 0; i < n; ++i)
+      g[i] += column[i] * f[j];
+  }
+  double work = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double w = g[i], v = 0;
+    for (std::size_t m = 0; m < omega_.size(); ++m) {
+      w += shape_[m][i] * q_[m];
+      v += shape_[m][i] * q_dot_[m];
+    }
+    work += f[i] * (w - w_[i]);
+    quasi_static_[i] = g[i];
+    w_[i] = w;
+    w_dot_[i] = v;
+  }
+  work_ += work;
+  load_ = f;
+}
+
+void ModalPlate::surface(std::vector<double>& w, std::vector<double>& w_dot) const {
+  w = w_;
+  w_dot = w_dot_;
+}
+
+double ModalPlate::kinetic_energy() const {
+  double e = 0; // the modes are mass-orthonormal; the quasi-static part has no mass
+  for (double v : q_dot_)
+    e += 0.5 * v * v;
+  return e;
+}
+
+double ModalPlate::strain_energy() const {
+  double e = 0; // the quasi-static part is stiffness-orthogonal to the kept modes
+  for (std::size_t m = 0; m < omega_.size(); ++m)
+    e += 0.5 * omega_[m] * omega_[m] * q_[m] * q_[m];
+  for (std::size_t i = 0; i < load_.size(); ++i)
+    e += 0.5 * load_[i] * quasi_static_[i];
+  return e;
+}
+
+} // namespace softimpact::coupling

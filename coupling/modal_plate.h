@@ -1,0 +1,46 @@
+#pragma once
+// The modal rung: a plate reduced on its top face to its modes below a cut-off and the
+// residual flexibility of the modes above it (the mode-acceleration method). A load f on the
+// face's nodes moves them by w = sum_i shape_i q_i + G f; each mode is an oscillator
+// q_i'' + omega_i^2 q_i = shape_i . f, integrated exactly for a load held over the step, and the
+// modes above the cut-off answer quasi-statically (massless), through G. The reduction is
+// made once (fem::PlateModel::top_face_modes); a step is then a few dense products on the
+// face's nodes, with no solve. Plain C++: a test can give it any modes.
+#include "coupling/elastic_body.h"
+
+#include <limits>
+
+namespace softimpact::coupling {
+
+class ModalPlate final : public ElasticBody {
+public:
+  // omega [rad/s]; shape: per mode, its value on each node of `face` (mass-orthonormal modes,
+  // kg^-1/2); flexibility: nodes x nodes, G(i, j) at [j * nodes + i] [m/N]; mass: the
+  // structure's [kg] (reported, not used by the dynamics).
+  ModalPlate(InterfaceMesh face, std::vector<double> omega, std::vector<std::vector<double>> shape,
+             std::vector<double> flexibility, double mass);
+  std::string name() const override { return "modal plate"; }
+  const InterfaceMesh& interface() const override { return mesh_; }
+  void advance(double dt, const std::vector<double>& nodal_force) override;
+  // The velocity holds the modes' and the quasi-static part's rate over the last step.
+  void surface(std::vector<double>& w, std::vector<double>& w_dot) const override;
+  double kinetic_energy() const override;
+  double strain_energy() const override;
+  double work_received() const override { return work_; }
+  double stable_step() const override { return std::numeric_limits<double>::infinity(); }
+  double mass() const override { return mass_; }
+  std::size_t modes() const { return omega_.size(); }
+
+private:
+  InterfaceMesh mesh_;
+  std::vector<double> omega_;
+  std::vector<std::vector<double>> shape_;
+  std::vector<double> flexibility_;
+  double mass_;
+  std::vector<double> q_, q_dot_;
+  std::vector<double> w_, w_dot_, quasi_static_, next_static_, load_;
+  std::vector<std::size_t> loaded_;
+  double work_ = 0;
+};
+
+} // namespace softimpact::coupling

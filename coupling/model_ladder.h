@@ -1,0 +1,48 @@
+#pragma once
+// `auto`: model no more than the scene needs. Before the run, the scene's criteria (Olsson's
+// impactor-to-plate mass ratio, the expected contact time against the plate's first period,
+// the bag's stiffness against the plate's static stiffness), the peak-force error each rung is
+// expected to make against the full plate, and the cheapest rung expected within the scene's
+// tolerance. The rule and the measurements behind it: docs/coupling.md ("auto").
+#include <string>
+#include <vector>
+
+namespace softimpact::coupling {
+
+struct LadderCriteria {
+  double impactor_mass = 0;   // [kg]
+  double plate_mass = 0;      // the plate's free span [kg]
+  double contact_time = 0;    // expected on the rigid plane [s]
+  double first_period = 0;    // the plate's [s]
+  double bag_stiffness = 0;   // the bag as one spring, M (pi / t_c)^2 [N/m]
+  double plate_stiffness = 0; // static, at the centre [N/m]
+
+  double mass_ratio() const { return impactor_mass / plate_mass; }
+  double periods_in_contact() const { return contact_time / first_period; }
+  double stiffness_ratio() const { return bag_stiffness / plate_stiffness; }
+  bool quasi_static() const; // the plate follows the load: contact over 2 first periods
+};
+
+// The bag's contact time on the rigid plane in T_c, from its radius (r_moy) and speed
+// (r_moy / T_c): a power law fitted to the paper's five runs at alpha = 0.01.
+double expected_contact_time(double radius, double speed);
+
+struct RungEstimate {
+  std::string rung;
+  double error;      // expected relative error of the peak force; infinity: not known
+  std::string basis; // where the figure comes from
+};
+
+struct LadderChoice {
+  std::string rung;
+  std::string why;
+  std::vector<RungEstimate> estimates; // in the ladder's order, cheapest first
+};
+
+std::vector<RungEstimate> expected_errors(const LadderCriteria& c);
+// tolerance: the relative peak-force error the scene accepts (> 0).
+LadderChoice choose_rung(const LadderCriteria& c, double tolerance);
+// The lines auto prints: criteria, estimates, the pick and why.
+std::string describe(const LadderCriteria& c, const LadderChoice& choice);
+
+} // namespace softimpact::coupling
