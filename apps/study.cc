@@ -94,17 +94,6 @@ std::string cube_key(const Scene& s, int n) {
   return o.str();
 }
 
-std::string fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  std::ostringstream o;
-  o << std::hex << std::setw(16) << std::setfill('0') << h;
-  return o.str();
-}
-
 } // namespace
 
 dem::CompactedCube obtain_cube(const Scene& s, double largest_radius, bool verbose) {
@@ -113,7 +102,7 @@ dem::CompactedCube obtain_cube(const Scene& s, double largest_radius, bool verbo
   c.threads = s.threads;
   const std::string key = cube_key(s, c.grains_per_side);
   const std::string dir = cache_directory(s);
-  const std::string path = dir + "/cube-" + fnv1a(key) + ".csv";
+  const std::string path = dir + "/cube-" + dem::fnv1a_hex(key) + ".csv";
   // The cube file is particles.csv with a first comment line: the key, then the report.
   if (fs::exists(path)) {
     const std::string head = dem::read_comment_line(path);
@@ -260,8 +249,10 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
   sys.set_threads(s.threads);
   std::unique_ptr<coupling::BuiltTarget> target;
   try {
+    coupling::TargetChoice choice = s.target;
+    choice.cache_directory = cache_directory(s);
     target =
-        coupling::build_target(s.target, s.units, s.impact.dt,
+        coupling::build_target(choice, s.units, s.impact.dt,
                                {dem::total_mass(sys.particles), s.carve.radius, s.impact.speed});
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());

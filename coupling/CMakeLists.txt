@@ -8,7 +8,7 @@ target_compile_options(softimpact_coupling PRIVATE ${SOFTIMPACT_WARNINGS})
 # The deal.II plate as a deformable target: only this library links fem/ (through its
 # deal.II-free plate_model.h), so the rest of coupling/ builds without deal.II.
 if(TARGET softimpact_fem)
-  add_library(softimpact_coupling_plate STATIC plate_body.cc target_choice.cc)
+  add_library(softimpact_coupling_plate STATIC plate_body.cc reduction_cache.cc target_choice.cc)
   target_link_libraries(softimpact_coupling_plate softimpact_coupling softimpact_fem)
   target_compile_options(softimpact_coupling_plate PRIVATE ${SOFTIMPACT_WARNINGS})
 endif()

@@ -9,10 +9,13 @@ namespace softimpact::coupling {
 
 namespace {
 constexpr double unknown = std::numeric_limits<double>::infinity();
-// Measured (docs/coupling.md, "auto"): the modal rung with its default 50 kHz cut-off against
-// the full plate, over the loading phase of an R = 9 bag on the default composite coupon. The
-// modes above the cut-off answer a grain's 160 to 220 kHz contact without inertia.
-constexpr double modal_error = 0.027;
+// Measured on the default coupled scene over eight bag seeds (docs/coupling.md, "auto"): the
+// mean peak-force difference from the full plate plus its standard error. Spring mass: -7.7 %
+// +- 1.0 % (its point-load spring is softer than the plate under the bag's spread load, and its
+// mass, 8 g, a seventh of the free span's); modal plate with its default 50 kHz cut-off: -1.2 %
+// +- 0.7 % (the modes above it answer a grain's 160 to 220 kHz contact without inertia).
+constexpr double spring_error = 0.088;
+constexpr double modal_error = 0.020;
 
 std::string percent(double e) {
   std::ostringstream o;
@@ -26,7 +29,11 @@ std::string percent(double e) {
 } // namespace
 
 bool LadderCriteria::quasi_static() const {
-  return periods_in_contact() >= 2.0;
+  return periods_in_contact() >= 2.0 && !small_mass();
+}
+
+double LadderCriteria::plate_impedance() const {
+  return 1.626 * plate_stiffness * first_period / (2 * M_PI);
 }
 
 double expected_contact_time(double radius, double speed) {
@@ -43,15 +50,21 @@ std::vector<RungEstimate> expected_errors(const LadderCriteria& c) {
     // the stiffness, v0 sqrt(k M), and the rigid plane leaves the plate's spring out.
     const double rigid = 1.0 - 1.0 / std::sqrt(1.0 + c.stiffness_ratio());
     out.push_back({"rigid plane", rigid, "the bag and the plate as two springs in series"});
-    // The spring mass adds the compliance of a point load at the centre, more than the bag's
-    // spread load sees: it lies between the rigid plane and the softest plate, so it is not
-    // expected to do better than the rigid plane's bound.
-    out.push_back({"spring mass", rigid, "bounded by the rigid plane's error"});
+    out.push_back({"spring mass", spring_error, "measured, 8 bags on the default scene"});
+    out.push_back({"modal plate", modal_error, "measured, 8 bags on the default scene"});
+  } else if (c.small_mass()) {
+    // The bag as a mass on its spring against the plate's point impedance (oracles.md): the
+    // dashpot Z in series damps the force by exp(-zeta omega t) up to its peak at a quarter
+    // period, zeta = sqrt(k M) / (2 Z).
+    const double zeta = std::sqrt(c.bag_stiffness * c.impactor_mass) / (2.0 * c.plate_impedance());
+    out.push_back({"rigid plane", 1.0 - std::exp(-M_PI * zeta / 2.0),
+                   "the bag against the plate's point impedance"});
+    out.push_back({"spring mass", unknown, "small-mass impact: the plate answers locally"});
+    out.push_back({"modal plate", unknown, "small-mass impact: not measured"});
   } else {
-    out.push_back({"rigid plane", unknown, "contact shorter than 2 first periods: dynamic"});
-    out.push_back({"spring mass", unknown, "contact shorter than 2 first periods: dynamic"});
+    for (const char* rung : {"rigid plane", "spring mass", "modal plate"})
+      out.push_back({rung, unknown, "contact shorter than 2 first periods: dynamic"});
   }
-  out.push_back({"modal plate", modal_error, "measured, R = 9 bag on the composite coupon"});
   out.push_back({"plate", 0.0, "the reference"});
   return out;
 }
@@ -83,8 +96,11 @@ std::string describe(const LadderCriteria& c, const LadderChoice& choice) {
                  : "between small and large mass")
     << "); expected contact " << c.contact_time * 1e3 << " ms = " << c.periods_in_contact()
     << " first periods of " << c.first_period * 1e3 << " ms ("
-    << (c.quasi_static() ? "quasi-static" : "dynamic") << "); bag stiffness " << c.bag_stiffness
-    << " N/m against the plate's " << c.plate_stiffness << " N/m (ratio " << c.stiffness_ratio()
+    << (c.quasi_static() ? "quasi-static"
+        : c.small_mass() ? "small-mass: the point impedance answers"
+                         : "dynamic")
+    << "); bag stiffness " << c.bag_stiffness << " N/m against the plate's " << c.plate_stiffness
+    << " N/m (ratio " << c.stiffness_ratio()
     << ")\nauto: expected peak-force error against the full plate:";
   for (const RungEstimate& e : choice.estimates)
     o << " " << e.rung << " " << percent(e.error) << " (" << e.basis << ");";

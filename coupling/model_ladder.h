@@ -20,7 +20,14 @@ struct LadderCriteria {
   double mass_ratio() const { return impactor_mass / plate_mass; }
   double periods_in_contact() const { return contact_time / first_period; }
   double stiffness_ratio() const { return bag_stiffness / plate_stiffness; }
-  bool quasi_static() const; // the plate follows the load: contact over 2 first periods
+  // Olsson's small-mass impact: the plate answers locally, as its point impedance.
+  bool small_mass() const { return mass_ratio() < 0.23; }
+  // The plate follows the load as a whole: contact over 2 first periods, and not small-mass.
+  bool quasi_static() const;
+  // The infinite plate's point impedance 8 sqrt(D rho h), from the static stiffness and the
+  // first frequency as for a clamped circular plate (k = 16 pi D / a^2, omega_1 = 10.216 / a^2
+  // sqrt(D / rho h)): 1.626 k / omega_1 [N s/m].
+  double plate_impedance() const;
 };
 
 // The bag's contact time on the rigid plane in T_c, from its radius (r_moy) and speed

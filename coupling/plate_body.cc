@@ -4,15 +4,14 @@
 
 namespace softimpact::coupling {
 
-InterfaceMesh top_face_mesh(const fem::PlateModel& plate) {
-  const auto& x = plate.top_x_vertices();
-  const auto& y = plate.top_y_vertices();
+InterfaceMesh centred_face(const std::vector<double>& x, const std::vector<double>& y) {
   return InterfaceMesh(x, y).rescaled(0.5 * (x.front() + x.back()), 0.5 * (y.front() + y.back()),
                                       1.0);
 }
 
 PlateBody::PlateBody(fem::PlateModel& plate, double dt)
-    : plate_(plate), mesh_(top_face_mesh(plate)), stable_step_(plate.start(dt)) {}
+    : plate_(plate), mesh_(centred_face(plate.top_x_vertices(), plate.top_y_vertices())),
+      stable_step_(plate.start(dt)) {}
 
 std::string PlateBody::name() const {
   return "plate";

@@ -13,8 +13,9 @@ class PlateModel;
 
 namespace softimpact::coupling {
 
-// The plate's top face as an interface mesh, measured from its centre (the impact point).
-InterfaceMesh top_face_mesh(const fem::PlateModel& plate);
+// The plate's top face as an interface mesh, measured from its centre (the impact point),
+// from its cells' vertices along x and y.
+InterfaceMesh centred_face(const std::vector<double>& x, const std::vector<double>& y);
 
 class PlateBody final : public ElasticBody {
 public:

@@ -3,12 +3,14 @@
 #include "coupling/modal_plate.h"
 #include "coupling/model_ladder.h"
 #include "coupling/plate_body.h"
+#include "coupling/reduction_cache.h"
 #include "coupling/rigid_plane.h"
 #include "coupling/spring_mass.h"
 #include "fem/plate_model.h"
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
@@ -27,6 +29,16 @@ private:
 
 fem::PlateParameters plate_parameters(const TargetChoice& c) {
   return c.plate_file.empty() ? fem::PlateParameters{} : fem::read_plate_parameters(c.plate_file);
+}
+
+// The text the plate's parameters were read from: the reduction cache's key.
+std::string plate_text(const TargetChoice& c) {
+  if (c.plate_file.empty())
+    return fem::default_plate_parameters_text();
+  std::ifstream in(c.plate_file);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 class BuiltSpring final : public BuiltTarget {
@@ -63,11 +75,12 @@ private:
 class BuiltModal final : public BuiltTarget {
 public:
   BuiltModal(const fem::PlateParameters& p, const TargetChoice& c, const PhysicalScales& u)
-      : body_(reduce(p)), target_(body_, u, c.rate) {
+      : body_(reduce(p, c, note_)), target_(body_, u, c.rate) {
     std::ostringstream o;
     o << "modal plate: " << body_.modes() << " modes below " << p.frequency_cutoff / 1e3
       << " kHz and the residual flexibility of the rest on " << body_.interface().size()
-      << " top-face nodes, " << body_.mass() << " kg, stepping every " << c.rate << " DEM step(s)";
+      << " top-face nodes (" << note_ << "), " << body_.mass() << " kg, stepping every " << c.rate
+      << " DEM step(s)";
     // A unit grain's contact rings at 1 / (2 pi T_c); modes above the cut-off answer it
     // quasi-statically, without inertia (docs/coupling.md: the modal rung's force error).
     const double contact_hz = 1.0 / (2 * M_PI * u.time());
@@ -81,12 +94,13 @@ public:
   std::string describe() const override { return what_; }
 
 private:
-  static ModalPlate reduce(const fem::PlateParameters& p) {
-    fem::PlateModel plate(p);
-    fem::TopFaceModes m = plate.top_face_modes(p.frequency_cutoff);
-    return ModalPlate(top_face_mesh(plate), std::move(m.omega), std::move(m.shape),
-                      std::move(m.flexibility), plate.mass());
+  static ModalPlate reduce(const fem::PlateParameters& p, const TargetChoice& c,
+                           std::string& note) {
+    fem::TopFaceModes m = obtain_reduction(p, plate_text(c), c.cache_directory, note);
+    return ModalPlate(centred_face(m.x_vertices, m.y_vertices), std::move(m.omega),
+                      std::move(m.shape), std::move(m.flexibility), m.mass);
   }
+  std::string note_; // before body_: reduce() writes it
   ModalPlate body_;
   ElasticTarget target_;
   std::string what_;

@@ -19,6 +19,7 @@ struct TargetChoice {
   double spring_mass = 0;           // [kg]; 0: the mass that gives the plate's first frequency
   long rate = 1;                    // DEM steps per target step
   double tolerance = 0.01;          // auto: the peak-force error the scene accepts
+  std::string cache_directory;      // where the modal reduction is kept; empty: nowhere
 };
 
 // The impactor as auto's criteria see it, in DEM units (M_moy, r_moy, r_moy / T_c).

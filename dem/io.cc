@@ -38,6 +38,17 @@ void write_atomically(const std::string& path, const std::function<void(std::ost
   }
 }
 
+std::string fnv1a_hex(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  std::ostringstream o;
+  o << std::hex << std::setw(16) << std::setfill('0') << h;
+  return o.str();
+}
+
 void write_particles_csv(std::ostream& out, const ParticleSet& p) {
   out << "id,x,y,z,radius,mass,stiffness,envelope\n" << std::setprecision(17);
   for (std::size_t i = 0; i < p.size(); ++i)

@@ -49,6 +49,13 @@ int process_rank() {
   return rank;
 }
 
+bool on_every_rank(bool condition) {
+  ensure_mpi();
+  int mine = condition ? 1 : 0, all = 0;
+  MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_LAND, MPI_COMM_WORLD);
+  return all != 0;
+}
+
 SpringEquivalent spring_equivalent(const PlateParameters& parameters) {
   ensure_mpi();
   PlateParameters p = parameters;

@@ -22,6 +22,9 @@ void ensure_mpi();
 // This process's rank in MPI_COMM_WORLD (initialising MPI if need be): under mpirun every rank
 // runs the same DEM, and only rank 0 writes.
 int process_rank();
+// Whether a condition holds on every rank (collective): ranks that must take the same branch
+// into collective work agree on it first.
+bool on_every_rank(bool condition);
 
 // The plate reduced to a spring and mass: the static stiffness at the top-face centre (point
 // load, deflection read at the mid-plane centre: the top-face point under a point force is
@@ -39,6 +42,8 @@ SpringEquivalent spring_equivalent(const PlateParameters& p);
 // residual flexibility of the modes above it (they answer quasi-statically). Nodes numbered as
 // PlateModel::top_face_motion's.
 struct TopFaceModes {
+  std::vector<double> x_vertices, y_vertices; // the face's cells, as top_x_vertices()
+  double mass = 0;                            // the plate's [kg]
   std::size_t nodes = 0;
   std::vector<double> omega;              // [rad/s], increasing
   std::vector<std::vector<double>> shape; // per mode, z on each node (M-orthonormal) [kg^-1/2]

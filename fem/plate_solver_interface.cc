@@ -79,6 +79,9 @@ void PlateSolver::top_face_motion(std::vector<double>& w, std::vector<double>& w
 TopFaceModes PlateSolver::top_face_modes(double f_cut) {
   compute_modes_below(f_cut);
   TopFaceModes out;
+  out.x_vertices = top_xv_;
+  out.y_vertices = top_yv_;
+  out.mass = mass();
   const std::size_t n = out.nodes = top_face_nodes();
   out.omega = omega_;
   for (const Vector& phi : modes_)

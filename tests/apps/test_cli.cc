@@ -268,3 +268,20 @@ TEST(Cli, HostileOutputPathRunsNothing) {
   EXPECT_FALSE(fs::exists(d + "/pwned"));
   EXPECT_FALSE(fs::exists(d + "/pwned2"));
 }
+
+TEST(Cli, AutoPrintsItsCriteriaAndPicksTheRigidPlaneForASmallBag) {
+  // An R = 4 bag (about 1 g) on the default 4 mm coupon: a small-mass impact whose rigid-plane
+  // error against the plate's point impedance is about 1 %, within a 5 % tolerance.
+  const std::string d = temp_dir("target_auto");
+  auto r = softimpact("run " + write(d + "/s.prm", target_scene(d, "  set Type = auto\n"
+                                                                   "  set Tolerance = 0.05\n")));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("Olsson's mass ratio"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("small-mass"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("auto: picks rigid plane"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(d + "/out/summary.csv"));
+  r = softimpact("run " +
+                 write(d + "/t.prm", target_scene(d, "  set Type = auto\n  set Tolerance = 0\n")));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("Tolerance"), std::string::npos) << r.output;
+}

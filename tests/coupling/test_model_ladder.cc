@@ -62,19 +62,42 @@ TEST(ModelLadder, RigidPlaneErrorIsTheSeriesSpringsAndPicksTheCheapestWithin) {
   const double series = 3.52e5 * 5.54e6 / (3.52e5 + 5.54e6);
   EXPECT_NEAR(e.front().error, 1 - std::sqrt(series / 3.52e5), 1e-12);
   EXPECT_EQ(coupling::choose_rung(c, 0.01).rung, "plate");
+  EXPECT_EQ(coupling::choose_rung(c, 0.025).rung, "modal plate");
   EXPECT_EQ(coupling::choose_rung(c, 0.05).rung, "rigid plane");
   // A plate a thousand times stiffer is the rigid plane to 3e-5.
   EXPECT_EQ(coupling::choose_rung(coupon(5.54e9), 0.001).rung, "rigid plane");
 }
 
-TEST(ModelLadder, ShortContactsAreNotLeftToTheQuasiStaticRungs) {
-  // Contact within one first period: the plate's inertia answers, so neither the rigid plane
-  // nor the spring is trusted, however stiff the plate.
+TEST(ModelLadder, ShortContactsAreLeftToThePlate) {
+  // Contact within one first period, not a small mass: the plate's inertia answers, so no
+  // reduced rung is trusted, however stiff the plate.
   const coupling::LadderCriteria c = coupon(5.54e9, 1.0e-3);
   EXPECT_FALSE(c.quasi_static());
-  const auto pick = coupling::choose_rung(c, 0.2);
-  EXPECT_EQ(pick.rung, "modal plate");
-  EXPECT_EQ(coupling::choose_rung(c, 0.001).rung, "plate");
+  const auto pick = coupling::choose_rung(c, 0.5);
+  EXPECT_EQ(pick.rung, "plate");
   EXPECT_NE(coupling::describe(c, pick).find("dynamic"), std::string::npos);
   EXPECT_THROW(coupling::choose_rung(c, 0.0), std::invalid_argument);
+}
+
+TEST(ModelLadder, SmallMassImpactMeetsThePointImpedance) {
+  // Olsson's small mass (ratio below 0.23): the rigid plane's error is that of the bag's
+  // mass-spring against the dashpot 8 sqrt(D rho h). For a clamped circular plate of radius a,
+  // k = 16 pi D / a^2 and omega_1 = 10.216 / a^2 sqrt(D / rho h): an aluminium disc, 2 mm thick,
+  // a = 50 mm, gives the impedance from D and rho h directly.
+  const double E = 70e9, nu = 0.33, h = 0.002, rho = 2700, a = 0.05;
+  const double D = E * h * h * h / (12 * (1 - nu * nu));
+  coupling::LadderCriteria c;
+  c.impactor_mass = 0.001;
+  c.plate_mass = rho * h * M_PI * a * a; // 0.042 kg
+  c.plate_stiffness = 16 * M_PI * D / (a * a);
+  c.first_period = 2 * M_PI / (10.216 / (a * a) * std::sqrt(D / (rho * h)));
+  c.contact_time = 5 * c.first_period;
+  c.bag_stiffness = 3e4;
+  ASSERT_TRUE(c.small_mass());
+  EXPECT_NEAR(c.plate_impedance() / (8 * std::sqrt(D * rho * h)), 1.0, 1e-3);
+  const double zeta = std::sqrt(3e4 * 0.001) / (2 * 8 * std::sqrt(D * rho * h));
+  const auto e = coupling::expected_errors(c);
+  EXPECT_NEAR(e.front().error, 1 - std::exp(-M_PI * zeta / 2), 1e-5);
+  EXPECT_EQ(coupling::choose_rung(c, 0.05).rung, "rigid plane");
+  EXPECT_EQ(coupling::choose_rung(c, 1e-4).rung, "plate");
 }

@@ -270,8 +270,8 @@ TEST(PlateModal, ReductionFollowsTheFullPlateUnderALoadBelowItsCutOff) {
   fem::TopFaceModes reduced = full.top_face_modes(pp.frequency_cutoff);
   ASSERT_GT(reduced.omega.size(), 3u);
   const double period = 2 * M_PI / reduced.omega[0], dt = period / 200, pulse = 2 * period;
-  coupling::ModalPlate modal(coupling::top_face_mesh(full), reduced.omega, reduced.shape,
-                             reduced.flexibility, full.mass());
+  coupling::ModalPlate modal(coupling::centred_face(reduced.x_vertices, reduced.y_vertices),
+                             reduced.omega, reduced.shape, reduced.flexibility, full.mass());
   coupling::PlateBody plate(full, dt);
   const coupling::InterfaceMesh& face = modal.interface();
   std::vector<double> f(face.size()), w_full, w_modal, v;

@@ -1,0 +1,102 @@
+#include "coupling/reduction_cache.h"
+
+#include "dem/io.h"
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+namespace softimpact::coupling {
+
+namespace {
+
+constexpr const char* format = "softimpact modal reduction v1";
+
+void put(std::string& bytes, const void* data, std::size_t size) {
+  bytes.append(static_cast<const char*>(data), size);
+}
+
+std::string payload(const fem::TopFaceModes& m) {
+  std::string b;
+  const std::uint64_t sizes[4] = {m.x_vertices.size(), m.y_vertices.size(), m.nodes,
+                                  m.omega.size()};
+  put(b, sizes, sizeof sizes);
+  put(b, m.x_vertices.data(), m.x_vertices.size() * sizeof(double));
+  put(b, m.y_vertices.data(), m.y_vertices.size() * sizeof(double));
+  put(b, &m.mass, sizeof m.mass);
+  put(b, m.omega.data(), m.omega.size() * sizeof(double));
+  for (const auto& s : m.shape)
+    put(b, s.data(), s.size() * sizeof(double));
+  put(b, m.flexibility.data(), m.flexibility.size() * sizeof(double));
+  return b;
+}
+
+// The reduction in path if it is whole and made from key; false otherwise.
+bool read_reduction(const std::string& path, const std::string& key, fem::TopFaceModes& m) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line, sum;
+  if (!std::getline(in, line) || line != key || !std::getline(in, sum))
+    return false;
+  std::uint64_t sizes[4];
+  if (!in.read(reinterpret_cast<char*>(sizes), sizeof sizes))
+    return false;
+  for (std::uint64_t s : sizes)
+    if (s > 100000)
+      return false;
+  m.nodes = sizes[2];
+  auto doubles = [&](std::vector<double>& v, std::size_t n) {
+    v.resize(n);
+    return static_cast<bool>(in.read(reinterpret_cast<char*>(v.data()), n * sizeof(double)));
+  };
+  if (!doubles(m.x_vertices, sizes[0]) || !doubles(m.y_vertices, sizes[1]) ||
+      !in.read(reinterpret_cast<char*>(&m.mass), sizeof m.mass) || !doubles(m.omega, sizes[3]))
+    return false;
+  m.shape.resize(sizes[3]);
+  for (auto& s : m.shape)
+    if (!doubles(s, m.nodes))
+      return false;
+  if (!doubles(m.flexibility, m.nodes * m.nodes) || in.peek() != std::ifstream::traits_type::eof())
+    return false;
+  return sum == dem::fnv1a_hex(payload(m));
+}
+
+} // namespace
+
+fem::TopFaceModes obtain_reduction(const fem::PlateParameters& p, const std::string& plate_text,
+                                   const std::string& cache_directory, std::string& note) {
+  const std::string key = std::string(format) + " | " + dem::fnv1a_hex(plate_text);
+  const std::string path =
+      cache_directory.empty() ? "" : cache_directory + "/modal-" + dem::fnv1a_hex(key) + ".bin";
+  fem::TopFaceModes m;
+  const bool present = !path.empty() && std::filesystem::exists(path);
+  const bool whole = present && read_reduction(path, key, m);
+  // Every rank reads the same file; the reduction is made on all of them or none.
+  if (fem::on_every_rank(whole)) {
+    note = "read from " + path;
+    return m;
+  }
+  if (present && fem::process_rank() == 0)
+    std::cerr << "warning: the cached modal reduction " << path
+              << " does not match its key or checksum: making it anew\n";
+  fem::PlateModel plate(p);
+  m = plate.top_face_modes(p.frequency_cutoff);
+  note = "made";
+  if (path.empty() || fem::process_rank() != 0)
+    return m;
+  try {
+    std::filesystem::create_directories(cache_directory);
+    const std::string bytes = payload(m);
+    dem::write_atomically(path, [&](std::ostream& o) {
+      o << key << '\n' << dem::fnv1a_hex(bytes) << '\n';
+      o.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    });
+    note += " and cached in " + path;
+  } catch (const std::exception& e) {
+    std::cerr << "warning: could not cache the modal reduction: " << e.what() << "\n";
+  }
+  return m;
+}
+
+} // namespace softimpact::coupling
