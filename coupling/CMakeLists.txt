@@ -5,10 +5,17 @@ add_library(softimpact_coupling STATIC rigid_plane.cc load_map.cc impact_run.cc 
 target_link_libraries(softimpact_coupling PUBLIC softimpact_dem)
 target_compile_options(softimpact_coupling PRIVATE ${SOFTIMPACT_WARNINGS})
 
-# The deal.II plate as a deformable target: only this library links fem/ (through its
-# deal.II-free plate_model.h), so the rest of coupling/ builds without deal.II.
+# The target factory and the deal.II plate as a deformable target: only this library links fem/
+# (through its deal.II-free plate_model.h), so the rest of coupling/ builds without deal.II; a
+# build without the plate gets the factory with plate rungs that refuse.
 if(TARGET softimpact_fem)
-  add_library(softimpact_coupling_plate STATIC plate_body.cc reduction_cache.cc target_choice.cc)
+  add_library(softimpact_coupling_plate STATIC target_choice.cc plate_rungs.cc plate_body.cc
+              reduction_cache.cc)
   target_link_libraries(softimpact_coupling_plate softimpact_coupling softimpact_fem)
+  target_compile_options(softimpact_coupling_plate PRIVATE ${SOFTIMPACT_WARNINGS})
+else()
+  # Without deal.II the same factory, whose plate rungs refuse to run.
+  add_library(softimpact_coupling_plate STATIC target_choice.cc no_plate_rungs.cc)
+  target_link_libraries(softimpact_coupling_plate softimpact_coupling)
   target_compile_options(softimpact_coupling_plate PRIVATE ${SOFTIMPACT_WARNINGS})
 endif()

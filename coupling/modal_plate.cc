@@ -10,16 +10,20 @@ namespace softimpact::coupling {
 ModalPlate::ModalPlate(InterfaceMesh face, std::vector<double> omega,
                        std::vector<std::vector<double>> shape, std::vector<double> flexibility,
                        double mass)
-    : mesh_(std::move(face)), omega_(std::move(omega)), shape_(std::move(shape)),
-      flexibility_(std::move(flexibility)), mass_(mass) {
-  const std::size_t n = mesh_.size();
-  if (shape_.size() != omega_.size() || flexibility_.size() != n * n)
+    : mesh_(std::move(face)), omega_(std::move(omega)), flexibility_(std::move(flexibility)),
+      mass_(mass) {
+  const std::size_t n = mesh_.size(), modes = omega_.size();
+  if (shape.size() != modes || flexibility_.size() != n * n)
     throw std::invalid_argument("modal plate: one shape per mode and a nodes x nodes "
                                 "flexibility are needed");
-  for (std::size_t m = 0; m < omega_.size(); ++m)
-    if (!(omega_[m] > 0) || !std::isfinite(omega_[m]) || shape_[m].size() != n)
+  shape_.resize(n * modes);
+  for (std::size_t m = 0; m < modes; ++m) {
+    if (!(omega_[m] > 0) || !std::isfinite(omega_[m]) || shape[m].size() != n)
       throw std::invalid_argument("modal plate: mode " + std::to_string(m) +
                                   " needs a finite frequency > 0 and a value on every node");
+    for (std::size_t i = 0; i < n; ++i)
+      shape_[i * modes + m] = shape[m][i];
+  }
   q_.assign(omega_.size(), 0.0);
   q_dot_.assign(omega_.size(), 0.0);
   w_.assign(n, 0.0);
@@ -37,12 +41,15 @@ void ModalPlate::advance(double dt, const std::vector<double>& f) {
   for (std::size_t j = 0; j < n; ++j)
     if (f[j] != 0.0)
       loaded_.push_back(j);
-  for (std::size_t m = 0; m < omega_.size(); ++m) {
-    double p = 0;
-    for (std::size_t j : loaded_)
-      p += shape_[m][j] * f[j];
-    oscillator_step(q_[m], q_dot_[m], omega_[m], p / (omega_[m] * omega_[m]), dt);
+  const std::size_t modes = omega_.size();
+  modal_load_.assign(modes, 0.0);
+  for (std::size_t j : loaded_) {
+    const double* s = &shape_[j * modes];
+    for (std::size_t m = 0; m < modes; ++m)
+      modal_load_[m] += s[m] * f[j];
   }
+  for (std::size_t m = 0; m < modes; ++m)
+    oscillator_step(q_[m], q_dot_[m], omega_[m], modal_load_[m] / (omega_[m] * omega_[m]), dt);
   std::vector<double>& g = next_static_;
   g.assign(n, 0.0);
   for (std::size_t j : loaded_) {
@@ -53,9 +60,10 @@ void ModalPlate::advance(double dt, const std::vector<double>& f) {
   double work = 0;
   for (std::size_t i = 0; i < n; ++i) {
     double w = g[i], v = 0;
-    for (std::size_t m = 0; m < omega_.size(); ++m) {
-      w += shape_[m][i] * q_[m];
-      v += shape_[m][i] * q_dot_[m];
+    const double* s = &shape_[i * modes];
+    for (std::size_t m = 0; m < modes; ++m) {
+      w += s[m] * q_[m];
+      v += s[m] * q_dot_[m];
     }
     work += f[i] * (w - w_[i]);
     quasi_static_[i] = g[i];

@@ -34,10 +34,10 @@ public:
 private:
   InterfaceMesh mesh_;
   std::vector<double> omega_;
-  std::vector<std::vector<double>> shape_;
+  std::vector<double> shape_; // node-major: shape_[i * modes + m], the modes of a node together
   std::vector<double> flexibility_;
   double mass_;
-  std::vector<double> q_, q_dot_;
+  std::vector<double> q_, q_dot_, modal_load_;
   std::vector<double> w_, w_dot_, quasi_static_, next_static_, load_;
   std::vector<std::size_t> loaded_;
   double work_ = 0;

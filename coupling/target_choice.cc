@@ -1,16 +1,12 @@
 #include "coupling/target_choice.h"
 
-#include "coupling/modal_plate.h"
 #include "coupling/model_ladder.h"
-#include "coupling/plate_body.h"
-#include "coupling/reduction_cache.h"
+#include "coupling/plate_rungs.h"
 #include "coupling/rigid_plane.h"
 #include "coupling/spring_mass.h"
-#include "fem/plate_model.h"
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
@@ -27,27 +23,13 @@ private:
   RigidPlane plane_;
 };
 
-fem::PlateParameters plate_parameters(const TargetChoice& c) {
-  return c.plate_file.empty() ? fem::PlateParameters{} : fem::read_plate_parameters(c.plate_file);
-}
-
-// The text the plate's parameters were read from: the reduction cache's key.
-std::string plate_text(const TargetChoice& c) {
-  if (c.plate_file.empty())
-    return fem::default_plate_parameters_text();
-  std::ifstream in(c.plate_file);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 class BuiltSpring final : public BuiltTarget {
 public:
   BuiltSpring(const TargetChoice& c, const PhysicalScales& u) {
     double k = c.spring_stiffness, m = c.spring_mass;
     std::ostringstream o;
     if (k == 0 || m == 0) {
-      const fem::SpringEquivalent e = fem::spring_equivalent(plate_parameters(c));
+      const PlateFigures e = plate_figures(c);
       o << "from the plate: static centre stiffness " << e.stiffness << " N/m, first mode "
         << e.frequency << " Hz; ";
       if (k == 0)
@@ -67,63 +49,6 @@ public:
 private:
   std::unique_ptr<SpringMass> body_;
   std::unique_ptr<ElasticTarget> target_;
-  std::string what_;
-};
-
-// The modal rung: the plate reduced on its top face (coupling/modal_plate.h); the deal.II
-// plate is needed only to make the reduction.
-class BuiltModal final : public BuiltTarget {
-public:
-  BuiltModal(const fem::PlateParameters& p, const TargetChoice& c, const PhysicalScales& u)
-      : body_(reduce(p, c, note_)), target_(body_, u, c.rate) {
-    std::ostringstream o;
-    o << "modal plate: " << body_.modes() << " modes below " << p.frequency_cutoff / 1e3
-      << " kHz and the residual flexibility of the rest on " << body_.interface().size()
-      << " top-face nodes (" << note_ << "), " << body_.mass() << " kg, stepping every " << c.rate
-      << " DEM step(s)";
-    // A unit grain's contact rings at 1 / (2 pi T_c); modes above the cut-off answer it
-    // quasi-statically, without inertia (docs/coupling.md: the modal rung's force error).
-    const double contact_hz = 1.0 / (2 * M_PI * u.time());
-    if (contact_hz > p.frequency_cutoff)
-      o << "; a grain's contact rings at " << contact_hz / 1e3
-        << " kHz, above the cut-off: the face has no inertia there";
-    what_ = o.str();
-  }
-  Target& target() override { return target_; }
-  ElasticTarget* elastic() override { return &target_; }
-  std::string describe() const override { return what_; }
-
-private:
-  static ModalPlate reduce(const fem::PlateParameters& p, const TargetChoice& c,
-                           std::string& note) {
-    fem::TopFaceModes m = obtain_reduction(p, plate_text(c), c.cache_directory, note);
-    return ModalPlate(centred_face(m.x_vertices, m.y_vertices), std::move(m.omega),
-                      std::move(m.shape), std::move(m.flexibility), m.mass);
-  }
-  std::string note_; // before body_: reduce() writes it
-  ModalPlate body_;
-  ElasticTarget target_;
-  std::string what_;
-};
-
-class BuiltPlate final : public BuiltTarget {
-public:
-  BuiltPlate(const fem::PlateParameters& p, const TargetChoice& c, const PhysicalScales& u,
-             double dt)
-      : plate_(p), body_(plate_, c.rate * dt * u.time()), target_(body_, u, c.rate) {
-    std::ostringstream o;
-    o << "plate: " << plate_.mass() << " kg, stepping every " << c.rate << " DEM step(s) ("
-      << c.rate * dt * u.time() << " s)";
-    what_ = o.str();
-  }
-  Target& target() override { return target_; }
-  ElasticTarget* elastic() override { return &target_; }
-  std::string describe() const override { return what_ + "; " + plate_.method_used(); }
-
-private:
-  fem::PlateModel plate_;
-  PlateBody body_;
-  ElasticTarget target_;
   std::string what_;
 };
 
@@ -152,17 +77,13 @@ bool is_plate_type(const std::string& type) {
 }
 
 bool writes_output(const TargetChoice& c) {
-  return !is_plate_type(c.type) || fem::process_rank() == 0;
+  return !is_plate_type(c.type) || plate_rank() == 0;
 }
 
 void check_target(const TargetChoice& c) {
   if (c.type == "rigid plane" || c.plate_file.empty())
     return;
-  try {
-    fem::read_plate_parameters(c.plate_file);
-  } catch (const std::exception& e) {
-    throw std::invalid_argument("Target/Plate file = " + c.plate_file + ": " + e.what());
-  }
+  check_plate_file(c);
 }
 
 namespace {
@@ -182,7 +103,7 @@ private:
 };
 
 LadderCriteria criteria(const TargetChoice& c, const PhysicalScales& u, const BagScale& bag) {
-  const fem::SpringEquivalent e = fem::spring_equivalent(plate_parameters(c));
+  const PlateFigures e = plate_figures(c);
   LadderCriteria k;
   k.impactor_mass = bag.mass * u.mass;
   k.plate_mass = e.free_mass;
@@ -215,10 +136,8 @@ std::unique_ptr<BuiltTarget> build_target(const TargetChoice& c, const PhysicalS
                                 " must be >= 1");
   if (c.type == "spring mass")
     return std::make_unique<BuiltSpring>(c, u);
-  if (c.type == "modal plate")
-    return std::make_unique<BuiltModal>(plate_parameters(c), c, u);
-  if (c.type == "plate")
-    return std::make_unique<BuiltPlate>(plate_parameters(c), c, u, dt);
+  if (c.type == "modal plate" || c.type == "plate")
+    return build_plate_rung(c, u, dt);
   throw std::invalid_argument("Target/Type = " + c.type +
                               " is not one of: " + target_types_joined(", "));
 }

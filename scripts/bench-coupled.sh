@@ -2,14 +2,15 @@
 # The default coupled scene (scenes/coupled_plate.prm: the test-3 bag on the composite coupon)
 # on every rung of the ladder, one after the other on one core each, and a table of what each
 # gives and costs: bash scripts/bench-coupled.sh OUT [BIN]. The bag and its cube are the same
-# for every rung (cached after the first).
+# for every rung (cached after the first), and so is the modal rung's reduction: its wall time
+# is that of a cached reduction once it has run (the first run makes it, about 20 s).
 set -euo pipefail
 out=${1:?usage: bench-coupled.sh OUT [path/to/softimpact]}
 bin=${2:-build/bin/softimpact}
 scene=scenes/coupled_plate.prm
 mkdir -p "$out"
-rungs=("rigid plane:1" "spring mass:1" "plate:1" "modal plate:3")
-printf 'rung,rate,wall_s,steps,peak_N,t_max_ms,impulse_Ns,ledger_error,max_deflection_mm\n' > "$out/bench.csv"
+rungs=("rigid plane:1" "spring mass:1" "modal plate:1" "plate:1")
+printf 'rung,rate,wall_s,loop_s,steps,peak_N,t_max_ms,impulse_Ns,ledger_error,max_deflection_mm\n' > "$out/bench.csv"
 for r in "${rungs[@]}"; do
   type=${r%%:*}
   rate=${r##*:}
@@ -30,7 +31,7 @@ except FileNotFoundError:
 led = list(csv.DictReader(open(d + "/energy.csv")))
 e0, einc = float(led[0]["total"]), float(s["E_incident"])
 err = max(abs(float(l["total"]) - e0) for l in led) / einc
-print(f'{rung},{rate},{float(t1) - float(t0):.1f},{s["steps"]},{float(s["peak_force"]) * F:.1f},'
+print(f'{rung},{rate},{float(t1) - float(t0):.1f},{float(s["wall_seconds"]):.2f},{s["steps"]},{float(s["peak_force"]) * F:.1f},'
       f'{float(s["t_max"]) * T * 1e3:.4f},{float(s["impulse"]) * F * T:.6f},{err:.2e},{w:.4f}')
 PY
 done

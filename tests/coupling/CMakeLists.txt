@@ -5,7 +5,7 @@ include(GoogleTest)
 gtest_discover_tests(test_coupling PROPERTIES LABELS coupling)
 
 # The plate behind the exchange: needs MPI (the plate tests' main), 1 and 2 ranks.
-if(TARGET softimpact_coupling_plate)
+if(TARGET softimpact_fem)
   add_executable(test_coupling_plate test_plate_coupling.cc test_plate_ladder.cc ${CMAKE_SOURCE_DIR}/tests/fem/fem_test_main.cc)
   target_link_libraries(test_coupling_plate softimpact_coupling_plate GTest::gtest)
   target_include_directories(test_coupling_plate PRIVATE ${CMAKE_SOURCE_DIR})

@@ -1,0 +1,114 @@
+#include "coupling/plate_rungs.h"
+
+#include "coupling/modal_plate.h"
+#include "coupling/plate_body.h"
+#include "coupling/reduction_cache.h"
+#include "fem/plate_model.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace softimpact::coupling {
+
+namespace {
+
+fem::PlateParameters plate_parameters(const TargetChoice& c) {
+  return c.plate_file.empty() ? fem::PlateParameters{} : fem::read_plate_parameters(c.plate_file);
+}
+
+// The text the plate's parameters were read from: the reduction cache's key.
+std::string plate_text(const TargetChoice& c) {
+  if (c.plate_file.empty())
+    return fem::default_plate_parameters_text();
+  std::ifstream in(c.plate_file);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The modal rung: the plate reduced on its top face (coupling/modal_plate.h); the deal.II
+// plate is needed only to make the reduction.
+class BuiltModal final : public BuiltTarget {
+public:
+  BuiltModal(const fem::PlateParameters& p, const TargetChoice& c, const PhysicalScales& u)
+      : body_(reduce(p, c, note_)), target_(body_, u, c.rate) {
+    std::ostringstream o;
+    o << "modal plate: " << body_.modes() << " modes below " << p.frequency_cutoff / 1e3
+      << " kHz and the residual flexibility of the rest on " << body_.interface().size()
+      << " top-face nodes (" << note_ << "), " << body_.mass() << " kg, stepping every " << c.rate
+      << " DEM step(s)";
+    // A unit grain's contact rings at 1 / (2 pi T_c); modes above the cut-off answer it
+    // quasi-statically, without inertia (docs/coupling.md: the modal rung's force error).
+    const double contact_hz = 1.0 / (2 * M_PI * u.time());
+    if (contact_hz > p.frequency_cutoff)
+      o << "; a grain's contact rings at " << contact_hz / 1e3
+        << " kHz, above the cut-off: the face has no inertia there";
+    what_ = o.str();
+  }
+  Target& target() override { return target_; }
+  ElasticTarget* elastic() override { return &target_; }
+  std::string describe() const override { return what_; }
+
+private:
+  static ModalPlate reduce(const fem::PlateParameters& p, const TargetChoice& c,
+                           std::string& note) {
+    fem::TopFaceModes m = obtain_reduction(p, plate_text(c), c.cache_directory, note);
+    return ModalPlate(centred_face(m.x_vertices, m.y_vertices), std::move(m.omega),
+                      std::move(m.shape), std::move(m.flexibility), m.mass);
+  }
+  std::string note_; // before body_: reduce() writes it
+  ModalPlate body_;
+  ElasticTarget target_;
+  std::string what_;
+};
+
+class BuiltPlate final : public BuiltTarget {
+public:
+  BuiltPlate(const fem::PlateParameters& p, const TargetChoice& c, const PhysicalScales& u,
+             double dt)
+      : plate_(p), body_(plate_, c.rate * dt * u.time()), target_(body_, u, c.rate) {
+    std::ostringstream o;
+    o << "plate: " << plate_.mass() << " kg, stepping every " << c.rate << " DEM step(s) ("
+      << c.rate * dt * u.time() << " s)";
+    what_ = o.str();
+  }
+  Target& target() override { return target_; }
+  ElasticTarget* elastic() override { return &target_; }
+  std::string describe() const override { return what_ + "; " + plate_.method_used(); }
+
+private:
+  fem::PlateModel plate_;
+  PlateBody body_;
+  ElasticTarget target_;
+  std::string what_;
+};
+
+} // namespace
+
+PlateFigures plate_figures(const TargetChoice& c) {
+  const fem::SpringEquivalent e = fem::spring_equivalent(plate_parameters(c));
+  return {e.stiffness, e.frequency, e.free_mass};
+}
+
+void check_plate_file(const TargetChoice& c) {
+  try {
+    fem::read_plate_parameters(c.plate_file);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument("Target/Plate file = " + c.plate_file + ": " + e.what());
+  }
+}
+
+int plate_rank() {
+  return fem::process_rank();
+}
+
+std::unique_ptr<BuiltTarget> build_plate_rung(const TargetChoice& c, const PhysicalScales& u,
+                                              double dt) {
+  if (c.type == "modal plate")
+    return std::make_unique<BuiltModal>(plate_parameters(c), c, u);
+  return std::make_unique<BuiltPlate>(plate_parameters(c), c, u, dt);
+}
+
+} // namespace softimpact::coupling

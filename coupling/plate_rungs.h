@@ -1,0 +1,27 @@
+#pragma once
+// What the target factory (target_choice.cc) needs of the deal.II plate, behind plain C++: the
+// plate's library (plate_rungs.cc, linking fem/) provides it, and a build without the plate
+// (SOFTIMPACT_WITH_FEM=OFF) links no_plate_rungs.cc instead, whose every call that needs the
+// plate refuses with the entry that asked for it.
+#include "coupling/physical_scales.h"
+#include "coupling/target_choice.h"
+
+#include <memory>
+
+namespace softimpact::coupling {
+
+// The plate of a choice reduced to a spring: its static centre stiffness [N/m], first
+// frequency [Hz] and the mass of its free span [kg].
+struct PlateFigures {
+  double stiffness = 0, frequency = 0, free_mass = 0;
+};
+PlateFigures plate_figures(const TargetChoice& choice);
+// Reads the choice's plate file; throws std::invalid_argument naming Target/Plate file.
+void check_plate_file(const TargetChoice& choice);
+// This process's MPI rank (0 without MPI).
+int plate_rank();
+// The modal plate or the full plate.
+std::unique_ptr<BuiltTarget> build_plate_rung(const TargetChoice& choice,
+                                              const PhysicalScales& units, double dt);
+
+} // namespace softimpact::coupling
