@@ -20,3 +20,12 @@ if(SOFTIMPACT_FEM_ONLY)
   target_link_libraries(softimpact_plate_dev softimpact_fem)
   deal_ii_setup_target(softimpact_plate_dev)
 endif()
+
+# The sparse K u product against deal.II's MatrixFree (docs/coupling.md): a benchmark, off by
+# default (the matrix-free headers cost about a minute of compile).
+option(SOFTIMPACT_MATRIX_FREE_BENCH "Build plate_products, sparse against matrix-free K u" OFF)
+if(SOFTIMPACT_MATRIX_FREE_BENCH)
+  add_executable(plate_products plate_products.cc)
+  target_link_libraries(plate_products softimpact_fem)
+  deal_ii_setup_target(plate_products)
+endif()

@@ -134,6 +134,17 @@ public:
   // The modes below f_cut and the residual flexibility on the top face (plate_model.h).
   TopFaceModes top_face_modes(double f_cut);
 
+  // ---- the stiffness product, sparse against matrix-free ----------------------------------
+  // Times K u with the assembled PETSc matrix and with deal.II's MatrixFree (sum
+  // factorisation, QGauss(3), the cell's stiffness at its centre) over `repeats` products of
+  // the same u, and the largest difference of the two products on the free dofs relative to
+  // the largest entry (the same operator when each cell holds one material and QGauss(3) is
+  // its rule). Defined in plate_products.cc, built with the benchmark only.
+  struct ProductTimes {
+    double sparse_ms, matrix_free_ms, difference;
+  };
+  ProductTimes time_stiffness_products(unsigned int repeats);
+
   // ---- output -----------------------------------------------------------------------------
   // Writes dir/plate_NNNN.{vtu,pvtu} (displacement, velocity, applied load, stress) and
   // returns the pvtu file name (relative to dir).

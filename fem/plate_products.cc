@@ -1,0 +1,138 @@
+// The explicit plate's cost is its K u product (60 % of a coupled run's profile). This
+// benchmark times the assembled PETSc product against deal.II's MatrixFree operator (sum
+// factorisation on Q2) on the plate's own mesh and dofs:
+//   plate_products [FILE.prm] [REPEATS]   (built with -DSOFTIMPACT_MATRIX_FREE_BENCH=ON)
+// Kept out of the library: the matrix-free headers cost a minute of compile on two cores.
+#include <deal.II/base/vectorization.h>
+#include <deal.II/lac/la_parallel_vector.h>
+#include <deal.II/matrix_free/fe_evaluation.h>
+#include <deal.II/matrix_free/matrix_free.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <iostream>
+#include <random>
+
+#include "plate_model.h"
+#include "plate_solver.h"
+
+namespace softimpact::fem {
+using namespace dealii;
+
+namespace {
+
+using MfVector = LinearAlgebra::distributed::Vector<double>;
+using VA = VectorizedArray<double>;
+
+// Elasticity with the stiffness of each cell's centre, lane by lane.
+class MatrixFreeStiffness {
+public:
+  MatrixFreeStiffness(const MatrixFree<dim, double>& mf,
+                      const std::function<Stiffness(double)>& stiffness_at)
+      : mf_(mf) {
+    for (unsigned int b = 0; b < mf.n_cell_batches(); ++b) {
+      SymmetricTensor<4, dim, VA> c;
+      for (unsigned int lane = 0; lane < mf.n_active_entries_per_cell_batch(b); ++lane) {
+        const Stiffness cl = stiffness_at(mf.get_cell_iterator(b, lane)->center()[2]);
+        for (unsigned int i = 0; i < dim; ++i)
+          for (unsigned int j = i; j < dim; ++j)
+            for (unsigned int k = 0; k < dim; ++k)
+              for (unsigned int l = k; l < dim; ++l)
+                c[i][j][k][l][lane] = cl[i][j][k][l];
+      }
+      c_.push_back(c);
+    }
+  }
+  void vmult(MfVector& dst, const MfVector& src) const {
+    mf_.cell_loop(&MatrixFreeStiffness::local_apply, this, dst, src, true);
+  }
+
+private:
+  void local_apply(const MatrixFree<dim, double>& mf, MfVector& dst, const MfVector& src,
+                   const std::pair<unsigned int, unsigned int>& range) const {
+    FEEvaluation<dim, 2, 3, dim, double> phi(mf);
+    for (unsigned int b = range.first; b < range.second; ++b) {
+      phi.reinit(b);
+      phi.gather_evaluate(src, EvaluationFlags::gradients);
+      for (const unsigned int q : phi.quadrature_point_indices())
+        phi.submit_symmetric_gradient(c_[b] * phi.get_symmetric_gradient(q), q);
+      phi.integrate_scatter(EvaluationFlags::gradients, dst);
+    }
+  }
+  const MatrixFree<dim, double>& mf_;
+  std::vector<SymmetricTensor<4, dim, VA>> c_;
+};
+
+double milliseconds_since(std::chrono::steady_clock::time_point t0, unsigned int repeats) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
+         repeats;
+}
+
+} // namespace
+
+PlateSolver::ProductTimes PlateSolver::time_stiffness_products(unsigned int repeats) {
+  MatrixFree<dim, double> mf;
+  typename MatrixFree<dim, double>::AdditionalData data;
+  data.tasks_parallel_scheme = MatrixFree<dim, double>::AdditionalData::none;
+  data.mapping_update_flags = update_gradients | update_JxW_values;
+  mf.reinit(mapping_, dof_handler_, constraints_, QGauss<1>(3), data);
+  const MatrixFreeStiffness op(mf, [this](double z) { return stiffness_at(z); });
+
+  // The same u on both sides, zero on the constrained dofs.
+  Vector u(owned_, comm_), ku(owned_, comm_);
+  MfVector mu, mku;
+  mf.initialize_dof_vector(mu);
+  mf.initialize_dof_vector(mku);
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> draw(-1.0, 1.0);
+  for (const auto i : owned_) {
+    const double x = constraints_.is_constrained(i) ? 0.0 : draw(rng);
+    u[i] = x;
+    mu[i] = x;
+  }
+  u.compress(VectorOperation::insert);
+
+  auto t0 = std::chrono::steady_clock::now();
+  for (unsigned int r = 0; r < repeats; ++r)
+    stiffness_.vmult(ku, u);
+  const double sparse = milliseconds_since(t0, repeats);
+  t0 = std::chrono::steady_clock::now();
+  for (unsigned int r = 0; r < repeats; ++r)
+    op.vmult(mku, mu);
+  const double matrix_free = milliseconds_since(t0, repeats);
+
+  double diff = 0, largest = 0;
+  for (const auto i : owned_) {
+    if (constraints_.is_constrained(i))
+      continue;
+    diff = std::max(diff, std::abs(ku[i] - mku[i]));
+    largest = std::max(largest, std::abs(ku[i]));
+  }
+  diff = Utilities::MPI::max(diff, comm_);
+  largest = Utilities::MPI::max(largest, comm_);
+  return {sparse, matrix_free, diff / largest};
+}
+
+} // namespace softimpact::fem
+
+int main(int argc, char** argv) {
+  using namespace softimpact::fem;
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  try {
+    const PlateParameters p = argc > 1 ? read_plate_parameters(argv[1]) : PlateParameters{};
+    const unsigned int repeats = argc > 2 ? static_cast<unsigned int>(std::atoi(argv[2])) : 200;
+    if (repeats == 0)
+      throw std::invalid_argument("REPEATS must be a whole number > 0");
+    PlateSolver plate(p, MPI_COMM_WORLD);
+    const auto t = plate.time_stiffness_products(repeats);
+    if (process_rank() == 0)
+      std::cout << plate.n_dofs() << " dofs, " << plate.n_cells() << " cells, " << repeats
+                << " products: sparse " << t.sparse_ms << " ms, matrix-free " << t.matrix_free_ms
+                << " ms (" << t.sparse_ms / t.matrix_free_ms << " x); largest difference "
+                << t.difference << " of the largest entry\n";
+  } catch (const std::exception& e) {
+    std::cerr << "plate_products: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}
