@@ -5,6 +5,7 @@
 #include "coupling/impact_run.h"
 #include "coupling/modal_plate.h"
 #include "coupling/plate_body.h"
+#include "coupling/reduction_cache.h"
 #include "dem/impactor_builder.h"
 #include "fem/plate_model.h"
 #include "fem/plate_solver.h"
@@ -17,8 +18,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <random>
+
+#include <unistd.h>
 
 using namespace softimpact;
 
@@ -296,4 +300,43 @@ TEST(PlateModal, ReductionFollowsTheFullPlateUnderALoadBelowItsCutOff) {
   const double e_full = plate.kinetic_energy() + plate.strain_energy();
   const double e_modal = modal.kinetic_energy() + modal.strain_energy();
   EXPECT_NEAR(e_modal / e_full, 1.0, 0.01);
+}
+
+TEST(PlateModal, CachedReductionIsReadBackExactlyAndAnEditedOneIsMadeAnew) {
+  // The cache must give back the very numbers it was given, and never a file that was
+  // edited or cut short: those are made anew and replaced.
+  namespace fs = std::filesystem;
+  const fem::PlateParameters pp = small_coupon();
+  const std::string text = "the plate's parameter text " + std::to_string(::getpid());
+  const std::string dir = "/tmp/softimpact_reduction_cache_" + std::to_string(::getpid());
+  fs::remove_all(dir);
+  std::string note;
+  const fem::TopFaceModes made = coupling::obtain_reduction(pp, text, dir, note);
+  EXPECT_NE(note.find("cached"), std::string::npos) << note;
+  auto same = [&](const fem::TopFaceModes& m) {
+    return m.omega == made.omega && m.shape == made.shape && m.flexibility == made.flexibility &&
+           m.x_vertices == made.x_vertices && m.y_vertices == made.y_vertices &&
+           m.mass == made.mass;
+  };
+  EXPECT_TRUE(same(coupling::obtain_reduction(pp, text, dir, note)));
+  EXPECT_NE(note.find("read"), std::string::npos) << note;
+  ASSERT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
+  const fs::path file = fs::directory_iterator(dir)->path();
+  const auto size = fs::file_size(file);
+  {
+    std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(size / 2));
+    f.put('\x5a'); // one byte of the numbers changed
+  }
+  EXPECT_TRUE(same(coupling::obtain_reduction(pp, text, dir, note)));
+  EXPECT_EQ(note.find("read"), std::string::npos) << note;
+  fs::resize_file(file, size / 3); // cut short
+  EXPECT_TRUE(same(coupling::obtain_reduction(pp, text, dir, note)));
+  EXPECT_EQ(note.find("read"), std::string::npos) << note;
+  EXPECT_TRUE(same(coupling::obtain_reduction(pp, text, dir, note))); // replaced: read again
+  EXPECT_NE(note.find("read"), std::string::npos) << note;
+  // Another plate text is another key: never the first plate's numbers.
+  coupling::obtain_reduction(pp, text + " changed", dir, note);
+  EXPECT_EQ(note.find("read"), std::string::npos) << note;
+  fs::remove_all(dir);
 }
