@@ -1,6 +1,6 @@
 # The command-line programs. parameters.cc is the only file here that includes deal.II (its
 # ParameterHandler reads the .prm/.json scene files).
-add_library(softimpact_app STATIC parameters.cc study.cc child_process.cc options.cc run_command.cc paper.cc statements.cc sweep.cc bench.cc)
+add_library(softimpact_app STATIC parameters.cc study.cc child_process.cc options.cc run_command.cc coupled.cc paper.cc statements.cc sweep.cc bench.cc)
 target_link_libraries(softimpact_app softimpact_coupling softimpact_coupling_plate)
 target_compile_options(softimpact_app PRIVATE ${SOFTIMPACT_WARNINGS})
 deal_ii_setup_target(softimpact_app)
@@ -17,6 +17,9 @@ if(TARGET softimpact_fem)
 endif()
 deal_ii_setup_target(softimpact)
 
+# The default coupled scene, which `softimpact coupled` runs, next to the binary too.
+configure_file(${CMAKE_SOURCE_DIR}/scenes/coupled_plate.prm
+               ${CMAKE_BINARY_DIR}/share/softimpact/coupled_plate.prm COPYONLY)
 # Plot scripts next to the binary: build/share/softimpact.
 file(GLOB _plots ${CMAKE_CURRENT_SOURCE_DIR}/plots/*.py)
 foreach(_p ${_plots})

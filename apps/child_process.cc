@@ -13,7 +13,7 @@ extern char** environ;
 namespace softimpact::app {
 
 int run_program(const std::vector<std::string>& argv, const std::string& working_directory,
-                bool quiet) {
+                bool quiet, const std::string& log_file) {
   if (argv.empty())
     return -1;
   std::vector<char*> args;
@@ -24,8 +24,10 @@ int run_program(const std::vector<std::string>& argv, const std::string& working
   posix_spawn_file_actions_init(&actions);
   if (!working_directory.empty())
     posix_spawn_file_actions_addchdir_np(&actions, working_directory.c_str());
-  if (quiet) {
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  if (quiet || !log_file.empty()) {
+    const char* to = quiet ? "/dev/null" : log_file.c_str();
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, to, O_WRONLY | O_CREAT | O_TRUNC,
+                                     0644);
     posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   }
   pid_t pid = 0;

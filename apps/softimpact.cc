@@ -29,9 +29,14 @@ const char* usage =
     "        each statement's verdict over the seeds, each test's spread\n"
     "  run FILE.prm|FILE.json [--out DIR] [--target TYPE] [--rate N]\n"
     "        one scene described by a parameter file; --target sets Target/Type ('rigid\n"
-    "        plane', 'spring mass', 'modal plate', plate), --rate the DEM steps per target\n"
-    "        step (scenes/coupled_plate.prm: the bag on the composite coupon; a plate run\n"
+    "        plane', 'spring mass', 'modal plate', plate, auto), --rate the DEM steps per\n"
+    "        target step (scenes/coupled_plate.prm: the bag on the composite coupon; a plate run\n"
     "        works under mpirun, rank 0 writes)\n"
+    "  coupled --out DIR [--scene FILE] [--jobs N] [--cache-dir D]\n"
+    "        the default coupled scene (the test-3 bag on the composite coupon; --scene: another)\n"
+    "        on the rigid plane and every rung (spring mass, modal plate, plate), side by side:\n"
+    "        summary.csv in N, ms, mm; report.md with auto's criteria; coupling_rungs.png;\n"
+    "        one run folder per target\n"
     "  build [FILE.prm] --out DIR\n"
     "        build (or rebuild from the cache) the scene's bag: particles.csv, joints.csv, "
     "bag.vtu\n"
@@ -73,6 +78,8 @@ int main(int argc, char** argv) {
   try {
     if (cmd == "paper")
       return paper_command(args);
+    if (cmd == "coupled")
+      return coupled_command(args);
     if (cmd == "run")
       return run_command(args);
     if (cmd == "build")

@@ -320,7 +320,7 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
   return r;
 }
 
-static std::string executable_dir() {
+std::string executable_dir() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   return ec ? std::string(".") : exe.parent_path().string();

@@ -79,6 +79,9 @@ std::vector<std::exception_ptr> run_side_by_side(int jobs, std::size_t count,
 // Throws UsageError unless the force window is a whole number of time steps.
 void steps_per_window_or_throw(double window, double dt);
 
+// The folder of the running softimpact binary (its plots are in ../share/softimpact).
+std::string executable_dir();
+
 // Makes dir (and parents); throws UsageError naming it if impossible.
 void make_directory(const std::string& dir);
 

@@ -102,7 +102,10 @@ private:
   std::string reasons_;
 };
 
-LadderCriteria criteria(const TargetChoice& c, const PhysicalScales& u, const BagScale& bag) {
+} // namespace
+
+LadderCriteria ladder_criteria(const TargetChoice& c, const PhysicalScales& u,
+                               const BagScale& bag) {
   const PlateFigures e = plate_figures(c);
   LadderCriteria k;
   k.impactor_mass = bag.mass * u.mass;
@@ -114,12 +117,10 @@ LadderCriteria criteria(const TargetChoice& c, const PhysicalScales& u, const Ba
   return k;
 }
 
-} // namespace
-
 std::unique_ptr<BuiltTarget> build_target(const TargetChoice& c, const PhysicalScales& u, double dt,
                                           const BagScale& bag) {
   if (c.type == "auto" && u.active() && c.rate >= 1) {
-    const LadderCriteria k = criteria(c, u, bag);
+    const LadderCriteria k = ladder_criteria(c, u, bag);
     const LadderChoice pick = choose_rung(k, c.tolerance);
     TargetChoice rung = c;
     rung.type = pick.rung;

@@ -3,6 +3,7 @@
 // plane of the paper, a plane on a spring and mass, or the deal.II plate, each of the last two
 // exchanged with the impactor through an ElasticTarget.
 #include "coupling/elastic_target.h"
+#include "coupling/model_ladder.h"
 #include "coupling/physical_scales.h"
 #include "coupling/target.h"
 
@@ -52,6 +53,10 @@ void check_target(const TargetChoice& choice);
 // Whether this process writes the run's output: always for the rigid plane and the spring
 // mass; for a plate, the MPI rank 0 (under mpirun every rank runs the same DEM and exchange).
 bool writes_output(const TargetChoice& choice);
+
+// auto's criteria for a scene's bag and plate; needs the plate.
+LadderCriteria ladder_criteria(const TargetChoice& choice, const PhysicalScales& units,
+                               const BagScale& bag);
 
 // dt: the DEM step in T_c. auto picks its rung from the bag and the plate (model_ladder.h)
 // and describe() starts with its reasons. Throws std::invalid_argument naming the entry for a

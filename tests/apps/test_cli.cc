@@ -285,3 +285,47 @@ TEST(Cli, AutoPrintsItsCriteriaAndPicksTheRigidPlaneForASmallBag) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("Tolerance"), std::string::npos) << r.output;
 }
+
+TEST(Cli, CoupledRunsEveryTargetSideBySideAndSummarisesInPhysicalUnits) {
+  // A small bag on a coarse aluminium coupon, so that every rung runs in seconds.
+  const std::string d = temp_dir("coupled");
+  const std::string plate =
+      write(d + "/plate.prm", "subsection Material\n  set Type = isotropic\nend\n"
+                              "subsection Mesh\n  set Cells x = 6\n  set Cells y = 4\nend\n");
+  const std::string scene =
+      write(d + "/s.prm", target_scene(d, "  set Plate file = " + plate + "\n"));
+  auto r =
+      softimpact("coupled --out " + d + "/out --scene " + scene + " --cache-dir " + d + "/cache");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("auto: picks"), std::string::npos) << r.output;
+  std::ifstream in(d + "/out/summary.csv");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line.substr(0, 40), "target,peak_force_N,t_max_ms,pulse_ms,im");
+  std::vector<std::string> targets;
+  std::vector<double> deflection;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    std::vector<std::string> cells;
+    for (std::string c; std::getline(row, c, ',');)
+      cells.push_back(c);
+    ASSERT_GE(cells.size(), 6u) << line;
+    targets.push_back(cells[0]);
+    deflection.push_back(std::stod(cells[5]));
+  }
+  EXPECT_EQ(targets,
+            (std::vector<std::string>{"rigid plane", "spring mass", "modal plate", "plate"}));
+  EXPECT_EQ(deflection.at(0), 0.0); // the rigid plane does not move
+  for (std::size_t k = 1; k < deflection.size(); ++k)
+    EXPECT_GT(deflection[k], 0.0) << targets[k];
+  EXPECT_TRUE(fs::exists(d + "/out/report.md"));
+  EXPECT_TRUE(fs::exists(d + "/out/plate/deflection.csv"));
+  // Refused before any output: a scene that is not there, one without physical units.
+  r = softimpact("coupled --out " + d + "/none --scene " + d + "/missing.prm");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_FALSE(fs::exists(d + "/none"));
+  r = softimpact("coupled --out " + d + "/none --scene " + write(d + "/u.prm", small_scene(d)));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("Units"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/none"));
+}
