@@ -149,6 +149,34 @@ void write_report(const std::string& path, const std::string& criteria,
   });
 }
 
+std::string number(double x) {
+  std::ostringstream o;
+  o << std::setprecision(17) << x;
+  return o.str();
+}
+
+// Each target's histories beside the summary: the force in N over ms, the deflection (t, w in
+// r_moy and T_c, then s and m) and the ledger (energy.csv, in the scene's units).
+void write_target_files(const std::string& out, const std::vector<RungResult>& rows,
+                        const PhysicalScales& u) {
+  for (const RungResult& r : rows) {
+    const std::string from = out + "/" + folder(r.rung), to = out + "/" + folder(r.rung);
+    const auto t = column(from + "/force.csv", 0), f = column(from + "/force.csv", 1);
+    dem::write_atomically(to + "_force.csv", [&](std::ostream& o) {
+      o << "t_ms,F_N,t,F\n" << std::setprecision(10);
+      for (std::size_t k = 0; k < t.size(); ++k)
+        o << t[k] * u.time() * 1e3 << ',' << f[k] * u.force() << ',' << t[k] << ',' << f[k] << '\n';
+    });
+    for (const auto& [name, as] :
+         {std::pair<std::string, std::string>{"deflection", "deflection"}, {"energy", "ledger"}}) {
+      if (!fs::exists(from + "/" + name + ".csv"))
+        continue;
+      std::ifstream in(from + "/" + name + ".csv");
+      dem::write_atomically(to + "_" + as + ".csv", [&](std::ostream& o) { o << in.rdbuf(); });
+    }
+  }
+}
+
 } // namespace
 
 int coupled_command(const Args& args) {
@@ -212,16 +240,27 @@ int coupled_command(const Args& args) {
   std::reverse(rows.begin(), rows.end()); // the ladder's order: rigid plane first
   write_summary(out + "/summary.csv", rows);
   write_report(out + "/report.md", criteria, rows, given.empty());
-  std::vector<std::string> plot = {out + "/coupling_rungs.png"};
-  for (const RungResult& r : rows)
+  write_target_files(out, rows, s.units);
+  std::ostringstream title;
+  title << "R = " << s.carve.radius * s.units.length * 1e3 << " mm bag at "
+        << s.impact.speed * s.units.velocity() << " m/s on every target";
+  std::vector<std::string> plot = {out + "/coupling_rungs.png", number(s.units.force()),
+                                   number(s.units.time()), title.str()};
+  std::vector<std::string> ledger = {out + "/ledger.png", number(s.units.time())};
+  for (const RungResult& r : rows) {
     plot.insert(plot.end(), {out + "/" + folder(r.rung), r.rung});
+    ledger.insert(ledger.end(), {out + "/" + folder(r.rung), r.rung});
+  }
   run_plot("plot_coupling.py", plot);
+  run_plot("plot_ledger.py", ledger);
   for (const RungResult& r : rows)
     std::cout << "  " << std::setw(12) << r.rung << ": peak " << r.peak_n << " N at " << r.t_max_ms
               << " ms, pulse " << r.pulse_ms << " ms, largest deflection " << r.deflection_mm
               << " mm, ledger " << r.ledger << ", " << r.wall << " s\n";
   std::cout << "coupled: " << rows.size() << " targets in " << wall_clock() - t0 << " s; wrote "
-            << out << "/summary.csv, report.md, coupling_rungs.png and one folder per target\n";
+            << out
+            << "/summary.csv, report.md, coupling_rungs.png, ledger.png, <target>_force.csv, "
+               "_deflection.csv, _ledger.csv and one run folder per target\n";
   return 0;
 }
 

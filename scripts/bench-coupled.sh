@@ -36,7 +36,8 @@ print(f'{rung},{rate},{float(t1) - float(t0):.1f},{float(s["wall_seconds"]):.2f}
 PY
 done
 column -s, -t "$out/bench.csv"
-plots=("$out/coupling_rungs.png")
+plots=("$out/coupling_rungs.png" 10471.975511966 1e-6
+       "test-3 bag (R = 23 mm, 20 m/s) on the 4 mm composite coupon, every rung")
 for r in "${rungs[@]}"; do
   type=${r%%:*}
   plots+=("$out/${type// /_}" "$type (every ${r##*:} step(s))")

@@ -320,6 +320,10 @@ TEST(Cli, CoupledRunsEveryTargetSideBySideAndSummarisesInPhysicalUnits) {
     EXPECT_GT(deflection[k], 0.0) << targets[k];
   EXPECT_TRUE(fs::exists(d + "/out/report.md"));
   EXPECT_TRUE(fs::exists(d + "/out/plate/deflection.csv"));
+  for (const char* f : {"plate_force.csv", "plate_deflection.csv", "plate_ledger.csv",
+                        "rigid_plane_force.csv", "rigid_plane_ledger.csv"})
+    EXPECT_TRUE(fs::exists(d + "/out/" + f)) << f;
+  EXPECT_FALSE(fs::exists(d + "/out/rigid_plane_deflection.csv"));
   // Refused before any output: a scene that is not there, one without physical units.
   r = softimpact("coupled --out " + d + "/none --scene " + d + "/missing.prm");
   EXPECT_EQ(r.code, 2);
