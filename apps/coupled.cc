@@ -10,15 +10,17 @@
 #include "dem/io.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <mutex>
 #include <sstream>
 #include <thread>
+
+#include <unistd.h>
 
 namespace softimpact::app {
 
@@ -48,19 +50,35 @@ std::map<std::string, std::string> first_row(const std::string& path) {
   return out;
 }
 
-// Column `c` of every data row.
-std::vector<double> column(const std::string& path, std::size_t c) {
+// The column named `name` of every data row; a missing file, column or number, or no row at
+// all, is an error naming the file.
+std::vector<double> column(const std::string& path, const std::string& name) {
   std::ifstream in(path);
   std::string line;
-  std::getline(in, line);
+  if (!std::getline(in, line))
+    throw std::runtime_error("coupled: cannot read " + path);
+  std::istringstream h(line);
+  std::size_t c = 0;
+  for (std::string key; std::getline(h, key, ','); ++c)
+    if (key == name)
+      break;
   std::vector<double> out;
-  while (std::getline(in, line)) {
+  for (long row = 2; std::getline(in, line); ++row) {
     std::istringstream r(line);
     std::string cell;
-    for (std::size_t k = 0; k <= c && std::getline(r, cell, ','); ++k)
-      if (k == c)
-        out.push_back(std::stod(cell));
+    for (std::size_t k = 0; k <= c; ++k)
+      if (!std::getline(r, cell, ','))
+        throw std::runtime_error("coupled: " + path + " line " + std::to_string(row) +
+                                 " has no column '" + name + "'");
+    try {
+      out.push_back(std::stod(cell));
+    } catch (const std::exception&) {
+      throw std::runtime_error("coupled: " + path + " line " + std::to_string(row) + ": '" + cell +
+                               "' is not a number");
+    }
   }
+  if (out.empty())
+    throw std::runtime_error("coupled: " + path + " has no rows");
   return out;
 }
 
@@ -75,16 +93,25 @@ struct RungResult {
 RungResult read_rung(const std::string& dir, const std::string& rung, const PhysicalScales& u) {
   RungResult r;
   r.rung = rung;
-  const auto s = first_row(dir + "/summary.csv");
-  r.peak = std::stod(s.at("peak_force"));
-  r.impulse = std::stod(s.at("impulse"));
+  const auto row = first_row(dir + "/summary.csv");
+  auto s = [&](const std::string& key) {
+    const auto it = row.find(key);
+    try {
+      if (it != row.end())
+        return std::stod(it->second);
+    } catch (const std::exception&) {
+    }
+    throw std::runtime_error("coupled: " + dir + "/summary.csv has no number '" + key + "'");
+  };
+  r.peak = s("peak_force");
+  r.impulse = s("impulse");
   r.peak_n = r.peak * u.force();
-  r.t_max_ms = std::stod(s.at("t_max")) * u.time() * 1e3;
+  r.t_max_ms = s("t_max") * u.time() * 1e3;
   r.impulse_ns = r.impulse * u.force() * u.time();
-  r.steps = std::stol(s.at("steps"));
-  r.wall = std::stod(s.at("wall_seconds"));
+  r.steps = static_cast<long>(s("steps"));
+  r.wall = s("wall_seconds");
   // The pulse: the span of the windows above 2 % of the peak (window ends in force.csv).
-  const auto t = column(dir + "/force.csv", 0), f = column(dir + "/force.csv", 1);
+  const auto t = column(dir + "/force.csv", "t"), f = column(dir + "/force.csv", "F");
   double first = -1, last = -1;
   for (std::size_t k = 0; k < f.size(); ++k)
     if (f[k] >= pulse_fraction * r.peak) {
@@ -94,10 +121,10 @@ RungResult read_rung(const std::string& dir, const std::string& rung, const Phys
     }
   r.pulse_ms = (last - first) * u.time() * 1e3;
   if (fs::exists(dir + "/deflection.csv"))
-    for (double w : column(dir + "/deflection.csv", 3))
+    for (double w : column(dir + "/deflection.csv", "w_m"))
       r.deflection_mm = std::max(r.deflection_mm, w * 1e3);
-  const auto total = column(dir + "/energy.csv", 9);
-  const double incident = std::stod(s.at("E_incident"));
+  const auto total = column(dir + "/energy.csv", "total");
+  const double incident = s("E_incident");
   for (double e : total)
     r.ledger = std::max(r.ledger, std::abs(e - total.front()) / incident);
   return r;
@@ -149,6 +176,26 @@ void write_report(const std::string& path, const std::string& criteria,
   });
 }
 
+// The last non-empty line of a child's log: its error message.
+std::string last_line(const std::string& log) {
+  std::ifstream in(log);
+  std::string line, last = "(no output)";
+  while (std::getline(in, line))
+    if (!line.empty())
+      last = line;
+  return last;
+}
+
+// Replaces `out` (if any) by the complete `stage`.
+void move_into_place(const std::string& stage, const std::string& out) {
+  const std::string old = out + ".old-" + std::to_string(::getpid());
+  std::error_code ec;
+  if (fs::exists(out))
+    fs::rename(out, old);
+  fs::rename(stage, out);
+  fs::remove_all(old, ec);
+}
+
 std::string number(double x) {
   std::ostringstream o;
   o << std::setprecision(17) << x;
@@ -161,7 +208,7 @@ void write_target_files(const std::string& out, const std::vector<RungResult>& r
                         const PhysicalScales& u) {
   for (const RungResult& r : rows) {
     const std::string from = out + "/" + folder(r.rung), to = out + "/" + folder(r.rung);
-    const auto t = column(from + "/force.csv", 0), f = column(from + "/force.csv", 1);
+    const auto t = column(from + "/force.csv", "t"), f = column(from + "/force.csv", "F");
     dem::write_atomically(to + "_force.csv", [&](std::ostream& o) {
       o << "t_ms,F_N,t,F\n" << std::setprecision(10);
       for (std::size_t k = 0; k < t.size(); ++k)
@@ -209,50 +256,64 @@ int coupled_command(const Args& args) {
   const std::string criteria = coupling::describe(k, coupling::choose_rung(k, s.target.tolerance));
   std::cout << criteria << "\n";
 
-  make_directory(out);
-  dem::write_atomically(out + "/scene.prm", [&](std::ostream& f) {
+  // Everything is made in a folder beside `out` and moved into place once whole: a run that
+  // fails (a child refuses the scene, or dies) leaves no folder and the previous results.
+  const std::string stage = out + ".partial-" + std::to_string(::getpid());
+  make_directory(stage);
+  const std::string ext = fs::path(scene_path).extension().string(); // run reads .prm or .json
+  const std::string scene_copy = stage + "/scene" + ext;
+  dem::write_atomically(scene_copy, [&](std::ostream& f) {
     std::ifstream in(scene_path);
     f << in.rdbuf();
   });
-  std::vector<std::string> base = {executable_dir() + "/softimpact", "run", out + "/scene.prm"};
+  std::vector<std::string> base = {executable_dir() + "/softimpact", "run", scene_copy};
   if (!s.cache_directory.empty())
     base.insert(base.end(), {"--cache-dir", s.cache_directory});
   std::vector<int> status(rungs.size(), -1);
   ProgressLine line("coupled");
-  std::atomic<int> done{0};
+  std::mutex progress;
+  int done = 0;
   const double t0 = wall_clock();
   run_side_by_side(jobs, rungs.size(), [&](std::size_t r) {
     std::vector<std::string> argv = base;
-    argv.insert(argv.end(), {"--target", rungs[r], "--out", out + "/" + folder(rungs[r])});
-    status[r] = run_program(argv, "", false, out + "/" + folder(rungs[r]) + ".log");
-    line.update(double(++done) / rungs.size(),
+    argv.insert(argv.end(), {"--target", rungs[r], "--out", stage + "/" + folder(rungs[r])});
+    status[r] = run_program(argv, "", false, stage + "/" + folder(rungs[r]) + ".log");
+    const std::lock_guard<std::mutex> lock(progress);
+    ++done;
+    line.update(double(done) / rungs.size(),
                 std::to_string(done) + " of " + std::to_string(rungs.size()) + " targets");
   });
   line.finish();
   for (std::size_t r = 0; r < rungs.size(); ++r)
-    if (status[r] != 0)
-      throw std::runtime_error("coupled: the " + rungs[r] + " run failed (exit " +
-                               std::to_string(status[r]) + "): see " + out + "/" +
-                               folder(rungs[r]) + ".log");
+    if (status[r] != 0) {
+      const std::string why = last_line(stage + "/" + folder(rungs[r]) + ".log");
+      fs::remove_all(stage);
+      const std::string m = "coupled: the " + rungs[r] + " run failed (exit " +
+                            std::to_string(status[r]) + "): " + why;
+      if (status[r] == 2)
+        throw UsageError(m); // the scene was refused: bad input
+      throw std::runtime_error(m);
+    }
   std::vector<RungResult> rows;
   for (const std::string& r : rungs)
-    rows.push_back(read_rung(out + "/" + folder(r), r, s.units));
+    rows.push_back(read_rung(stage + "/" + folder(r), r, s.units));
   std::reverse(rows.begin(), rows.end()); // the ladder's order: rigid plane first
-  write_summary(out + "/summary.csv", rows);
-  write_report(out + "/report.md", criteria, rows, given.empty());
-  write_target_files(out, rows, s.units);
+  write_summary(stage + "/summary.csv", rows);
+  write_report(stage + "/report.md", criteria, rows, given.empty());
+  write_target_files(stage, rows, s.units);
   std::ostringstream title;
   title << "R = " << s.carve.radius * s.units.length * 1e3 << " mm bag at "
         << s.impact.speed * s.units.velocity() << " m/s on every target";
-  std::vector<std::string> plot = {out + "/coupling_rungs.png", number(s.units.force()),
+  std::vector<std::string> plot = {stage + "/coupling_rungs.png", number(s.units.force()),
                                    number(s.units.time()), title.str()};
-  std::vector<std::string> ledger = {out + "/ledger.png", number(s.units.time())};
+  std::vector<std::string> ledger = {stage + "/ledger.png", number(s.units.time())};
   for (const RungResult& r : rows) {
-    plot.insert(plot.end(), {out + "/" + folder(r.rung), r.rung});
-    ledger.insert(ledger.end(), {out + "/" + folder(r.rung), r.rung});
+    plot.insert(plot.end(), {stage + "/" + folder(r.rung), r.rung});
+    ledger.insert(ledger.end(), {stage + "/" + folder(r.rung), r.rung});
   }
   run_plot("plot_coupling.py", plot);
   run_plot("plot_ledger.py", ledger);
+  move_into_place(stage, out);
   for (const RungResult& r : rows)
     std::cout << "  " << std::setw(12) << r.rung << ": peak " << r.peak_n << " N at " << r.t_max_ms
               << " ms, pulse " << r.pulse_ms << " ms, largest deflection " << r.deflection_mm

@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     std::cerr << "softimpact: unknown command '" << cmd
-              << "' (allowed: paper, run, build, sweep, bench, parameters, plate)\n"
+              << "' (allowed: paper, run, coupled, build, sweep, bench, parameters, plate)\n"
               << usage;
     return 2;
   } catch (const UsageError& e) {

@@ -22,7 +22,9 @@ public:
   std::string name() const override { return "modal plate"; }
   const InterfaceMesh& interface() const override { return mesh_; }
   void advance(double dt, const std::vector<double>& nodal_force) override;
-  // The velocity holds the modes' and the quasi-static part's rate over the last step.
+  // The velocity is the modes' alone: the quasi-static part has no mass, and its rate (that of
+  // the grains' step-to-step load) in the contacts' dashpots spoils the ledger
+  // (docs/coupling.md).
   void surface(std::vector<double>& w, std::vector<double>& w_dot) const override;
   double kinetic_energy() const override;
   double strain_energy() const override;
@@ -30,6 +32,7 @@ public:
   double stable_step() const override { return std::numeric_limits<double>::infinity(); }
   double mass() const override { return mass_; }
   std::size_t modes() const { return omega_.size(); }
+  double highest_frequency() const { return omega_.empty() ? 0.0 : omega_.back(); } // [rad/s]
 
 private:
   InterfaceMesh mesh_;

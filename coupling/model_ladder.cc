@@ -47,17 +47,24 @@ std::vector<RungEstimate> expected_errors(const LadderCriteria& c) {
   std::vector<RungEstimate> out;
   if (c.quasi_static()) {
     // Bag and plate as two springs in series: the peak force goes with the square root of
-    // the stiffness, v0 sqrt(k M), and the rigid plane leaves the plate's spring out.
-    const double rigid = 1.0 - 1.0 / std::sqrt(1.0 + c.stiffness_ratio());
+    // the stiffness, v0 sqrt(k M), and the rigid plane leaves the plate's spring out; its
+    // peak over the plate's is sqrt(1 + k_bag / k_plate).
+    const double rigid = std::sqrt(1.0 + c.stiffness_ratio()) - 1.0;
     out.push_back({"rigid plane", rigid, "the bag and the plate as two springs in series"});
-    out.push_back({"spring mass", spring_error, "measured, 8 bags on the default scene"});
-    out.push_back({"modal plate", modal_error, "measured, 8 bags on the default scene"});
+    // Measured at the modal rung's default cut-off and every DEM step: not carried elsewhere.
+    const bool as_measured = c.modal_cutoff >= 50e3 && c.rate == 1;
+    out.push_back({"spring mass", as_measured ? spring_error : unknown,
+                   as_measured ? "measured, 8 bags on the default scene"
+                               : "measured only at coupling rate 1"});
+    out.push_back({"modal plate", as_measured ? modal_error : unknown,
+                   as_measured ? "measured, 8 bags on the default scene"
+                               : "measured only at a 50 kHz cut-off or above, coupling rate 1"});
   } else if (c.small_mass()) {
     // The bag as a mass on its spring against the plate's point impedance (oracles.md): the
     // dashpot Z in series damps the force by exp(-zeta omega t) up to its peak at a quarter
-    // period, zeta = sqrt(k M) / (2 Z).
+    // period, zeta = sqrt(k M) / (2 Z); the rigid plane's peak over the plate's is the inverse.
     const double zeta = std::sqrt(c.bag_stiffness * c.impactor_mass) / (2.0 * c.plate_impedance());
-    out.push_back({"rigid plane", 1.0 - std::exp(-M_PI * zeta / 2.0),
+    out.push_back({"rigid plane", std::exp(M_PI * zeta / 2.0) - 1.0,
                    "the bag against the plate's point impedance"});
     out.push_back({"spring mass", unknown, "small-mass impact: the plate answers locally"});
     out.push_back({"modal plate", unknown, "small-mass impact: not measured"});
@@ -80,9 +87,7 @@ LadderChoice choose_rung(const LadderCriteria& c, double tolerance) {
       out.why = "the cheapest rung expected within the tolerance of " + percent(tolerance);
       return out;
     }
-  out.rung = "plate";
-  out.why = "no rung is expected within " + percent(tolerance) + "; the reference";
-  return out;
+  throw std::logic_error("choose_rung: the ladder lost its reference rung"); // plate: 0
 }
 
 std::string describe(const LadderCriteria& c, const LadderChoice& choice) {

@@ -16,6 +16,8 @@ struct LadderCriteria {
   double first_period = 0;    // the plate's [s]
   double bag_stiffness = 0;   // the bag as one spring, M (pi / t_c)^2 [N/m]
   double plate_stiffness = 0; // static, at the centre [N/m]
+  double modal_cutoff = 50e3; // the modal rung's cut-off [Hz]
+  long rate = 1;              // DEM steps per target step
 
   double mass_ratio() const { return impactor_mass / plate_mass; }
   double periods_in_contact() const { return contact_time / first_period; }

@@ -35,10 +35,18 @@ public:
   BuiltModal(const fem::PlateParameters& p, const TargetChoice& c, const PhysicalScales& u)
       : body_(reduce(p, c, note_)), target_(body_, u, c.rate) {
     std::ostringstream o;
-    o << "modal plate: " << body_.modes() << " modes below " << p.frequency_cutoff / 1e3
-      << " kHz and the residual flexibility of the rest on " << body_.interface().size()
-      << " top-face nodes (" << note_ << "), " << body_.mass() << " kg, stepping every " << c.rate
-      << " DEM step(s)";
+    const double top_hz = body_.highest_frequency() / (2 * M_PI);
+    o << "modal plate: " << body_.modes() << " modes up to " << top_hz / 1e3 << " kHz (cut-off "
+      << p.frequency_cutoff / 1e3 << " kHz) and the residual flexibility of the rest on "
+      << body_.interface().size() << " top-face nodes (" << note_ << "), " << body_.mass()
+      << " kg, stepping every " << c.rate << " DEM step(s)";
+    // The modes come in batches up to 256, and at least one is kept: say when the set is not
+    // the cut-off's.
+    if (top_hz > p.frequency_cutoff)
+      o << "; warning: the first mode lies above the cut-off, and is kept alone";
+    else if (body_.modes() >= 256)
+      o << "; warning: 256 modes (the most the solver computes) end below the cut-off: the "
+           "modes between go to the residual flexibility";
     // A unit grain's contact rings at 1 / (2 pi T_c); modes above the cut-off answer it
     // quasi-statically, without inertia (docs/coupling.md: the modal rung's force error).
     const double contact_hz = 1.0 / (2 * M_PI * u.time());
@@ -88,8 +96,9 @@ private:
 } // namespace
 
 PlateFigures plate_figures(const TargetChoice& c) {
-  const fem::SpringEquivalent e = fem::spring_equivalent(plate_parameters(c));
-  return {e.stiffness, e.frequency, e.free_mass};
+  const fem::PlateParameters p = plate_parameters(c);
+  const fem::SpringEquivalent e = fem::spring_equivalent(p);
+  return {e.stiffness, e.frequency, e.free_mass, p.frequency_cutoff};
 }
 
 void check_plate_file(const TargetChoice& c) {

@@ -14,6 +14,7 @@ namespace softimpact::coupling {
 // frequency [Hz] and the mass of its free span [kg].
 struct PlateFigures {
   double stiffness = 0, frequency = 0, free_mass = 0;
+  double cutoff = 0; // the plate file's modal cut-off [Hz]
 };
 PlateFigures plate_figures(const TargetChoice& choice);
 // Reads the choice's plate file; throws std::invalid_argument naming Target/Plate file.

@@ -12,7 +12,9 @@ namespace softimpact::coupling {
 
 namespace {
 
-constexpr const char* format = "softimpact modal reduction v1";
+// Bumped whenever the plate's mesh, assembly, modes or the reduction change what a plate text
+// gives.
+constexpr const char* format = "softimpact modal reduction v2";
 
 void put(std::string& bytes, const void* data, std::size_t size) {
   bytes.append(static_cast<const char*>(data), size);
@@ -33,8 +35,11 @@ std::string payload(const fem::TopFaceModes& m) {
   return b;
 }
 
-// The reduction in path if it is whole and made from key; false otherwise.
-bool read_reduction(const std::string& path, const std::string& key, fem::TopFaceModes& m) {
+bool read_checked(const std::string& path, const std::string& key, fem::TopFaceModes& m) {
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (ec)
+    return false;
   std::ifstream in(path, std::ios::binary);
   std::string line, sum;
   if (!std::getline(in, line) || line != key || !std::getline(in, sum))
@@ -43,8 +48,14 @@ bool read_reduction(const std::string& path, const std::string& key, fem::TopFac
   if (!in.read(reinterpret_cast<char*>(sizes), sizeof sizes))
     return false;
   for (std::uint64_t s : sizes)
-    if (s > 100000)
+    if (s < 2 || s > 100000)
       return false;
+  // The sizes must account for the file's length before anything is allocated from them.
+  const std::uint64_t count =
+      sizes[0] + sizes[1] + 1 + sizes[3] * (1 + sizes[2]) + sizes[2] * sizes[2];
+  if (sizes[2] != (2 * sizes[0] - 1) * (2 * sizes[1] - 1) ||
+      bytes != line.size() + sum.size() + 2 + sizeof sizes + count * sizeof(double))
+    return false;
   m.nodes = sizes[2];
   auto doubles = [&](std::vector<double>& v, std::size_t n) {
     v.resize(n);
@@ -62,15 +73,28 @@ bool read_reduction(const std::string& path, const std::string& key, fem::TopFac
   return sum == dem::fnv1a_hex(payload(m));
 }
 
+// The reduction in path if it is whole and made from key; false otherwise. Never throws: a
+// bad file is made anew, and every rank must reach the agreement that follows.
+bool read_reduction(const std::string& path, const std::string& key, fem::TopFaceModes& m) {
+  try {
+    return read_checked(path, key, m);
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 } // namespace
 
 fem::TopFaceModes obtain_reduction(const fem::PlateParameters& p, const std::string& plate_text,
                                    const std::string& cache_directory, std::string& note) {
-  const std::string key = std::string(format) + " | " + dem::fnv1a_hex(plate_text);
+  // The defaults are part of the key: a file that leaves an entry unset takes its default.
+  const std::string key = std::string(format) + " | " + dem::fnv1a_hex(plate_text) + " " +
+                          dem::fnv1a_hex(fem::default_plate_parameters_text());
   const std::string path =
       cache_directory.empty() ? "" : cache_directory + "/modal-" + dem::fnv1a_hex(key) + ".bin";
   fem::TopFaceModes m;
-  const bool present = !path.empty() && std::filesystem::exists(path);
+  std::error_code ec;
+  const bool present = !path.empty() && std::filesystem::exists(path, ec);
   const bool whole = present && read_reduction(path, key, m);
   // Every rank reads the same file; the reduction is made on all of them or none.
   if (fem::on_every_rank(whole)) {

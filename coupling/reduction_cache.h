@@ -1,7 +1,8 @@
 #pragma once
 // The modal rung's reduction kept on disk. Making it costs a modal analysis and one solve per
-// top-face node (20 s for the default coupon); reading it, milliseconds. The key spells out
-// every input: the plate's parameter text (its file, or the defaults) and the format. The
+// top-face node (20 s for the default coupon); reading it, milliseconds. The key: the plate's
+// parameter text (its file, or the defaults), the defaults' text (for entries a file leaves
+// unset) and a format version bumped when the code changes what a text gives. The
 // file, modal-<hash of the key>.bin in the cache directory, holds the key, the sizes, the
 // numbers and a checksum of them all; one that does not match (edited, truncated, another
 // key) is reported, made anew and replaced atomically. Under mpirun rank 0 writes it.

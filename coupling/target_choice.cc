@@ -114,6 +114,8 @@ LadderCriteria ladder_criteria(const TargetChoice& c, const PhysicalScales& u,
   k.first_period = 1.0 / e.frequency;
   k.bag_stiffness = k.impactor_mass * std::pow(M_PI / k.contact_time, 2);
   k.plate_stiffness = e.stiffness;
+  k.modal_cutoff = e.cutoff;
+  k.rate = c.rate;
   return k;
 }
 

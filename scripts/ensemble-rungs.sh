@@ -33,7 +33,8 @@ run_seed() {
 run_seed "${seeds[0]}"
 for ((k = 1; k < ${#seeds[@]}; k += 2)); do
   run_seed "${seeds[k]}" &
+  pid=$!
   if [ $((k + 1)) -lt ${#seeds[@]} ]; then run_seed "${seeds[k + 1]}"; fi
-  wait
+  wait "$pid" # a failed seed in the background fails the script too
 done
 /usr/bin/python3 "$(dirname "$0")/../apps/plots/plot_ladder_ensemble.py" "$out" "${seeds[@]}"

@@ -309,9 +309,12 @@ TEST(Cli, CoupledRunsEveryTargetSideBySideAndSummarisesInPhysicalUnits) {
     std::vector<std::string> cells;
     for (std::string c; std::getline(row, c, ',');)
       cells.push_back(c);
-    ASSERT_GE(cells.size(), 6u) << line;
+    ASSERT_EQ(cells.size(), 11u) << line;
     targets.push_back(cells[0]);
     deflection.push_back(std::stod(cells[5]));
+    // Newtons are K_moy r_moy = 1.0471975511966e7 N/m x 1e-3 m per force unit, the scene's
+    // units (the summary keeps 8 digits).
+    EXPECT_NEAR(std::stod(cells[1]) / std::stod(cells[9]) / 10471.975511966, 1.0, 1e-6) << line;
   }
   EXPECT_EQ(targets,
             (std::vector<std::string>{"rigid plane", "spring mass", "modal plate", "plate"}));
@@ -324,6 +327,15 @@ TEST(Cli, CoupledRunsEveryTargetSideBySideAndSummarisesInPhysicalUnits) {
                         "rigid_plane_force.csv", "rigid_plane_ledger.csv"})
     EXPECT_TRUE(fs::exists(d + "/out/" + f)) << f;
   EXPECT_FALSE(fs::exists(d + "/out/rigid_plane_deflection.csv"));
+  // A scene that a target refuses (a coupling rate far past the stable range): exit 2 with
+  // the child's message, and no folder, not even a partial one.
+  r = softimpact("coupled --out " + d + "/none --scene " +
+                 write(d + "/r.prm", target_scene(d, "  set Plate file = " + plate +
+                                                         "\n  set Coupling rate = 100\n")));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("coupling rate"), std::string::npos) << r.output;
+  for (const auto& e : fs::directory_iterator(d))
+    EXPECT_EQ(e.path().filename().string().find("none"), std::string::npos) << e.path();
   // Refused before any output: a scene that is not there, one without physical units.
   r = softimpact("coupled --out " + d + "/none --scene " + d + "/missing.prm");
   EXPECT_EQ(r.code, 2);

@@ -58,14 +58,22 @@ TEST(ModelLadder, RigidPlaneErrorIsTheSeriesSpringsAndPicksTheCheapestWithin) {
   const auto e = coupling::expected_errors(c);
   ASSERT_EQ(e.size(), 4u);
   EXPECT_EQ(e.front().rung, "rigid plane");
-  // v0 sqrt(k M) with k the series stiffness of bag and plate, against v0 sqrt(k_bag M).
+  // v0 sqrt(k_bag M) on the rigid plane against v0 sqrt(k M) on the plate, k the series
+  // stiffness of bag and plate.
   const double series = 3.52e5 * 5.54e6 / (3.52e5 + 5.54e6);
-  EXPECT_NEAR(e.front().error, 1 - std::sqrt(series / 3.52e5), 1e-12);
+  EXPECT_NEAR(e.front().error, std::sqrt(3.52e5 / series) - 1, 1e-12);
   EXPECT_EQ(coupling::choose_rung(c, 0.01).rung, "plate");
   EXPECT_EQ(coupling::choose_rung(c, 0.025).rung, "modal plate");
   EXPECT_EQ(coupling::choose_rung(c, 0.05).rung, "rigid plane");
   // A plate a thousand times stiffer is the rigid plane to 3e-5.
   EXPECT_EQ(coupling::choose_rung(coupon(5.54e9), 0.001).rung, "rigid plane");
+  // The measured rungs are not trusted off the measured settings.
+  coupling::LadderCriteria coarse = c;
+  coarse.rate = 3;
+  EXPECT_EQ(coupling::choose_rung(coarse, 0.025).rung, "plate");
+  coarse = c;
+  coarse.modal_cutoff = 20e3;
+  EXPECT_TRUE(std::isinf(coupling::expected_errors(coarse)[2].error));
 }
 
 TEST(ModelLadder, ShortContactsAreLeftToThePlate) {
@@ -97,7 +105,8 @@ TEST(ModelLadder, SmallMassImpactMeetsThePointImpedance) {
   EXPECT_NEAR(c.plate_impedance() / (8 * std::sqrt(D * rho * h)), 1.0, 1e-3);
   const double zeta = std::sqrt(3e4 * 0.001) / (2 * 8 * std::sqrt(D * rho * h));
   const auto e = coupling::expected_errors(c);
-  EXPECT_NEAR(e.front().error, 1 - std::exp(-M_PI * zeta / 2), 1e-5);
+  // The plate's peak is the rigid one damped by exp(-pi zeta / 2).
+  EXPECT_NEAR(e.front().error, 1 / std::exp(-M_PI * zeta / 2) - 1, 1e-5);
   EXPECT_EQ(coupling::choose_rung(c, 0.05).rung, "rigid plane");
   EXPECT_EQ(coupling::choose_rung(c, 1e-4).rung, "plate");
 }

@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -335,6 +336,18 @@ TEST(PlateModal, CachedReductionIsReadBackExactlyAndAnEditedOneIsMadeAnew) {
   EXPECT_EQ(note.find("read"), std::string::npos) << note;
   EXPECT_TRUE(same(coupling::obtain_reduction(pp, text, dir, note))); // replaced: read again
   EXPECT_NE(note.find("read"), std::string::npos) << note;
+  {
+    // A size in the header edited to ask for 80 GB: refused before anything is allocated.
+    std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+    std::string line;
+    std::getline(f, line);
+    std::getline(f, line);
+    const std::uint64_t nodes = 99999;
+    f.seekp(f.tellg() + std::streamoff(2 * sizeof nodes));
+    f.write(reinterpret_cast<const char*>(&nodes), sizeof nodes);
+  }
+  EXPECT_TRUE(same(coupling::obtain_reduction(pp, text, dir, note)));
+  EXPECT_EQ(note.find("read"), std::string::npos) << note;
   // Another plate text is another key: never the first plate's numbers.
   coupling::obtain_reduction(pp, text + " changed", dir, note);
   EXPECT_EQ(note.find("read"), std::string::npos) << note;
