@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -228,6 +229,11 @@ void write_target_files(const std::string& out, const std::vector<RungResult>& r
 
 int coupled_command(const Args& args) {
   const Options o(args, {"--out", "--scene", "--jobs", "--cache-dir"}, {}, 0);
+  // It starts its own runs, side by side: under mpirun every rank would start them all.
+  for (const char* size : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+    if (const char* n = std::getenv(size); n && std::atoi(n) > 1)
+      throw UsageError("coupled starts its own runs: call it without mpirun (" + std::string(size) +
+                       " = " + n + ")");
   if (!o.has("--out"))
     throw UsageError("--out DIR is required (softimpact coupled --out DIR [--scene FILE])");
   const std::string out = o.get("--out");
