@@ -204,7 +204,8 @@ std::string number(double x) {
 }
 
 // Each target's histories beside the summary: the force in N over ms, the deflection (t, w in
-// r_moy and T_c, then s and m) and the ledger (energy.csv, in the scene's units).
+// r_moy and T_c, then s and m), the ledger (energy.csv, in the scene's units) and the load
+// map's picture.
 void write_target_files(const std::string& out, const std::vector<RungResult>& rows,
                         const PhysicalScales& u) {
   for (const RungResult& r : rows) {
@@ -215,6 +216,8 @@ void write_target_files(const std::string& out, const std::vector<RungResult>& r
       for (std::size_t k = 0; k < t.size(); ++k)
         o << t[k] * u.time() * 1e3 << ',' << f[k] * u.force() << ',' << t[k] << ',' << f[k] << '\n';
     });
+    if (fs::exists(from + "/loads.png")) // the load in rings and on the grid, per window
+      fs::copy_file(from + "/loads.png", to + "_loads.png", fs::copy_options::overwrite_existing);
     for (const auto& [name, as] :
          {std::pair<std::string, std::string>{"deflection", "deflection"}, {"energy", "ledger"}}) {
       if (!fs::exists(from + "/" + name + ".csv"))

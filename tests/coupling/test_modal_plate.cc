@@ -104,3 +104,37 @@ TEST(ModalPlate, RefusesInconsistentModes) {
   coupling::ModalPlate body(face, {}, {}, g, 1.0);
   EXPECT_THROW(body.advance(0.1, std::vector<double>(n + 1, 0.0)), std::invalid_argument);
 }
+
+TEST(ModalPlate, ResidualPartStoresItsWorkLessHalfTheLoadStepsEnergy) {
+  // The modes take their loads' work exactly; the massless part jumps to G f_n at each step,
+  // so the work f_n . (G f_n - G f_{n-1}) exceeds its energy change f.G f / 2 by exactly
+  // (f_n - f_{n-1}).G (f_n - f_{n-1}) / 2 (G symmetric): the sum of those over the steps is
+  // what the body's work exceeds its energy by.
+  const coupling::InterfaceMesh face = small_face();
+  const std::size_t n = face.size();
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> g(n * n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j <= i; ++j)
+      g[j * n + i] = g[i * n + j] = (i == j ? 2e-3 : 0.0) + 1e-4 * u(rng);
+  std::vector<std::vector<double>> shape(2, std::vector<double>(n));
+  for (auto& s : shape)
+    for (double& x : s)
+      x = u(rng);
+  coupling::ModalPlate body(face, {40.0, 90.0}, shape, g, 1.0);
+  std::vector<double> f(n, 0.0), previous(n, 0.0);
+  double excess = 0;
+  for (int step = 0; step < 300; ++step) {
+    for (double& x : f)
+      x = u(rng);
+    body.advance(0.003, f);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j)
+        excess += 0.5 * (f[i] - previous[i]) * g[j * n + i] * (f[j] - previous[j]);
+    previous = f;
+  }
+  const double energy = body.kinetic_energy() + body.strain_energy();
+  EXPECT_GT(excess, 0.0);
+  EXPECT_NEAR((body.work_received() - energy) / excess, 1.0, 1e-10);
+}
