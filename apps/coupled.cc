@@ -7,6 +7,7 @@
 #include "apps/commands.h"
 #include "apps/parameters.h"
 #include "apps/study.h"
+#include "coupling/model_ladder.h"
 #include "dem/io.h"
 
 #include <algorithm>
@@ -29,8 +30,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The longest first, so that the others share the second core with it.
-const std::vector<std::string> rungs = {"plate", "modal plate", "spring mass", "rigid plane"};
+// The ladder's rungs, the costliest first, so that the others share the second core with it.
+std::vector<std::string> costliest_first() {
+  const std::vector<std::string>& r = coupling::ladder_rungs();
+  return {r.rbegin(), r.rend()};
+}
 
 std::string folder(const std::string& rung) {
   std::string f = rung;
@@ -89,6 +93,7 @@ struct RungResult {
   double peak = 0, impulse = 0; // non-dimensional, as the paper gives them
   long steps = 0;
   double wall = 0;
+  std::vector<double> t, force; // the force windows: their ends and means (non-dimensional)
 };
 
 RungResult read_rung(const std::string& dir, const std::string& rung, const PhysicalScales& u) {
@@ -112,7 +117,9 @@ RungResult read_rung(const std::string& dir, const std::string& rung, const Phys
   r.steps = static_cast<long>(s("steps"));
   r.wall = s("wall_seconds");
   // The pulse: the span of the windows above 2 % of the peak (window ends in force.csv).
-  const auto t = column(dir + "/force.csv", "t"), f = column(dir + "/force.csv", "F");
+  r.t = column(dir + "/force.csv", "t");
+  r.force = column(dir + "/force.csv", "F");
+  const std::vector<double>&t = r.t, &f = r.force;
   double first = -1, last = -1;
   for (std::size_t k = 0; k < f.size(); ++k)
     if (f[k] >= pulse_fraction * r.peak) {
@@ -210,7 +217,7 @@ void write_target_files(const std::string& out, const std::vector<RungResult>& r
                         const PhysicalScales& u) {
   for (const RungResult& r : rows) {
     const std::string from = out + "/" + folder(r.rung), to = out + "/" + folder(r.rung);
-    const auto t = column(from + "/force.csv", "t"), f = column(from + "/force.csv", "F");
+    const std::vector<double>&t = r.t, &f = r.force;
     dem::write_atomically(to + "_force.csv", [&](std::ostream& o) {
       o << "t_ms,F_N,t,F\n" << std::setprecision(10);
       for (std::size_t k = 0; k < t.size(); ++k)
@@ -278,6 +285,7 @@ int coupled_command(const Args& args) {
   std::vector<std::string> base = {executable_dir() + "/softimpact", "run", scene_copy};
   if (!s.cache_directory.empty())
     base.insert(base.end(), {"--cache-dir", s.cache_directory});
+  const std::vector<std::string> rungs = costliest_first();
   std::vector<int> status(rungs.size(), -1);
   ProgressLine line("coupled");
   std::mutex progress;

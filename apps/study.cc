@@ -268,7 +268,7 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
     make_directory(dir);
   // The deflection under the impact point, at the target's steps (every 10 DEM steps at most).
   std::vector<std::array<double, 2>> deflection;
-  if (files.progress && (target->elastic() || s.target.type == "auto"))
+  if (files.progress && s.target.type != "rigid plane")
     std::cout << "target: " << target->describe() << "\n";
   if (coupling::ElasticTarget* e = target->elastic()) {
     const long every = std::max(10L, e->exchange_period());

@@ -50,7 +50,7 @@ void ModalPlate::advance(double dt, const std::vector<double>& f) {
   }
   for (std::size_t m = 0; m < modes; ++m)
     oscillator_step(q_[m], q_dot_[m], omega_[m], modal_load_[m] / (omega_[m] * omega_[m]), dt);
-  std::vector<double>& g = next_static_;
+  std::vector<double>& g = quasi_static_; // G f: the modes above the cut-off, at once
   g.assign(n, 0.0);
   for (std::size_t j : loaded_) {
     const double* column = &flexibility_[j * n];
@@ -66,7 +66,6 @@ void ModalPlate::advance(double dt, const std::vector<double>& f) {
       v += s[m] * q_dot_[m];
     }
     work += f[i] * (w - w_[i]);
-    quasi_static_[i] = g[i];
     w_[i] = w;
     w_dot_[i] = v;
   }

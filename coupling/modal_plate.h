@@ -41,7 +41,7 @@ private:
   std::vector<double> flexibility_;
   double mass_;
   std::vector<double> q_, q_dot_, modal_load_;
-  std::vector<double> w_, w_dot_, quasi_static_, next_static_, load_;
+  std::vector<double> w_, w_dot_, quasi_static_, load_;
   std::vector<std::size_t> loaded_;
   double work_ = 0;
 };

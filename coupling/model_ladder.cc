@@ -43,36 +43,44 @@ double expected_contact_time(double radius, double speed) {
   return 9.574 * std::pow(radius, 0.5954) * std::pow(speed, -0.8393);
 }
 
+const std::vector<std::string>& ladder_rungs() {
+  static const std::vector<std::string> rungs = {"rigid plane", "spring mass", "modal plate",
+                                                 "plate"};
+  return rungs;
+}
+
 std::vector<RungEstimate> expected_errors(const LadderCriteria& c) {
-  std::vector<RungEstimate> out;
+  // In ladder_rungs()'s order: rigid plane, spring mass, modal plate, plate.
+  std::vector<std::pair<double, std::string>> e;
   if (c.quasi_static()) {
     // Bag and plate as two springs in series: the peak force goes with the square root of
     // the stiffness, v0 sqrt(k M), and the rigid plane leaves the plate's spring out; its
     // peak over the plate's is sqrt(1 + k_bag / k_plate).
-    const double rigid = std::sqrt(1.0 + c.stiffness_ratio()) - 1.0;
-    out.push_back({"rigid plane", rigid, "the bag and the plate as two springs in series"});
+    e.push_back({std::sqrt(1.0 + c.stiffness_ratio()) - 1.0,
+                 "the bag and the plate as two springs in series"});
     // Measured at the modal rung's default cut-off and every DEM step: not carried elsewhere.
     const bool as_measured = c.modal_cutoff >= 50e3 && c.rate == 1;
-    out.push_back({"spring mass", as_measured ? spring_error : unknown,
-                   as_measured ? "measured, 8 bags on the default scene"
-                               : "measured only at coupling rate 1"});
-    out.push_back({"modal plate", as_measured ? modal_error : unknown,
-                   as_measured ? "measured, 8 bags on the default scene"
-                               : "measured only at a 50 kHz cut-off or above, coupling rate 1"});
+    e.push_back({as_measured ? spring_error : unknown, as_measured
+                                                           ? "measured, 8 bags on the default scene"
+                                                           : "measured only at coupling rate 1"});
+    e.push_back({as_measured ? modal_error : unknown,
+                 as_measured ? "measured, 8 bags on the default scene"
+                             : "measured only at a 50 kHz cut-off or above, coupling rate 1"});
   } else if (c.small_mass()) {
     // The bag as a mass on its spring against the plate's point impedance (oracles.md): the
     // dashpot Z in series damps the force by exp(-zeta omega t) up to its peak at a quarter
     // period, zeta = sqrt(k M) / (2 Z); the rigid plane's peak over the plate's is the inverse.
     const double zeta = std::sqrt(c.bag_stiffness * c.impactor_mass) / (2.0 * c.plate_impedance());
-    out.push_back({"rigid plane", std::exp(M_PI * zeta / 2.0) - 1.0,
-                   "the bag against the plate's point impedance"});
-    out.push_back({"spring mass", unknown, "small-mass impact: the plate answers locally"});
-    out.push_back({"modal plate", unknown, "small-mass impact: not measured"});
+    e.push_back({std::exp(M_PI * zeta / 2.0) - 1.0, "the bag against the plate's point impedance"});
+    e.push_back({unknown, "small-mass impact: the plate answers locally"});
+    e.push_back({unknown, "small-mass impact: not measured"});
   } else {
-    for (const char* rung : {"rigid plane", "spring mass", "modal plate"})
-      out.push_back({rung, unknown, "contact shorter than 2 first periods: dynamic"});
+    e.assign(3, {unknown, "contact shorter than 2 first periods: dynamic"});
   }
-  out.push_back({"plate", 0.0, "the reference"});
+  e.push_back({0.0, "the reference"});
+  std::vector<RungEstimate> out;
+  for (std::size_t k = 0; k < e.size(); ++k)
+    out.push_back({ladder_rungs()[k], e[k].first, e[k].second});
   return out;
 }
 

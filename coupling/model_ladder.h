@@ -36,6 +36,10 @@ struct LadderCriteria {
 // (r_moy / T_c): a power law fitted to the paper's five runs at alpha = 0.01.
 double expected_contact_time(double radius, double speed);
 
+// The rungs, the cheapest first: the one home of their names (scenes, --target, the factory,
+// the coupled experiment).
+const std::vector<std::string>& ladder_rungs();
+
 struct RungEstimate {
   std::string rung;
   double error;      // expected relative error of the peak force; infinity: not known

@@ -55,8 +55,11 @@ private:
 } // namespace
 
 const std::vector<std::string>& target_types() {
-  static const std::vector<std::string> types = {"rigid plane", "spring mass", "modal plate",
-                                                 "plate", "auto"};
+  static const std::vector<std::string> types = [] {
+    std::vector<std::string> t = ladder_rungs();
+    t.push_back("auto");
+    return t;
+  }();
   return types;
 }
 
@@ -121,13 +124,6 @@ LadderCriteria ladder_criteria(const TargetChoice& c, const PhysicalScales& u,
 
 std::unique_ptr<BuiltTarget> build_target(const TargetChoice& c, const PhysicalScales& u, double dt,
                                           const BagScale& bag) {
-  if (c.type == "auto" && u.active() && c.rate >= 1) {
-    const LadderCriteria k = ladder_criteria(c, u, bag);
-    const LadderChoice pick = choose_rung(k, c.tolerance);
-    TargetChoice rung = c;
-    rung.type = pick.rung;
-    return std::make_unique<BuiltAuto>(build_target(rung, u, dt, bag), describe(k, pick));
-  }
   if (c.type == "rigid plane")
     return std::make_unique<BuiltRigid>();
   if (!u.active())
@@ -137,6 +133,13 @@ std::unique_ptr<BuiltTarget> build_target(const TargetChoice& c, const PhysicalS
   if (c.rate < 1)
     throw std::invalid_argument("Target/Coupling rate = " + std::to_string(c.rate) +
                                 " must be >= 1");
+  if (c.type == "auto") {
+    const LadderCriteria k = ladder_criteria(c, u, bag);
+    const LadderChoice pick = choose_rung(k, c.tolerance);
+    TargetChoice rung = c;
+    rung.type = pick.rung;
+    return std::make_unique<BuiltAuto>(build_target(rung, u, dt, bag), describe(k, pick));
+  }
   if (c.type == "spring mass")
     return std::make_unique<BuiltSpring>(c, u);
   if (c.type == "modal plate" || c.type == "plate")
