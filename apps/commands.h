@@ -36,4 +36,7 @@ private:
   std::vector<std::string> positional_;
 };
 
+// --seeds S1,S2,..: bag seeds, each a whole number >= 0, none twice; {fallback} without it.
+std::vector<int> distinct_seeds(const Options& o, int fallback);
+
 } // namespace softimpact::app

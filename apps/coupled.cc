@@ -6,6 +6,7 @@
 #include "apps/child_process.h"
 #include "apps/commands.h"
 #include "apps/parameters.h"
+#include "apps/statements.h"
 #include "apps/study.h"
 #include "coupling/model_ladder.h"
 #include "dem/io.h"
@@ -92,6 +93,7 @@ struct RungResult {
   double peak_n = 0, t_max_ms = 0, pulse_ms = 0, impulse_ns = 0, deflection_mm = 0, ledger = 0;
   double peak = 0, impulse = 0; // non-dimensional, as the paper gives them
   long steps = 0;
+  unsigned long dofs = 0; // the target's unknowns (target.csv; none on the rigid plane)
   double wall = 0;
   std::vector<double> t, force; // the force windows: their ends and means (non-dimensional)
 };
@@ -128,6 +130,8 @@ RungResult read_rung(const std::string& dir, const std::string& rung, const Phys
       last = t[k];
     }
   r.pulse_ms = (last - first) * u.time() * 1e3;
+  if (fs::exists(dir + "/target.csv"))
+    r.dofs = static_cast<unsigned long>(column(dir + "/target.csv", "degrees_of_freedom").front());
   if (fs::exists(dir + "/deflection.csv"))
     for (double w : column(dir + "/deflection.csv", "w_m"))
       r.deflection_mm = std::max(r.deflection_mm, w * 1e3);
@@ -141,12 +145,12 @@ RungResult read_rung(const std::string& dir, const std::string& rung, const Phys
 void write_summary(const std::string& path, const std::vector<RungResult>& rows) {
   dem::write_atomically(path, [&](std::ostream& o) {
     o << "target,peak_force_N,t_max_ms,pulse_ms,impulse_Ns,max_deflection_mm,ledger_error,"
-         "steps,wall_seconds,peak_force,impulse\n"
+         "steps,dofs,wall_seconds,peak_force,impulse\n"
       << std::setprecision(8);
     for (const RungResult& r : rows)
       o << r.rung << ',' << r.peak_n << ',' << r.t_max_ms << ',' << r.pulse_ms << ','
         << r.impulse_ns << ',' << r.deflection_mm << ',' << r.ledger << ',' << r.steps << ','
-        << r.wall << ',' << r.peak << ',' << r.impulse << '\n';
+        << r.dofs << ',' << r.wall << ',' << r.peak << ',' << r.impulse << '\n';
   });
 }
 
@@ -157,7 +161,7 @@ std::string percent_of(double a, double b) {
 }
 
 void write_report(const std::string& path, const std::string& criteria,
-                  const std::vector<RungResult>& rows, bool default_scene) {
+                  const std::vector<RungResult>& rows) {
   const RungResult& rigid = rows.front(); // the ladder's order, rigid plane first
   dem::write_atomically(path, [&](std::ostream& o) {
     o << "# The bag on the plate: every rung against the rigid plane\n\n"
@@ -175,11 +179,7 @@ void write_report(const std::string& path, const std::string& criteria,
     o << "\nIn brackets: the difference from the rigid plane. The pulse spans the force windows "
          "above 2 % of the peak. One bag is chaotic: a last-bit change moves its peak by a few "
          "per cent, so a difference of that size needs bags over several seeds "
-         "(scripts/ensemble-rungs.sh).";
-    if (default_scene)
-      o << " Over eight bags on this scene (docs/coupling.md) the peak minus the full plate's "
-           "was +1.8 +- 1.3 % on the rigid plane, -7.7 +- 1.0 % on the spring mass and -1.2 +- "
-           "0.7 % on the modal rung (mean +- standard error).";
+         "(softimpact coupled --seeds S1,S2,..: each difference with its spread).";
     o << "\n";
   });
 }
@@ -223,8 +223,6 @@ void write_target_files(const std::string& out, const std::vector<RungResult>& r
       for (std::size_t k = 0; k < t.size(); ++k)
         o << t[k] * u.time() * 1e3 << ',' << f[k] * u.force() << ',' << t[k] << ',' << f[k] << '\n';
     });
-    if (fs::exists(from + "/loads.png")) // the load in rings and on the grid, per window
-      fs::copy_file(from + "/loads.png", to + "_loads.png", fs::copy_options::overwrite_existing);
     for (const auto& [name, as] :
          {std::pair<std::string, std::string>{"deflection", "deflection"}, {"energy", "ledger"}}) {
       if (!fs::exists(from + "/" + name + ".csv"))
@@ -237,8 +235,252 @@ void write_target_files(const std::string& out, const std::vector<RungResult>& r
 
 } // namespace
 
+// One bag of the scene: its seed, auto's criteria and pick for it, and its targets' results.
+struct SeedRun {
+  int seed = 0;
+  coupling::LadderCriteria criteria;
+  std::string criteria_text, pick;
+  std::vector<RungResult> rows; // the ladder's order, rigid plane first
+};
+
+// auto's criteria need the bag's mass: the seed's bag, from its cube (which the runs then
+// find in the cache).
+SeedRun prepare_seed(Scene s, int seed) {
+  s.grains.seed = static_cast<std::uint64_t>(seed);
+  dem::CompactedCube cube;
+  if (s.particles_file.empty())
+    cube = obtain_cube(s, s.carve.radius, true);
+  const dem::Impactor bag = obtain_impactor(s, s.particles_file.empty() ? &cube : nullptr);
+  const coupling::BagScale scale{dem::total_mass(bag.particles), s.carve.radius, s.impact.speed};
+  SeedRun r;
+  r.seed = seed;
+  r.criteria = coupling::ladder_criteria(s.target, s.units, scale);
+  const coupling::LadderChoice choice = coupling::choose_rung(r.criteria, s.target.tolerance);
+  r.pick = choice.rung;
+  r.criteria_text = coupling::describe(r.criteria, choice);
+  return r;
+}
+
+// Every (seed, rung) as a child `softimpact run` into dirs[seed]/<rung>, side by side, the
+// costliest rungs first. A failed child is an error with its last line (a refused scene:
+// exit 2, bad input).
+void run_children(const std::vector<std::string>& base, const std::vector<SeedRun>& seeds,
+                  const std::vector<std::string>& dirs, bool pass_seed, int jobs) {
+  const std::vector<std::string> rungs = costliest_first();
+  const std::size_t n = rungs.size() * seeds.size();
+  std::vector<int> status(n, -1);
+  auto dir_of = [&](std::size_t task) {
+    return dirs[task % seeds.size()] + "/" + folder(rungs[task / seeds.size()]);
+  };
+  ProgressLine line("coupled");
+  std::mutex progress;
+  std::size_t done = 0;
+  run_side_by_side(jobs, n, [&](std::size_t task) {
+    std::vector<std::string> argv = base;
+    argv.insert(argv.end(), {"--target", rungs[task / seeds.size()], "--out", dir_of(task)});
+    if (pass_seed)
+      argv.insert(argv.end(), {"--seed", std::to_string(seeds[task % seeds.size()].seed)});
+    status[task] = run_program(argv, "", false, dir_of(task) + ".log");
+    const std::lock_guard<std::mutex> lock(progress);
+    ++done;
+    line.update(double(done) / n, std::to_string(done) + " of " + std::to_string(n) + " runs");
+  });
+  line.finish();
+  for (std::size_t task = 0; task < n; ++task)
+    if (status[task] != 0) {
+      const std::string m = "coupled: the " + rungs[task / seeds.size()] + " run (" + dir_of(task) +
+                            ") failed (exit " + std::to_string(status[task]) +
+                            "): " + last_line(dir_of(task) + ".log");
+      if (status[task] == 2)
+        throw UsageError(m);
+      throw std::runtime_error(m);
+    }
+}
+
+void write_criteria(const std::string& path, const std::vector<SeedRun>& seeds) {
+  dem::write_atomically(path, [&](std::ostream& o) {
+    o << "seed,impactor_kg,free_plate_kg,mass_ratio,contact_ms,first_period_ms,"
+         "periods_in_contact,bag_stiffness_N_per_m,plate_stiffness_N_per_m,stiffness_ratio,"
+         "auto_pick\n"
+      << std::setprecision(6);
+    for (const SeedRun& r : seeds) {
+      const coupling::LadderCriteria& k = r.criteria;
+      o << r.seed << ',' << k.impactor_mass << ',' << k.plate_mass << ',' << k.mass_ratio() << ','
+        << k.contact_time * 1e3 << ',' << k.first_period * 1e3 << ',' << k.periods_in_contact()
+        << ',' << k.bag_stiffness << ',' << k.plate_stiffness << ',' << k.stiffness_ratio() << ','
+        << r.pick << '\n';
+    }
+  });
+}
+
+// One bag's outputs in `dir`: summary, report, each target's histories, the charts.
+void write_seed_outputs(const std::string& dir, const SeedRun& r, const Scene& s) {
+  write_summary(dir + "/summary.csv", r.rows);
+  write_report(dir + "/report.md", r.criteria_text, r.rows);
+  write_criteria(dir + "/criteria.csv", {r});
+  write_target_files(dir, r.rows, s.units);
+  std::ostringstream title;
+  title << "R = " << s.carve.radius * s.units.length * 1e3 << " mm bag (seed " << r.seed << ") at "
+        << s.impact.speed * s.units.velocity() << " m/s on every target";
+  std::vector<std::string> plot = {dir + "/coupling_rungs.png", number(s.units.force()),
+                                   number(s.units.time()), title.str()};
+  std::vector<std::string> ledger = {dir + "/ledger.png", number(s.units.time())};
+  for (const RungResult& x : r.rows) {
+    plot.insert(plot.end(), {dir + "/" + folder(x.rung), x.rung});
+    ledger.insert(ledger.end(), {dir + "/" + folder(x.rung), x.rung});
+  }
+  std::vector<std::string> pressure = {dir + "/pressure.png", number(s.units.length),
+                                       number(s.units.force()), number(s.units.time())};
+  for (const RungResult& x : r.rows)
+    pressure.insert(pressure.end(), {dir + "/" + folder(x.rung), x.rung});
+  run_plot("plot_coupling.py", plot);
+  run_plot("plot_ledger.py", ledger);
+  run_plot("plot_plate_pressure.py", pressure);
+}
+
+// The measures a reader compares across targets, by name, from one target's result.
+const std::vector<std::pair<std::string, double RungResult::*>>& measures() {
+  static const std::vector<std::pair<std::string, double RungResult::*>> m = {
+      {"peak force", &RungResult::peak_n},
+      {"time of the peak", &RungResult::t_max_ms},
+      {"pulse", &RungResult::pulse_ms},
+      {"impulse", &RungResult::impulse_ns},
+      {"largest deflection", &RungResult::deflection_mm}};
+  return m;
+}
+
+// Over the seeds: a / b - 1 of one measure of two targets (rows k and ref), in per cent.
+Spread relative_spread(const std::vector<SeedRun>& seeds, std::size_t k, std::size_t ref,
+                       double RungResult::*x) {
+  std::vector<double> d;
+  for (const SeedRun& r : seeds)
+    d.push_back(100 * (r.rows[k].*x / (r.rows[ref].*x) - 1));
+  return spread_of(d);
+}
+
+std::string mean_se(const Spread& s, int digits) {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(digits) << s.mean << " ± " << s.standard_error();
+  return o.str();
+}
+
+// A table of every target's difference from the reference row `ref`, per measure, over the
+// seeds (mean ± standard error, in per cent); measures the reference lacks are left out.
+void difference_table(std::ostream& o, const std::vector<SeedRun>& seeds, std::size_t ref) {
+  const std::vector<RungResult>& rows = seeds.front().rows;
+  std::vector<std::pair<std::string, double RungResult::*>> m;
+  for (const auto& x : measures())
+    if (rows[ref].*x.second != 0)
+      m.push_back(x);
+  o << "| target |";
+  for (const auto& x : m)
+    o << ' ' << x.first << " [%] |";
+  o << "\n|---|";
+  for (std::size_t k = 0; k < m.size(); ++k)
+    o << "---|";
+  o << '\n';
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    if (k == ref)
+      continue;
+    o << "| " << rows[k].rung << " |";
+    for (const auto& x : m) {
+      if (rows[k].*x.second == 0) { // the rigid plane's deflection
+        o << " (none) |";
+        continue;
+      }
+      o << ' ' << std::showpos << mean_se(relative_spread(seeds, k, ref, x.second), 2)
+        << std::noshowpos << " |";
+    }
+    o << '\n';
+  }
+}
+
+// ensemble.csv (a row per seed and target), criteria.csv (a row per seed) and report.md: each
+// target's measures over the seeds, and their differences from the rigid plane and from the
+// full plate with their standard errors.
+void write_ensemble(const std::string& dir, const std::vector<SeedRun>& seeds, double tolerance) {
+  dem::write_atomically(dir + "/ensemble.csv", [&](std::ostream& o) {
+    o << "seed,target,peak_force_N,t_max_ms,pulse_ms,impulse_Ns,max_deflection_mm,ledger_error,"
+         "steps,wall_seconds\n"
+      << std::setprecision(8);
+    for (const SeedRun& r : seeds)
+      for (const RungResult& x : r.rows)
+        o << r.seed << ',' << x.rung << ',' << x.peak_n << ',' << x.t_max_ms << ',' << x.pulse_ms
+          << ',' << x.impulse_ns << ',' << x.deflection_mm << ',' << x.ledger << ',' << x.steps
+          << ',' << x.wall << '\n';
+  });
+  write_criteria(dir + "/criteria.csv", seeds);
+  const std::vector<RungResult>& rows = seeds.front().rows;
+  const std::size_t plate = rows.size() - 1; // the ladder's last rung: the reference
+  dem::write_atomically(dir + "/report.md", [&](std::ostream& o) {
+    o << "# The bag on the plate over " << seeds.size() << " bags\n\nSeeds";
+    for (const SeedRun& r : seeds)
+      o << ' ' << r.seed;
+    o << "; each bag's own outputs in seed<N>/. Mean ± standard error over the seeds.\n\n"
+      << "## The scene's criteria and auto's pick (seed " << seeds.front().seed
+      << "; every seed's in criteria.csv)\n\n```\n"
+      << seeds.front().criteria_text << "\n```\n\n## Every target\n\n| target |";
+    for (const auto& x : measures())
+      o << ' ' << x.first << " |";
+    o << " ledger error (largest) |\n|---|---|---|---|---|---|---|\n";
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      o << "| " << rows[k].rung << " |";
+      for (const auto& x : measures()) {
+        std::vector<double> v;
+        for (const SeedRun& r : seeds)
+          v.push_back(r.rows[k].*x.second);
+        o << ' ' << mean_se(spread_of(v), 4) << " |";
+      }
+      double worst = 0;
+      for (const SeedRun& r : seeds)
+        worst = std::max(worst, r.rows[k].ledger);
+      o << ' ' << std::setprecision(3) << worst << " |\n";
+    }
+    o << "\nUnits: N, ms, ms, N s, mm. The pulse spans the force windows above 2 % of the peak.\n"
+      << "\n## What the plate changes: each target against the rigid plane\n\n";
+    difference_table(o, seeds, 0);
+    o << "\n## Each rung against the full plate (the reference)\n\n";
+    difference_table(o, seeds, plate);
+    // auto's pick against what these bags measured: the pick holds where its mean peak
+    // difference from the full plate, one standard error added, is within the tolerance.
+    for (std::size_t k = 0; k < rows.size(); ++k)
+      if (rows[k].rung == seeds.front().pick && k == plate)
+        o << "\nauto picked the full plate (the reference) for a tolerance of " << 100 * tolerance
+          << " %.\n";
+      else if (rows[k].rung == seeds.front().pick) {
+        const Spread d = relative_spread(seeds, k, plate, &RungResult::peak_n);
+        const double bound = std::abs(d.mean) + d.standard_error();
+        o << "\nauto picked " << rows[k].rung << " for a tolerance of " << 100 * tolerance
+          << " %: these bags put its peak at " << mean_se(d, 2) << " % of the full plate's ("
+          << (bound <= 100 * tolerance ? "within" : "outside") << " the tolerance, one "
+          << "standard error added).\n";
+      }
+  });
+  std::vector<std::string> plot = {dir + "/ensemble.png", dir + "/ensemble.csv"};
+  run_plot("plot_coupled_ensemble.py", plot);
+}
+
+void report_to_terminal(const std::vector<SeedRun>& seeds, bool ensemble, const std::string& out,
+                        double seconds) {
+  for (const SeedRun& r : seeds)
+    for (const RungResult& x : r.rows)
+      std::cout << "  " << (ensemble ? "seed " + std::to_string(r.seed) + " " : "") << std::setw(12)
+                << x.rung << ": peak " << x.peak_n << " N at " << x.t_max_ms << " ms, pulse "
+                << x.pulse_ms << " ms, largest deflection " << x.deflection_mm << " mm, ledger "
+                << x.ledger << ", " << x.wall << " s\n";
+  std::cout
+      << "coupled: " << seeds.size() * seeds.front().rows.size() << " runs in " << seconds
+      << " s; wrote " << out
+      << (ensemble
+              ? "/report.md, ensemble.csv, criteria.csv, ensemble.png and seed<N>/ "
+                "(each bag's summary.csv, report.md, charts and run folders)\n"
+              : "/summary.csv, report.md, criteria.csv, coupling_rungs.png, "
+                "ledger.png, pressure.png, <target>_force.csv, _deflection.csv, _ledger.csv and "
+                "one run folder per target\n");
+}
+
 int coupled_command(const Args& args) {
-  const Options o(args, {"--out", "--scene", "--jobs", "--cache-dir"}, {}, 0);
+  const Options o(args, {"--out", "--scene", "--jobs", "--cache-dir", "--seeds"}, {}, 0);
   // It starts its own runs, side by side: under mpirun every rank would start them all.
   for (const char* size : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
     if (const char* n = std::getenv(size); n && std::atoi(n) > 1)
@@ -261,16 +503,17 @@ int coupled_command(const Args& args) {
     throw UsageError("coupled: the scene needs its physical units (Units: Length, Mass, "
                      "Stiffness > 0): the plate is in SI");
   coupling::check_target(s.target);
-
-  // auto's criteria need the bag's mass: the bag from the cube (cached after the first run).
-  dem::CompactedCube cube;
-  if (s.particles_file.empty())
-    cube = obtain_cube(s, s.carve.radius, true);
-  const dem::Impactor bag = obtain_impactor(s, s.particles_file.empty() ? &cube : nullptr);
-  const coupling::BagScale scale{dem::total_mass(bag.particles), s.carve.radius, s.impact.speed};
-  const coupling::LadderCriteria k = coupling::ladder_criteria(s.target, s.units, scale);
-  const std::string criteria = coupling::describe(k, coupling::choose_rung(k, s.target.tolerance));
-  std::cout << criteria << "\n";
+  const std::vector<int> seed_list = distinct_seeds(o, static_cast<int>(s.grains.seed));
+  const bool ensemble = o.has("--seeds") && seed_list.size() > 1;
+  if (o.has("--seeds") && !s.particles_file.empty())
+    throw UsageError(
+        "--seeds: the scene's bag is read from Impactor/Particles file = " + s.particles_file +
+        ", which no seed changes (allowed: --seeds with a bag "
+        "carved from the cube)");
+  std::vector<SeedRun> seeds;
+  for (int seed : seed_list)
+    seeds.push_back(prepare_seed(s, seed));
+  std::cout << seeds.front().criteria_text << "\n";
 
   // Everything is made in a folder beside `out` and moved into place once whole: a run that
   // fails (a child refuses the scene, or dies) leaves no folder and the previous results.
@@ -282,63 +525,32 @@ int coupled_command(const Args& args) {
     std::ifstream in(scene_path);
     f << in.rdbuf();
   });
+  std::vector<std::string> dirs;
+  for (const SeedRun& r : seeds) {
+    dirs.push_back(ensemble ? stage + "/seed" + std::to_string(r.seed) : stage);
+    if (ensemble)
+      make_directory(dirs.back());
+  }
   std::vector<std::string> base = {executable_dir() + "/softimpact", "run", scene_copy};
   if (!s.cache_directory.empty())
     base.insert(base.end(), {"--cache-dir", s.cache_directory});
-  const std::vector<std::string> rungs = costliest_first();
-  std::vector<int> status(rungs.size(), -1);
-  ProgressLine line("coupled");
-  std::mutex progress;
-  int done = 0;
   const double t0 = wall_clock();
-  run_side_by_side(jobs, rungs.size(), [&](std::size_t r) {
-    std::vector<std::string> argv = base;
-    argv.insert(argv.end(), {"--target", rungs[r], "--out", stage + "/" + folder(rungs[r])});
-    status[r] = run_program(argv, "", false, stage + "/" + folder(rungs[r]) + ".log");
-    const std::lock_guard<std::mutex> lock(progress);
-    ++done;
-    line.update(double(done) / rungs.size(),
-                std::to_string(done) + " of " + std::to_string(rungs.size()) + " targets");
-  });
-  line.finish();
-  for (std::size_t r = 0; r < rungs.size(); ++r)
-    if (status[r] != 0) {
-      const std::string why = last_line(stage + "/" + folder(rungs[r]) + ".log");
-      fs::remove_all(stage);
-      const std::string m = "coupled: the " + rungs[r] + " run failed (exit " +
-                            std::to_string(status[r]) + "): " + why;
-      if (status[r] == 2)
-        throw UsageError(m); // the scene was refused: bad input
-      throw std::runtime_error(m);
+  try {
+    run_children(base, seeds, dirs, o.has("--seeds"), jobs);
+    for (std::size_t k = 0; k < seeds.size(); ++k) {
+      for (const std::string& r : coupling::ladder_rungs())
+        seeds[k].rows.push_back(read_rung(dirs[k] + "/" + folder(r), r, s.units));
+      write_seed_outputs(dirs[k], seeds[k], s);
     }
-  std::vector<RungResult> rows;
-  for (const std::string& r : rungs)
-    rows.push_back(read_rung(stage + "/" + folder(r), r, s.units));
-  std::reverse(rows.begin(), rows.end()); // the ladder's order: rigid plane first
-  write_summary(stage + "/summary.csv", rows);
-  write_report(stage + "/report.md", criteria, rows, given.empty());
-  write_target_files(stage, rows, s.units);
-  std::ostringstream title;
-  title << "R = " << s.carve.radius * s.units.length * 1e3 << " mm bag at "
-        << s.impact.speed * s.units.velocity() << " m/s on every target";
-  std::vector<std::string> plot = {stage + "/coupling_rungs.png", number(s.units.force()),
-                                   number(s.units.time()), title.str()};
-  std::vector<std::string> ledger = {stage + "/ledger.png", number(s.units.time())};
-  for (const RungResult& r : rows) {
-    plot.insert(plot.end(), {stage + "/" + folder(r.rung), r.rung});
-    ledger.insert(ledger.end(), {stage + "/" + folder(r.rung), r.rung});
+    if (ensemble)
+      write_ensemble(stage, seeds, s.target.tolerance);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(stage, ec);
+    throw;
   }
-  run_plot("plot_coupling.py", plot);
-  run_plot("plot_ledger.py", ledger);
   move_into_place(stage, out);
-  for (const RungResult& r : rows)
-    std::cout << "  " << std::setw(12) << r.rung << ": peak " << r.peak_n << " N at " << r.t_max_ms
-              << " ms, pulse " << r.pulse_ms << " ms, largest deflection " << r.deflection_mm
-              << " mm, ledger " << r.ledger << ", " << r.wall << " s\n";
-  std::cout << "coupled: " << rows.size() << " targets in " << wall_clock() - t0 << " s; wrote "
-            << out
-            << "/summary.csv, report.md, coupling_rungs.png, ledger.png, <target>_force.csv, "
-               "_deflection.csv, _ledger.csv and one run folder per target\n";
+  report_to_terminal(seeds, ensemble, out, wall_clock() - t0);
   return 0;
 }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <sstream>
 
 namespace softimpact::app {
@@ -113,6 +114,17 @@ std::vector<int> Options::get_int_list(const std::string& name, std::vector<int>
     out.push_back(static_cast<int>(v));
   }
   return has(name) ? out : fallback;
+}
+
+std::vector<int> distinct_seeds(const Options& o, int fallback) {
+  std::vector<int> seeds =
+      o.get_int_list("--seeds", {fallback}, 0, std::numeric_limits<int>::max());
+  for (std::size_t a = 0; a < seeds.size(); ++a)
+    for (std::size_t b = 0; b < a; ++b)
+      if (seeds[a] == seeds[b])
+        throw UsageError("--seeds lists " + std::to_string(seeds[a]) +
+                         " twice (allowed: distinct seeds, each a whole number >= 0)");
+  return seeds;
 }
 
 } // namespace softimpact::app

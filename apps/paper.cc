@@ -358,13 +358,7 @@ int paper_command(const Args& args) {
   // An ensemble of bags: each seed draws its own radii and grid jitter, so its own cube (and
   // bags). A bag is chaotic (docs/speed_accuracy.md): a verdict that one bag gives may not
   // survive another, and the spread over seeds says which ones do.
-  std::vector<int> seeds = o.get_int_list("--seeds", {static_cast<int>(base.grains.seed)}, 0,
-                                          std::numeric_limits<int>::max());
-  for (std::size_t a = 0; a < seeds.size(); ++a)
-    for (std::size_t b = 0; b < a; ++b)
-      if (seeds[a] == seeds[b])
-        throw UsageError("--seeds lists " + std::to_string(seeds[a]) +
-                         " twice (allowed: distinct seeds, each a whole number >= 0)");
+  const std::vector<int> seeds = distinct_seeds(o, static_cast<int>(base.grains.seed));
   if (seeds.size() == 1) {
     base.grains.seed = static_cast<std::uint64_t>(seeds.front());
     run_study(base, tests, jobs, dir);

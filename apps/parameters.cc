@@ -104,6 +104,9 @@ void declare(ParameterHandler& prm) {
                     "cap on the impact steps");
   prm.declare_entry("Output directory", d.output_directory, Patterns::Anything(),
                     "where the run writes its files");
+  prm.declare_entry("Snapshots", d.snapshots ? "true" : "false", Patterns::Bool(),
+                    "run: write impact.pvd, the ParaView time series of the grains, the load "
+                    "on the target and the plate, one frame per force window (vtk/)");
   prm.leave_subsection();
 
   prm.enter_subsection("Target");
@@ -193,6 +196,7 @@ Scene extract(ParameterHandler& prm) {
   s.impact.stop_force_fraction = prm.get_double("Stop force fraction");
   s.impact.max_steps = prm.get_integer("Max steps");
   s.output_directory = prm.get("Output directory");
+  s.snapshots = prm.get_bool("Snapshots");
   prm.leave_subsection();
   prm.enter_subsection("Target");
   s.target.type = prm.get("Type");

@@ -32,6 +32,7 @@ struct Scene {
   std::string particles_file, joints_file; // load a bag instead of building one
   std::string cache_directory;             // empty: $SOFTIMPACT_CACHE or ~/.cache/softimpact
   std::string output_directory = "softimpact-out";
+  bool snapshots = true; // `run` writes impact.pvd and vtk/ (apps/snapshots.h)
   coupling::TargetChoice target;
   int threads = 1; // set from --threads; the results do not depend on it
 };

@@ -5,6 +5,7 @@
 #include "dem/io.h"
 
 #include <iostream>
+#include <limits>
 
 namespace softimpact::app {
 
@@ -64,7 +65,8 @@ int build_command(const Args& args) {
 }
 
 int run_command(const Args& args) {
-  const Options o(args, {"--out", "--cache-dir", "--threads", "--target", "--rate"}, {}, 1);
+  const Options o(args, {"--out", "--cache-dir", "--threads", "--target", "--rate", "--seed"}, {},
+                  1);
   if (o.positional().empty())
     throw UsageError("run needs a parameter file (softimpact run FILE.prm)");
   Scene s = read_scene(o.positional()[0]);
@@ -80,6 +82,9 @@ int run_command(const Args& args) {
     s.target.type = t;
   }
   s.target.rate = o.get_whole("--rate", s.target.rate, 1, 100000);
+  // Another bag of the same scene (its grains' radii and the cube's jitter).
+  s.grains.seed = static_cast<std::uint64_t>(
+      o.get_whole("--seed", static_cast<long>(s.grains.seed), 0, std::numeric_limits<int>::max()));
   const std::string dir = o.get("--out", s.output_directory);
   check_scene_files(s);
   dem::CompactedCube cube;
@@ -89,7 +94,7 @@ int run_command(const Args& args) {
   // Under mpirun (a plate target) every rank runs the same impactor; rank 0 alone writes.
   if (!coupling::writes_output(s.target)) {
     std::cout.setstate(std::ios::failbit);
-    run_impact(s, bag, dir, RunFiles{false, false, "", false}, "impact");
+    run_impact(s, bag, dir, RunFiles{false, false, "", false, s.snapshots, false}, "impact");
     return 0;
   }
   // run_impact makes the directory once the run is set up (a refused target leaves nothing).
@@ -101,13 +106,16 @@ int run_command(const Args& args) {
                  bag.envelope_count,
                  bag.joints.size(),
                  {}};
-  row.result = run_impact(s, bag, dir, RunFiles{true, true, ""}, "impact");
+  row.result = run_impact(s, bag, dir, RunFiles{true, true, "", true, s.snapshots}, "impact");
   write_summary_csv(dir + "/summary.csv", {row});
   write_energy_csv(dir + "/energy.csv", row.result);
   run_plot("plot_loads.py", {dir + "/rings.csv", dir + "/loads.png", "scene"});
   print_summary(row, s.units);
   std::cout << "wrote " << dir << "/summary.csv, force.csv, energy.csv, rings.csv, grid.csv, "
-            << (s.target.type == "rigid plane" ? "" : "deflection.csv, ") << "loads.png\n";
+            << (s.target.type == "rigid plane" ? "" : "deflection.csv, target.csv, ") << "loads.png"
+            << (s.snapshots ? ", impact.pvd (ParaView: grains, load and target per window, vtk/)"
+                            : "")
+            << "\n";
   return 0;
 }
 

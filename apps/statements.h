@@ -1,6 +1,7 @@
 #pragma once
 // The paper's seven statements (spec/model.md section 7), decided from the measures of the
 // tests that were run: once per study, and once per bag in an ensemble of bags.
+#include <cmath>
 #include <cstddef>
 #include <map>
 #include <string>
@@ -36,6 +37,7 @@ double relative_difference(double a, double b);
 struct Spread {
   double mean = 0, sd = 0;
   std::size_t n = 0;
+  double standard_error() const { return n > 0 ? sd / std::sqrt(static_cast<double>(n)) : 0.0; }
 };
 Spread spread_of(const std::vector<double>& values);
 

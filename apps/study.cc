@@ -1,5 +1,7 @@
 #include "apps/study.h"
 
+#include "apps/snapshots.h"
+
 #include "apps/child_process.h"
 
 #include "coupling/target_choice.h"
@@ -268,16 +270,21 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
     make_directory(dir);
   // The deflection under the impact point, at the target's steps (every 10 DEM steps at most).
   std::vector<std::array<double, 2>> deflection;
+  std::unique_ptr<Snapshots> series;
+  if (files.snapshots)
+    series = std::make_unique<Snapshots>(dir, s, target->elastic(), files.writer);
   if (files.progress && s.target.type != "rigid plane")
     std::cout << "target: " << target->describe() << "\n";
-  if (coupling::ElasticTarget* e = target->elastic()) {
-    const long every = std::max(10L, e->exchange_period());
-    run.set_step_observer(
-        [&deflection, e, every, dt = s.impact.dt](long n, const coupling::TargetStep&) {
-          if (n % every == 0)
-            deflection.push_back({{n * dt, e->centre_deflection()}});
-        });
-  }
+  coupling::ElasticTarget* e = target->elastic();
+  const long every = e ? std::max(10L, e->exchange_period()) : 0;
+  const long per_window = coupling::steps_per_window(s.impact.window, s.impact.dt);
+  if (e || series)
+    run.set_step_observer([&, dt = s.impact.dt](long n, const coupling::TargetStep&) {
+      if (e && n % every == 0)
+        deflection.push_back({{n * dt, e->centre_deflection()}});
+      if (series && n % per_window == 0)
+        series->take(static_cast<std::size_t>(n / per_window - 1), n * dt, sys);
+    });
 
   coupling::LoadMapParameters lp = s.loads;
   const double extent = s.carve.radius + s.carve.shell_half_width;
@@ -311,6 +318,13 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
     write_force_csv(dir + "/" + files.prefix + "force.csv", r);
   if (files.force && !deflection.empty())
     write_deflection_csv(dir + "/" + files.prefix + "deflection.csv", deflection, s.units);
+  if (files.force && s.target.type != "rigid plane")
+    dem::write_atomically(dir + "/" + files.prefix + "target.csv", [&](std::ostream& o) {
+      o << "target,degrees_of_freedom\n"
+        << target->target().name() << ',' << target->degrees_of_freedom() << '\n';
+    });
+  if (series)
+    series->finish(map);
   if (files.loads) {
     dem::write_atomically(dir + "/" + files.prefix + "rings.csv",
                           [&](std::ostream& o) { map.write_rings_csv(o); });

@@ -42,6 +42,9 @@ struct RunFiles {
   bool force = true, loads = true;
   std::string prefix;   // e.g. "test3_" in the paper study
   bool progress = true; // the progress line (off when runs go side by side)
+  // The ParaView time series (apps/snapshots.h), when the scene asks for it (Run/Snapshots);
+  // writer false: this process only takes part in the plate's (MPI ranks other than 0).
+  bool snapshots = false, writer = true;
 };
 
 // Runs the scene's impact with its bag; writes <prefix>force.csv, <prefix>rings.csv,

@@ -5,6 +5,7 @@
 // falls on x = y = 0). The plate (fem/) and the spring-mass plane implement it.
 #include "coupling/interface_mesh.h"
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,15 @@ public:
   // Largest stable step of its integrator [s]; infinity when unconditionally stable.
   virtual double stable_step() const = 0;
   virtual double mass() const = 0; // [kg]
+  // The impact point in the body's own frame [m] (its files' coordinates).
+  virtual std::array<double, 2> face_origin() const { return {{0.0, 0.0}}; }
+  // Writes the body's state for ParaView into dir (with the pressure on the interface nodes
+  // [Pa] as a field) and returns the file's name relative to dir; empty: a body with no mesh
+  // to show. Collective under MPI.
+  virtual std::string write_vtu(const std::string& /*dir*/, unsigned int /*counter*/,
+                                const std::vector<double>& /*face_pressure*/) const {
+    return "";
+  }
 };
 
 } // namespace softimpact::coupling

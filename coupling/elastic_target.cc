@@ -137,8 +137,11 @@ void ElasticTarget::take_impulses(const std::vector<dem::ImpulseCorrection>& eve
   const double step = rate_ * dt;
   load_.resize(impulse_.size());
   const double to_newton = scales_.force() / step;
-  for (std::size_t k = 0; k < load_.size(); ++k)
+  snapshot_impulse_.resize(impulse_.size(), 0.0);
+  for (std::size_t k = 0; k < load_.size(); ++k) {
     load_[k] = impulse_[k] * to_newton;
+    snapshot_impulse_[k] += impulse_[k];
+  }
   body_.advance(step * scales_.time(), load_);
   v_old_ = v_;
   pull_surface();
@@ -152,6 +155,20 @@ void ElasticTarget::take_impulses(const std::vector<dem::ImpulseCorrection>& eve
 TargetEnergy ElasticTarget::energy() const {
   const double e = 1.0 / scales_.energy();
   return {body_.kinetic_energy() * e, body_.strain_energy() * e, body_.work_received() * e};
+}
+
+std::string ElasticTarget::write_snapshot(const std::string& dir, unsigned int counter,
+                                          double span) {
+  // The face in metres, its nodal impulses in N s: the window's pressure in Pa.
+  const std::vector<double> area = body_.interface().nodal_areas();
+  std::vector<double> pressure(area.size(), 0.0);
+  snapshot_impulse_.resize(area.size(), 0.0);
+  const double to_newton = scales_.force() / span;
+  for (std::size_t k = 0; k < area.size(); ++k)
+    if (area[k] > 0)
+      pressure[k] = snapshot_impulse_[k] * to_newton / area[k];
+  std::fill(snapshot_impulse_.begin(), snapshot_impulse_.end(), 0.0);
+  return body_.write_vtu(dir, counter, pressure);
 }
 
 double ElasticTarget::centre_deflection() const {

@@ -43,6 +43,9 @@ public:
   ElasticBody& body() { return body_; }
   // Grain-steps at which a grain near the face's plane was beyond its edge (and so missed it).
   long grains_past_edge() const { return passed_edge_; }
+  // The body's state for ParaView (ElasticBody::write_vtu) with the pressure on the face
+  // averaged since the last snapshot, `span` DEM time units ago; then starts the next span.
+  std::string write_snapshot(const std::string& dir, unsigned int counter, double span);
 
 private:
   void pull_surface();
@@ -60,6 +63,7 @@ private:
   std::vector<double> u_, v_, a_, height_, velocity_;
   double height_top_ = 0, speed_max_ = 0;
   std::vector<double> force_prev_, force_, impulse_; // nodal, on the target, along +z
+  std::vector<double> snapshot_impulse_;             // nodal, since the last snapshot
   std::vector<double> load_, v_old_;                 // scratch of the body's step
   double impulse_taken_ = 0;
   long passed_edge_ = 0;

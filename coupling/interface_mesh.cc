@@ -108,4 +108,20 @@ double InterfaceMesh::interpolate(const std::vector<double>& nodal, double x, do
   return v;
 }
 
+std::vector<double> InterfaceMesh::nodal_areas() const {
+  if (rigid())
+    return {0.0}; // no face: an unbounded plane
+  std::vector<double> a(size(), 0.0);
+  // Simpson's weights: the integrals of the three quadratic shape functions over a cell.
+  constexpr double w[3] = {1.0 / 6, 4.0 / 6, 1.0 / 6};
+  for (std::size_t cy = 0; cy + 1 < yv_.size(); ++cy)
+    for (std::size_t cx = 0; cx + 1 < xv_.size(); ++cx) {
+      const double hx = xv_[cx + 1] - xv_[cx], hy = yv_[cy + 1] - yv_[cy];
+      for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i)
+          a[(2 * cy + j) * nx_ + 2 * cx + i] += w[i] * hx * w[j] * hy;
+    }
+  return a;
+}
+
 } // namespace softimpact::coupling

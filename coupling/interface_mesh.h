@@ -41,6 +41,9 @@ public:
   void spread(double x, double y, double f, std::vector<double>& nodal) const;
   // Consistent: the nodal field's value at (x, y).
   double interpolate(const std::vector<double>& nodal, double x, double y) const;
+  // Each node's share of the face, the integral of its shape function: a uniform pressure p
+  // maps to the nodal forces p a_i, so nodal forces f_i over a_i are a pressure.
+  std::vector<double> nodal_areas() const;
 
 private:
   std::vector<double> xv_, yv_;

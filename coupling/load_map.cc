@@ -73,4 +73,44 @@ void LoadMap::write_grid_csv(std::ostream& out) const {
   }
 }
 
+void LoadMap::write_grid_vtu(std::ostream& out, std::size_t k, const dem::VtuFrame& f) const {
+  const int n = p_.cells_per_side;
+  const double half = 0.5 * n * p_.cell;
+  const std::size_t points = static_cast<std::size_t>(n + 1) * (n + 1), cells = std::size_t(n) * n;
+  out << "<?xml version=\"1.0\"?>\n"
+         "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+         "<UnstructuredGrid>\n<Piece NumberOfPoints=\""
+      << points << "\" NumberOfCells=\"" << cells << "\">\n<Points>\n"
+      << "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n"
+      << std::setprecision(10);
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i)
+      out << (p_.centre_x - half + i * p_.cell) * f.length + f.x0 << ' '
+          << (p_.centre_y - half + j * p_.cell) * f.length + f.y0 << " 0\n";
+  out << "</DataArray>\n</Points>\n<Cells>\n"
+         "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int a = j * (n + 1) + i;
+      out << a << ' ' << a + 1 << ' ' << a + n + 2 << ' ' << a + n + 1 << '\n';
+    }
+  out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (std::size_t c = 0; c < cells; ++c)
+    out << 4 * (c + 1) << '\n';
+  out << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+  for (std::size_t c = 0; c < cells; ++c)
+    out << "9\n";
+  out << "</DataArray>\n</Cells>\n<CellData Scalars=\"pressure\">\n"
+         "<DataArray type=\"Float64\" Name=\"pressure\" format=\"ascii\">\n";
+  const double area = p_.cell * p_.cell;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      out << cell_force(k, i, j) / area * f.force / (f.length * f.length) << '\n';
+  out << "</DataArray>\n<DataArray type=\"Float64\" Name=\"force\" format=\"ascii\">\n";
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      out << cell_force(k, i, j) * f.force << '\n';
+  out << "</DataArray>\n</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+}
+
 } // namespace softimpact::coupling

@@ -3,6 +3,7 @@
 // the impact axis and on a square x-y grid centred on it. Divided by the window length these
 // are the window-averaged forces of section 3.3, resolved in space.
 #include "coupling/target.h"
+#include "dem/io.h"
 
 #include <iosfwd>
 #include <vector>
@@ -38,6 +39,9 @@ public:
   void write_rings_csv(std::ostream& out) const;
   // grid.csv: t,ix,iy,x,y,force (cell centres; only windows that carry load).
   void write_grid_csv(std::ostream& out) const;
+  // Window k's grid for ParaView: quads on z = 0 with each cell's force and pressure, in the
+  // frame's units (pressure: force / length^2), shifted by its (x0, y0).
+  void write_grid_vtu(std::ostream& out, std::size_t k, const dem::VtuFrame& frame) const;
 
 private:
   void deposit(std::size_t window, double x, double y, double impulse);

@@ -39,4 +39,14 @@ double PlateBody::mass() const {
   return plate_.mass();
 }
 
+std::array<double, 2> PlateBody::face_origin() const {
+  const std::vector<double>&x = plate_.top_x_vertices(), &y = plate_.top_y_vertices();
+  return {{0.5 * (x.front() + x.back()), 0.5 * (y.front() + y.back())}};
+}
+
+std::string PlateBody::write_vtu(const std::string& dir, unsigned int counter,
+                                 const std::vector<double>& face_pressure) const {
+  return plate_.write_vtu(dir, counter, face_pressure);
+}
+
 } // namespace softimpact::coupling

@@ -30,6 +30,9 @@ public:
   double work_received() const override;
   double stable_step() const override { return stable_step_; }
   double mass() const override;
+  std::array<double, 2> face_origin() const override;
+  std::string write_vtu(const std::string& dir, unsigned int counter,
+                        const std::vector<double>& face_pressure) const override;
 
 private:
   fem::PlateModel& plate_;

@@ -58,6 +58,7 @@ public:
   Target& target() override { return target_; }
   ElasticTarget* elastic() override { return &target_; }
   std::string describe() const override { return what_; }
+  unsigned long degrees_of_freedom() const override { return body_.modes(); }
 
 private:
   static ModalPlate reduce(const fem::PlateParameters& p, const TargetChoice& c,
@@ -85,6 +86,7 @@ public:
   Target& target() override { return target_; }
   ElasticTarget* elastic() override { return &target_; }
   std::string describe() const override { return what_ + "; " + plate_.method_used(); }
+  unsigned long degrees_of_freedom() const override { return plate_.degrees_of_freedom(); }
 
 private:
   fem::PlateModel plate_;

@@ -45,6 +45,7 @@ public:
   Target& target() override { return *target_; }
   ElasticTarget* elastic() override { return target_.get(); }
   std::string describe() const override { return "spring mass: " + what_; }
+  unsigned long degrees_of_freedom() const override { return 1; }
 
 private:
   std::unique_ptr<SpringMass> body_;
@@ -99,6 +100,7 @@ public:
   Target& target() override { return rung_->target(); }
   ElasticTarget* elastic() override { return rung_->elastic(); }
   std::string describe() const override { return reasons_ + "\n" + rung_->describe(); }
+  unsigned long degrees_of_freedom() const override { return rung_->degrees_of_freedom(); }
 
 private:
   std::unique_ptr<BuiltTarget> rung_;

@@ -44,6 +44,9 @@ public:
   virtual ElasticTarget* elastic() { return nullptr; }
   // One line on what was built and why (spring constants, the plate's method).
   virtual std::string describe() const = 0;
+  // The target's unknowns: none for the rigid plane, one for the spring mass, the modal
+  // coordinates of the modal rung, the plate's degrees of freedom.
+  virtual unsigned long degrees_of_freedom() const { return 0; }
 };
 
 // Reads what the choice names (the plate file) so that a bad one fails before any output;

@@ -62,7 +62,7 @@ void write_joints_csv(std::ostream& out, const JointSet& joints) {
     out << joints.i[b] << ',' << joints.j[b] << ',' << joints.rest_length[b] << '\n';
 }
 
-void write_vtu(std::ostream& out, const ParticleSet& p, const JointSet& joints) {
+void write_vtu(std::ostream& out, const ParticleSet& p, const JointSet& joints, const VtuFrame& f) {
   const std::size_t n = p.size(), nj = joints.size();
   out << "<?xml version=\"1.0\"?>\n"
          "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
@@ -71,10 +71,10 @@ void write_vtu(std::ostream& out, const ParticleSet& p, const JointSet& joints) 
       << "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n"
       << std::setprecision(10);
   for (std::size_t i = 0; i < n; ++i)
-    out << p.x[i] << ' ' << p.y[i] << ' ' << p.z[i] << '\n';
+    out << p.x[i] * f.length + f.x0 << ' ' << p.y[i] * f.length + f.y0 << ' ' << p.z[i] * f.length
+        << '\n';
   out << "</DataArray>\n</Points>\n<Cells>\n"
          "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
-  // One vertex cell per grain (glyph them as spheres by "radius"), one line per joint.
   for (std::size_t i = 0; i < n; ++i)
     out << i << '\n';
   for (std::size_t b = 0; b < nj; ++b)
@@ -92,14 +92,20 @@ void write_vtu(std::ostream& out, const ParticleSet& p, const JointSet& joints) 
   out << "</DataArray>\n</Cells>\n<PointData Scalars=\"radius\">\n"
          "<DataArray type=\"Float64\" Name=\"radius\" format=\"ascii\">\n";
   for (std::size_t i = 0; i < n; ++i)
-    out << p.radius[i] << '\n';
+    out << p.radius[i] * f.length << '\n';
   out << "</DataArray>\n<DataArray type=\"Int32\" Name=\"envelope\" format=\"ascii\">\n";
   for (std::size_t i = 0; i < n; ++i)
     out << int(p.envelope[i]) << '\n';
-  out << "</DataArray>\n<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" "
-         "format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i)
-    out << p.vx[i] << ' ' << p.vy[i] << ' ' << p.vz[i] << '\n';
+  auto vectors = [&](const char* name, const std::vector<double>& a, const std::vector<double>& b,
+                     const std::vector<double>& c, double scale) {
+    out << "</DataArray>\n<DataArray type=\"Float64\" Name=\"" << name
+        << "\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+    for (std::size_t i = 0; i < n; ++i)
+      out << a[i] * scale << ' ' << b[i] * scale << ' ' << c[i] * scale << '\n';
+  };
+  vectors("velocity", p.vx, p.vy, p.vz, f.velocity);
+  if (p.fx.size() == n)
+    vectors("force", p.fx, p.fy, p.fz, f.force);
   out << "</DataArray>\n</PointData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
 }
 

@@ -24,7 +24,16 @@ void write_atomically(const std::string& path, const std::function<void(std::ost
 void write_particles_csv(std::ostream& out, const ParticleSet& p);
 // joints.csv: i,j,rest_length (ids as in particles.csv).
 void write_joints_csv(std::ostream& out, const JointSet& joints);
-void write_vtu(std::ostream& out, const ParticleSet& p, const JointSet& joints);
+// How a .vtu shows the bag: lengths, velocities and forces multiplied by these (the scene's
+// physical units, or 1), x and y then shifted by (x0, y0) (where the impact axis lies in the
+// target's own frame), so that the bag and the target open as one scene.
+struct VtuFrame {
+  double length = 1, velocity = 1, force = 1, x0 = 0, y0 = 0;
+};
+// Grains (vertex cells: glyph them by "radius") and joints (lines), with each grain's
+// envelope flag, velocity and force.
+void write_vtu(std::ostream& out, const ParticleSet& p, const JointSet& joints,
+               const VtuFrame& frame = {});
 
 // Readers check the header, the column count, numbers, ranges (radius, mass, stiffness > 0,
 // envelope 0/1, ids consecutive, joint ids in range and distinct, rest length > 0). Lines

@@ -108,6 +108,10 @@ const std::vector<double>& PlateModel::top_x_vertices() const {
 const std::vector<double>& PlateModel::top_y_vertices() const {
   return solver_->top_y_vertices();
 }
+std::string PlateModel::write_vtu(const std::string& dir, unsigned int counter,
+                                  const std::vector<double>& top_pressure) const {
+  return solver_->write_vtu(dir, counter, &top_pressure);
+}
 void PlateModel::set_top_face_load(const std::vector<double>& fz) {
   solver_->set_top_face_load(fz);
 }
@@ -151,6 +155,9 @@ double PlateModel::time() const {
 }
 double PlateModel::mass() const {
   return solver_->mass();
+}
+unsigned long PlateModel::degrees_of_freedom() const {
+  return solver_->n_dofs();
 }
 std::string PlateModel::method_used() const {
   return std::string(to_string(solver_->method())) + " (" + method_reason_ + ")";

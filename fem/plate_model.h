@@ -76,6 +76,11 @@ public:
   const std::vector<double>& top_x_vertices() const;
   const std::vector<double>& top_y_vertices() const;
   void set_top_face_load(const std::vector<double>& fz);
+  // dir/plate_NNNN.pvtu and its pieces: displacement, velocity, applied load, stress, and
+  // top_pressure [Pa] given on the top-face nodes (as set_top_face_load's); returns the
+  // pvtu's name. Collective.
+  std::string write_vtu(const std::string& dir, unsigned int counter,
+                        const std::vector<double>& top_pressure) const;
   void top_face_motion(std::vector<double>& w, std::vector<double>& w_dot) const;
   // Starts the dynamics for steps of dt with the file's method (or auto's choice, as advance()
   // would) and returns its stable step [s]: the explicit critical step, or infinity for
@@ -93,6 +98,7 @@ public:
   double time() const;
   std::string method_used() const; // and why
   double mass() const;
+  unsigned long degrees_of_freedom() const; // of the whole mesh, over every rank
 
   PlateSolver& solver() { return *solver_; }
 

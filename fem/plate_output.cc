@@ -38,10 +38,18 @@ private:
 };
 } // namespace
 
-std::string PlateSolver::write_vtu(const std::string& dir, unsigned int counter) const {
+std::string PlateSolver::write_vtu(const std::string& dir, unsigned int counter,
+                                   const std::vector<double>* top_pressure) const {
   sync_ghosts();
   Vector load_ghost(owned_, relevant_, comm_);
   load_ghost = effective_load();
+  Vector pressure(owned_, comm_), pressure_ghost(owned_, relevant_, comm_);
+  if (top_pressure) {
+    for (std::size_t k = 0; k < top_dofs_.size(); ++k)
+      pressure[top_dofs_[k]] = (*top_pressure)[top_nodes_[k]];
+    pressure.compress(VectorOperation::insert);
+    pressure_ghost = pressure;
+  }
   const std::vector<DataComponentInterpretation::DataComponentInterpretation> vec(
       dim, DataComponentInterpretation::component_is_part_of_vector);
   const StressPostprocessor stress(*this);
@@ -53,6 +61,9 @@ std::string PlateSolver::write_vtu(const std::string& dir, unsigned int counter)
                       DataOut<dim>::type_dof_data, vec);
   out.add_data_vector(load_ghost, std::vector<std::string>(dim, "applied_load"),
                       DataOut<dim>::type_dof_data, vec);
+  if (top_pressure)
+    out.add_data_vector(pressure_ghost, std::vector<std::string>(dim, "top_pressure"),
+                        DataOut<dim>::type_dof_data, vec);
   out.add_data_vector(u_ghost_, stress);
   dealii::Vector<float> ply(triangulation_.n_active_cells());
   for (const auto& cell : triangulation_.active_cell_iterators())

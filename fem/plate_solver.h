@@ -148,7 +148,10 @@ public:
   // ---- output -----------------------------------------------------------------------------
   // Writes dir/plate_NNNN.{vtu,pvtu} (displacement, velocity, applied load, stress) and
   // returns the pvtu file name (relative to dir).
-  std::string write_vtu(const std::string& dir, unsigned int counter) const;
+  // top_pressure: a field on the top-face nodes (as set_top_face_load's), written as the
+  // vector field top_pressure along z; null: none.
+  std::string write_vtu(const std::string& dir, unsigned int counter,
+                        const std::vector<double>* top_pressure = nullptr) const;
 
   // Stiffness of the material at depth z (ply by ply).
   const Stiffness& stiffness_at(double z) const { return group_c_[group_at(z)]; }

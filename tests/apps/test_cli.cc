@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
@@ -304,21 +305,31 @@ TEST(Cli, CoupledRunsEveryTargetSideBySideAndSummarisesInPhysicalUnits) {
   EXPECT_EQ(line.substr(0, 40), "target,peak_force_N,t_max_ms,pulse_ms,im");
   std::vector<std::string> targets;
   std::vector<double> deflection;
+  std::vector<unsigned long> dofs;
   while (std::getline(in, line)) {
     std::istringstream row(line);
     std::vector<std::string> cells;
     for (std::string c; std::getline(row, c, ',');)
       cells.push_back(c);
-    ASSERT_EQ(cells.size(), 11u) << line;
+    ASSERT_EQ(cells.size(), 12u) << line;
     targets.push_back(cells[0]);
     deflection.push_back(std::stod(cells[5]));
     // Newtons are K_moy r_moy = 1.0471975511966e7 N/m x 1e-3 m per force unit, the scene's
     // units (the summary keeps 8 digits).
-    EXPECT_NEAR(std::stod(cells[1]) / std::stod(cells[9]) / 10471.975511966, 1.0, 1e-6) << line;
+    EXPECT_NEAR(std::stod(cells[1]) / std::stod(cells[10]) / 10471.975511966, 1.0, 1e-6) << line;
+    dofs.push_back(std::stoul(cells[8]));
   }
   EXPECT_EQ(targets,
             (std::vector<std::string>{"rigid plane", "spring mass", "modal plate", "plate"}));
   EXPECT_EQ(deflection.at(0), 0.0); // the rigid plane does not move
+  // Unknowns: none, the spring's one, the kept modes, and the plate's: Q2 on 6 x 4 cells in
+  // the plane (8 x 6 on the coupon beyond the window) and one element layer, three
+  // components on each of its 17 x 13 x 3 nodes.
+  ASSERT_EQ(dofs.size(), 4u);
+  EXPECT_EQ(dofs[0], 0u);
+  EXPECT_EQ(dofs[1], 1u);
+  EXPECT_GT(dofs[2], 0u);
+  EXPECT_EQ(dofs[3], 3u * 17 * 13 * 3);
   for (std::size_t k = 1; k < deflection.size(); ++k)
     EXPECT_GT(deflection[k], 0.0) << targets[k];
   EXPECT_TRUE(fs::exists(d + "/out/report.md"));
@@ -344,4 +355,118 @@ TEST(Cli, CoupledRunsEveryTargetSideBySideAndSummarisesInPhysicalUnits) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("Units"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d + "/none"));
+}
+
+namespace {
+
+// The files a .pvd collection lists, in order.
+std::vector<std::string> pvd_files(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);)
+    if (const std::size_t a = line.find("file=\""); a != std::string::npos)
+      out.push_back(line.substr(a + 6, line.find('"', a + 6) - a - 6));
+  return out;
+}
+
+// The numbers of an ASCII .vtu's DataArray called name.
+std::vector<double> vtu_array(const std::string& path, const std::string& name) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string all = text.str();
+  const std::size_t a = all.find("Name=\"" + name + "\"");
+  if (a == std::string::npos)
+    return {};
+  std::istringstream values(all.substr(all.find('>', a) + 1));
+  std::vector<double> out;
+  for (double x; values >> x;)
+    out.push_back(x);
+  return out;
+}
+
+} // namespace
+
+TEST(Cli, CoupledOverSeedsKeepsEachBagAndItsSerialRun) {
+  // Two bags of the small scene: each seed's outputs in its own folder, one ensemble row per
+  // seed and target, and each row the same bits as that bag run alone with `run --seed`.
+  const std::string d = temp_dir("coupled_seeds");
+  const std::string plate =
+      write(d + "/plate.prm", "subsection Material\n  set Type = isotropic\nend\n"
+                              "subsection Mesh\n  set Cells x = 6\n  set Cells y = 4\nend\n");
+  const std::string scene =
+      write(d + "/s.prm", target_scene(d, "  set Plate file = " + plate + "\n"));
+  auto r = softimpact("coupled --out " + d + "/out --scene " + scene + " --seeds 3,4");
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"report.md", "ensemble.csv", "criteria.csv", "seed3/summary.csv",
+                        "seed4/summary.csv", "seed4/plate/deflection.csv"})
+    EXPECT_TRUE(fs::exists(d + "/out/" + f)) << f;
+  std::ifstream in(d + "/out/ensemble.csv");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line.substr(0, 32), "seed,target,peak_force_N,t_max_m");
+  std::map<std::string, double> rigid_peak;
+  int rows = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    const std::size_t a = line.find(','), b = line.find(',', a + 1);
+    if (line.substr(a + 1, b - a - 1) == "rigid plane")
+      rigid_peak[line.substr(0, a)] = std::stod(line.substr(b + 1));
+  }
+  EXPECT_EQ(rows, 8);
+  ASSERT_EQ(rigid_peak.size(), 2u);
+  EXPECT_NE(rigid_peak["3"], rigid_peak["4"]); // two bags, two histories
+  // The same bag alone: its summary's non-dimensional peak, in N with the scene's units.
+  r = softimpact("run " + scene + " --seed 4 --target 'rigid plane' --out " + d + "/alone");
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream s(d + "/alone/summary.csv");
+  std::getline(s, line);
+  std::getline(s, line);
+  std::vector<std::string> cells;
+  std::istringstream row(line);
+  for (std::string c; std::getline(row, c, ',');)
+    cells.push_back(c);
+  ASSERT_GT(cells.size(), 9u) << line;
+  EXPECT_NEAR(std::stod(cells[9]) * 10471.975511966 / rigid_peak["4"], 1.0, 2e-7) << line;
+  // Its ParaView series: a frame per window, each file the pvd lists is there, every frame
+  // holds every grain, and each window's load grid carries the force history's window force.
+  const std::vector<std::string> frames = pvd_files(d + "/alone/impact.pvd");
+  std::ifstream force(d + "/alone/force.csv");
+  std::getline(force, line);
+  std::vector<double> window_force;
+  while (std::getline(force, line))
+    window_force.push_back(std::stod(line.substr(line.find(',') + 1)) * 10471.975511966);
+  int loads = 0;
+  for (const std::string& f : frames) {
+    ASSERT_TRUE(fs::exists(d + "/alone/" + f)) << f;
+    const std::vector<double> grid = vtu_array(d + "/alone/" + f, "force");
+    if (f.find("grains_") != std::string::npos)
+      EXPECT_EQ(grid.size(), 3 * std::stoul(cells[4])) << f; // a force vector per grain
+    if (f.find("load_") == std::string::npos)
+      continue;
+    const std::size_t k = std::stoul(f.substr(f.find("load_") + 5, 4));
+    ASSERT_LT(k, window_force.size());
+    double sum = 0;
+    for (double x : grid)
+      sum += x;
+    EXPECT_NEAR(sum, window_force[k], 1e-6 * window_force[k] + 1e-9) << f;
+    ++loads;
+  }
+  EXPECT_GE(loads, 3);
+  // The plate's series names its meshes too; a scene can turn the series off.
+  for (const std::string& f : pvd_files(d + "/out/seed4/plate/impact.pvd"))
+    EXPECT_TRUE(fs::exists(d + "/out/seed4/plate/" + f)) << f;
+  EXPECT_NE(pvd_files(d + "/out/seed4/plate/impact.pvd").back().find("plate_"), std::string::npos);
+  r = softimpact("run " +
+                 write(d + "/quiet.prm",
+                       target_scene(d, "") + "subsection Run\n  set Snapshots = false\nend\n") +
+                 " --out " + d + "/quiet");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/quiet/impact.pvd"));
+  EXPECT_FALSE(fs::exists(d + "/quiet/vtk"));
+  // A seed given twice is refused before any output.
+  r = softimpact("coupled --out " + d + "/twice --scene " + scene + " --seeds 3,3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("twice"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/twice"));
 }

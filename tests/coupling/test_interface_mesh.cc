@@ -87,6 +87,36 @@ TEST(InterfaceMesh, BiquadraticFieldIsInterpolatedExactly) {
         << "at " << p.x << ", " << p.y;
 }
 
+TEST(InterfaceMesh, NodalAreasAreTheShapeFunctionsIntegrals) {
+  // Each node's area against the integral of its shape function, taken here by 3 x 3 Gauss
+  // points per cell (exact for a biquadratic field) through the mesh's own interpolation; and
+  // together they make the face's area, 0.15 x 0.1 m.
+  const InterfaceMesh mesh = graded_mesh();
+  const std::vector<double> xv = {-0.075, -0.0625, -0.04, -0.02, 0.0, 0.015, 0.0625, 0.075};
+  const std::vector<double> yv = {-0.05, -0.0375, -0.01, 0.0, 0.02, 0.0375, 0.05};
+  const double g[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)}, w[3] = {5.0 / 9, 8.0 / 9, 5.0 / 9};
+  const std::vector<double> area = mesh.nodal_areas();
+  ASSERT_EQ(area.size(), mesh.size());
+  double total = 0;
+  for (std::size_t node = 0; node < mesh.size(); ++node) {
+    std::vector<double> unit(mesh.size(), 0.0);
+    unit[node] = 1.0;
+    double integral = 0;
+    for (std::size_t cy = 0; cy + 1 < yv.size(); ++cy)
+      for (std::size_t cx = 0; cx + 1 < xv.size(); ++cx) {
+        const double hx = xv[cx + 1] - xv[cx], hy = yv[cy + 1] - yv[cy];
+        for (int j = 0; j < 3; ++j)
+          for (int i = 0; i < 3; ++i)
+            integral +=
+                w[i] * w[j] * hx * hy / 4 *
+                mesh.interpolate(unit, xv[cx] + hx * (1 + g[i]) / 2, yv[cy] + hy * (1 + g[j]) / 2);
+      }
+    EXPECT_NEAR(area[node], integral, 1e-17) << "node " << node;
+    total += area[node];
+  }
+  EXPECT_NEAR(total, 0.15 * 0.1, 1e-16);
+}
+
 TEST(InterfaceMesh, RigidFaceIsOneNodeOfWeightOne) {
   const InterfaceMesh mesh;
   EXPECT_EQ(mesh.size(), 1u);

@@ -1,0 +1,120 @@
+"""When does the plate matter (scripts/plate-study.sh): for every plate and speed in OUT, the
+full plate's peak force and pulse over the rigid plane's (mean of the per-seed ratios, standard
+error as the error bar) against the bag-to-plate stiffness ratio and against Olsson's
+impactor-to-plate mass ratio (criteria.csv, as auto computes them); and each rung's peak-force
+difference from the full plate, the measurement behind auto's rule. Writes OUT/plate_study.csv,
+OUT/plate_study.png and prints the table in markdown.
+
+usage: plot_plate_study.py OUT
+"""
+import csv
+import glob
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+RUNGS = ["rigid plane", "spring mass", "modal plate"]
+
+
+def mean_se(values):
+    n = len(values)
+    m = sum(values) / n
+    sd = math.sqrt(sum((v - m) ** 2 for v in values) / (n - 1)) if n > 1 else 0.0
+    return m, sd / math.sqrt(n)
+
+
+def study(folder):
+    rows = list(csv.DictReader(open(os.path.join(folder, "ensemble.csv"))))
+    crit = list(csv.DictReader(open(os.path.join(folder, "criteria.csv"))))
+    by = {(r["seed"], r["target"]): r for r in rows}
+    seeds = list(dict.fromkeys(r["seed"] for r in rows))
+    name = os.path.basename(folder)
+    plate, speed = name.rsplit("_v", 1)
+    out = {"plate": plate, "speed_m_s": 1000 * float(speed), "seeds": len(seeds),
+           "stiffness_ratio": mean_se([float(c["stiffness_ratio"]) for c in crit])[0],
+           "mass_ratio": mean_se([float(c["mass_ratio"]) for c in crit])[0],
+           "periods_in_contact": mean_se([float(c["periods_in_contact"]) for c in crit])[0],
+           "auto_pick": crit[0]["auto_pick"]}
+    for key, col in (("peak", "peak_force_N"), ("pulse", "pulse_ms"), ("impulse", "impulse_Ns")):
+        out[key] = mean_se([float(by[(s, "plate")][col]) / float(by[(s, "rigid plane")][col])
+                            for s in seeds])
+    for rung in RUNGS:
+        out[rung] = mean_se([100 * (float(by[(s, rung)]["peak_force_N"]) /
+                                    float(by[(s, "plate")]["peak_force_N"]) - 1) for s in seeds])
+    return out
+
+
+def main(out):
+    studies = [study(os.path.dirname(p)) for p in sorted(glob.glob(os.path.join(out, "*_v*",
+                                                                                "ensemble.csv")))]
+    if not studies:
+        sys.exit("plot_plate_study.py: no */ensemble.csv in " + out)
+    studies.sort(key=lambda s: (s["speed_m_s"], s["stiffness_ratio"]))
+    with open(os.path.join(out, "plate_study.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["plate", "speed_m_s", "seeds", "stiffness_ratio", "mass_ratio",
+                    "periods_in_contact", "peak_ratio", "peak_ratio_se", "pulse_ratio",
+                    "pulse_ratio_se", "impulse_ratio", "impulse_ratio_se"] +
+                   [r.replace(" ", "_") + x for r in RUNGS for x in ("_peak_pct", "_peak_pct_se")]
+                   + ["auto_pick"])
+        for s in studies:
+            w.writerow([s["plate"], s["speed_m_s"], s["seeds"], s["stiffness_ratio"],
+                        s["mass_ratio"], s["periods_in_contact"], *s["peak"], *s["pulse"],
+                        *s["impulse"]] + [v for r in RUNGS for v in s[r]] + [s["auto_pick"]])
+    print("| plate | v0 [m/s] | bags | k_bag / k_plate | mass ratio | contact / T_1 | peak plate/rigid"
+          " | pulse plate/rigid | rigid - plate [%] | spring mass - plate [%] | modal - plate [%] "
+          "| auto picks (1 %) |\n|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for s in studies:
+        print("| %s | %.0f | %d | %.3g | %.3g | %.3g | %.4f ± %.4f | %.4f ± %.4f | %+.2f ± %.2f "
+              "| %+.2f ± %.2f | %+.2f ± %.2f | %s |" % (
+                  s["plate"], s["speed_m_s"], s["seeds"], s["stiffness_ratio"], s["mass_ratio"],
+                  s["periods_in_contact"], *s["peak"], *s["pulse"], *s["rigid plane"],
+                  *s["spring mass"], *s["modal plate"], s["auto_pick"]))
+
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.4))
+    speeds = sorted({s["speed_m_s"] for s in studies})
+    marks = dict(zip(speeds, "osD^v"))
+    for ax, key, label in ((axes[0], "stiffness_ratio", "bag stiffness / plate stiffness"),
+                           (axes[1], "mass_ratio", "impactor mass / free plate mass (Olsson)")):
+        for measure, colour in (("peak", "C0"), ("pulse", "C1")):
+            for v in speeds:
+                pts = [s for s in studies if s["speed_m_s"] == v]
+                ax.errorbar([s[key] for s in pts], [s[measure][0] for s in pts],
+                            yerr=[s[measure][1] for s in pts], fmt=marks[v], color=colour,
+                            capsize=3, label="%s, %.0f m/s" % (measure, v))
+                for s in pts:
+                    ax.annotate(s["plate"].replace("_", " "), (s[key], s[measure][0]),
+                                fontsize=6, xytext=(3, 3), textcoords="offset points")
+        ax.axhline(1, color="k", lw=0.8)
+        ax.set_xscale("log")
+        ax.set_xlabel(label)
+        ax.set_ylabel("full plate / rigid plane")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    ax = axes[2]
+    for k, rung in enumerate(RUNGS):
+        x = [s["stiffness_ratio"] * (1 + 0.04 * (k - 1)) for s in studies]
+        ax.errorbar(x, [s[rung][0] for s in studies], yerr=[s[rung][1] for s in studies],
+                    fmt="o", capsize=3, label=rung)
+    ax.axhline(0, color="k", lw=0.8)
+    ax.set_xscale("log")
+    ax.set_xlabel("bag stiffness / plate stiffness")
+    ax.set_ylabel("peak force - full plate's [%]")
+    ax.set_title("each rung against the full plate", fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.suptitle("When the plate matters: %d bags per point, mean ± standard error"
+                 % min(s["seeds"] for s in studies), fontsize=11)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "plate_study.png"), dpi=120)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    main(sys.argv[1])

@@ -1,0 +1,76 @@
+#include "apps/snapshots.h"
+
+#include "apps/study.h"
+#include "dem/io.h"
+
+#include <cstdio>
+#include <iomanip>
+#include <ostream>
+
+namespace softimpact::app {
+
+namespace {
+
+std::string numbered(const std::string& stem, std::size_t k) {
+  char digits[16];
+  std::snprintf(digits, sizeof digits, "%04zu", k);
+  return stem + "_" + digits + ".vtu";
+}
+
+} // namespace
+
+Snapshots::Snapshots(const std::string& dir, const Scene& s, coupling::ElasticTarget* target,
+                     bool writer)
+    : dir_(dir), target_(target), writer_(writer), time_unit_(1), window_(s.impact.window) {
+  if (s.units.active()) {
+    frame_.length = s.units.length;
+    frame_.velocity = s.units.velocity();
+    frame_.force = s.units.force();
+    time_unit_ = s.units.time();
+  }
+  if (target_) {
+    const std::array<double, 2> o = target_->body().face_origin();
+    frame_.x0 = o[0];
+    frame_.y0 = o[1];
+  }
+  if (writer_)
+    make_directory(dir_ + "/vtk");
+}
+
+void Snapshots::take(std::size_t k, double t, const dem::DemSystem& sys) {
+  times_.push_back(t * time_unit_);
+  // Collective for a distributed plate: every rank writes its piece.
+  target_files_.push_back(target_ ? target_->write_snapshot(dir_ + "/vtk", k, window_) : "");
+  if (!writer_)
+    return;
+  dem::write_atomically(dir_ + "/vtk/" + numbered("grains", k), [&](std::ostream& o) {
+    dem::write_vtu(o, sys.particles, sys.joints, frame_);
+  });
+}
+
+void Snapshots::finish(const coupling::LoadMap& map) {
+  if (!writer_)
+    return;
+  for (std::size_t k = 0; k < times_.size() && k < map.windows(); ++k)
+    dem::write_atomically(dir_ + "/vtk/" + numbered("load", k),
+                          [&](std::ostream& o) { map.write_grid_vtu(o, k, frame_); });
+  dem::write_atomically(dir_ + "/impact.pvd", [&](std::ostream& o) {
+    o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
+      << "<Collection>\n"
+      << std::setprecision(10);
+    for (std::size_t k = 0; k < times_.size(); ++k) {
+      auto entry = [&](int part, const std::string& file) {
+        o << "  <DataSet timestep=\"" << times_[k] << "\" part=\"" << part << "\" file=\"vtk/"
+          << file << "\"/>\n";
+      };
+      entry(0, numbered("grains", k));
+      if (k < map.windows())
+        entry(1, numbered("load", k));
+      if (!target_files_[k].empty())
+        entry(2, target_files_[k]);
+    }
+    o << "</Collection>\n</VTKFile>\n";
+  });
+}
+
+} // namespace softimpact::app

@@ -1,0 +1,37 @@
+#pragma once
+// A run's time series for ParaView: at the end of every force window, the bag's grains
+// (position, velocity, force, envelope flag), the load map's grid of that window (force and
+// pressure on the target's plane), and for a plate the plate's mesh (displacement, velocity,
+// stress, and the window's pressure on its top face), listed in one impact.pvd that opens as
+// one scene. In SI and in the plate's frame when the scene has units, else in r_moy and T_c.
+#include "apps/parameters.h"
+#include "coupling/elastic_target.h"
+#include "coupling/load_map.h"
+#include "dem/system.h"
+
+#include <string>
+#include <vector>
+
+namespace softimpact::app {
+
+class Snapshots {
+public:
+  // dir: the run's folder (impact.pvd, vtk/); plate: the deformable target, or null; writer:
+  // whether this process writes files (rank 0; every rank takes part in the plate's).
+  Snapshots(const std::string& dir, const Scene& s, coupling::ElasticTarget* target, bool writer);
+  // At the end of window k, with the DEM's state of now (t: the window's end, in T_c).
+  void take(std::size_t k, double t, const dem::DemSystem& sys);
+  // After the run: each window's load grid, then impact.pvd.
+  void finish(const coupling::LoadMap& map);
+
+private:
+  std::string dir_;
+  coupling::ElasticTarget* target_;
+  bool writer_;
+  dem::VtuFrame frame_;
+  double time_unit_, window_;
+  std::vector<double> times_;             // window ends, in the files' time unit
+  std::vector<std::string> target_files_; // the body's file per window (empty: none)
+};
+
+} // namespace softimpact::app
