@@ -16,6 +16,9 @@ namespace {
 PlateFigures plate_figures(const TargetChoice& c) {
   refuse(c, "the plate's stiffness and first frequency (set Spring stiffness and Spring mass)");
 }
+std::array<double, 2> plate_free_span(const TargetChoice& c) {
+  refuse(c, "the plate's geometry");
+}
 void check_plate_file(const TargetChoice& c) {
   refuse(c, "the plate file " + c.plate_file);
 }

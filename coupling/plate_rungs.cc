@@ -103,6 +103,13 @@ PlateFigures plate_figures(const TargetChoice& c) {
   return {e.stiffness, e.frequency, e.free_mass, p.frequency_cutoff};
 }
 
+std::array<double, 2> plate_free_span(const TargetChoice& c) {
+  const fem::PlateParameters p = plate_parameters(c);
+  if (p.support == fem::SupportType::clamped_window)
+    return {{p.window_x, p.window_y}};
+  return {{p.length_x, p.length_y}};
+}
+
 void check_plate_file(const TargetChoice& c) {
   try {
     fem::read_plate_parameters(c.plate_file);

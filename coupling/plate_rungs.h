@@ -6,6 +6,7 @@
 #include "coupling/physical_scales.h"
 #include "coupling/target_choice.h"
 
+#include <array>
 #include <memory>
 
 namespace softimpact::coupling {
@@ -17,6 +18,8 @@ struct PlateFigures {
   double cutoff = 0; // the plate file's modal cut-off [Hz]
 };
 PlateFigures plate_figures(const TargetChoice& choice);
+// The sides of the plate's free span [m]: its clamped window, or the whole plate.
+std::array<double, 2> plate_free_span(const TargetChoice& choice);
 // Reads the choice's plate file; throws std::invalid_argument naming Target/Plate file.
 void check_plate_file(const TargetChoice& choice);
 // This process's MPI rank (0 without MPI).

@@ -124,6 +124,24 @@ LadderCriteria ladder_criteria(const TargetChoice& c, const PhysicalScales& u,
   return k;
 }
 
+namespace {
+// A bag wider than the plate's free span would land on the clamp (or past the edge), where the
+// plate's answer is not the one the scene asks about.
+void check_bag_fits(const TargetChoice& c, const PhysicalScales& u, const BagScale& bag) {
+  const std::array<double, 2> span = plate_free_span(c);
+  const double radius = bag.radius * u.length, half = 0.5 * std::min(span[0], span[1]);
+  if (radius <= half)
+    return;
+  std::ostringstream o;
+  o << "Impactor/Radius = " << bag.radius << " (" << radius * 1e3
+    << " mm): the bag is wider than the plate's free span, " << span[0] * 1e3 << " x "
+    << span[1] * 1e3
+    << " mm (Target/Plate file = " << (c.plate_file.empty() ? "the default coupon" : c.plate_file)
+    << "); allowed: a radius up to " << half * 1e3 << " mm";
+  throw std::invalid_argument(o.str());
+}
+} // namespace
+
 std::unique_ptr<BuiltTarget> build_target(const TargetChoice& c, const PhysicalScales& u, double dt,
                                           const BagScale& bag) {
   if (c.type == "rigid plane")
@@ -135,6 +153,9 @@ std::unique_ptr<BuiltTarget> build_target(const TargetChoice& c, const PhysicalS
   if (c.rate < 1)
     throw std::invalid_argument("Target/Coupling rate = " + std::to_string(c.rate) +
                                 " must be >= 1");
+  // The spring's constants may be given; any other target has the plate's geometry.
+  if (c.type != "spring mass" || c.spring_stiffness == 0 || c.spring_mass == 0)
+    check_bag_fits(c, u, bag);
   if (c.type == "auto") {
     const LadderCriteria k = ladder_criteria(c, u, bag);
     const LadderChoice pick = choose_rung(k, c.tolerance);

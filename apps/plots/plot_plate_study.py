@@ -96,16 +96,25 @@ def main(out):
         ax.set_ylabel("full plate / rigid plane")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
+    # The rule auto follows (coupling/model_ladder.cc) against each rung's measured bound,
+    # |mean| + standard error of its peak difference from the full plate.
     ax = axes[2]
-    for k, rung in enumerate(RUNGS):
+    for k, (rung, colour) in enumerate(zip(RUNGS, ("C0", "C1", "C2"))):
         x = [s["stiffness_ratio"] * (1 + 0.04 * (k - 1)) for s in studies]
-        ax.errorbar(x, [s[rung][0] for s in studies], yerr=[s[rung][1] for s in studies],
-                    fmt="o", capsize=3, label=rung)
-    ax.axhline(0, color="k", lw=0.8)
+        ax.plot(x, [abs(s[rung][0]) + s[rung][1] for s in studies], "o", color=colour,
+                label=rung + ", measured")
+    r = [10 ** (e / 20) for e in range(-50, 11)]
+    ax.plot(r, [100 * (math.sqrt(1 + x) - 1) for x in r], ":", color="C0",
+            label="two springs in series")
+    ax.plot(r, [250 * (math.sqrt(1 + x) - 1) for x in r], "-", color="C0",
+            label="auto: rigid plane, 2.5 x series")
+    ax.axhline(26, color="C1", ls="-", label="auto: spring mass, 26 %")
+    ax.axhline(2, color="C2", ls="-", label="auto: modal plate, 2 %")
     ax.set_xscale("log")
+    ax.set_yscale("log")
     ax.set_xlabel("bag stiffness / plate stiffness")
-    ax.set_ylabel("peak force - full plate's [%]")
-    ax.set_title("each rung against the full plate", fontsize=10)
+    ax.set_ylabel("|peak - full plate's| + s.e. [%]")
+    ax.set_title("each rung's error against auto's rule", fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     fig.suptitle("When the plate matters: %d bags per point, mean ± standard error"

@@ -470,3 +470,23 @@ TEST(Cli, CoupledOverSeedsKeepsEachBagAndItsSerialRun) {
   EXPECT_NE(r.output.find("twice"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d + "/twice"));
 }
+
+TEST(Cli, BagWiderThanThePlatesWindowIsRefusedBeforeAnyOutput) {
+  // The R = 4 mm bag on a coupon whose clamped window is 8 x 5 mm: it would land on the clamp.
+  const std::string d = temp_dir("wide_bag");
+  const std::string plate =
+      write(d + "/plate.prm", "subsection Geometry\n  set Length x = 0.012\n  set Length y = "
+                              "0.009\nend\nsubsection Support\n  set Window x = 0.008\n  set "
+                              "Window y = 0.005\nend\n");
+  for (const char* type : {"plate", "modal plate", "auto"}) {
+    const auto r = softimpact(
+        "run " +
+        write(d + "/s.prm", target_scene(d, std::string("  set Type = ") + type +
+                                                "\n  set Plate file = " + plate + "\n")) +
+        " --out " + d + "/out");
+    EXPECT_EQ(r.code, 2) << type << ": " << r.output;
+    EXPECT_NE(r.output.find("Impactor/Radius = 4"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("up to 2.5 mm"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(d + "/out")) << type;
+  }
+}

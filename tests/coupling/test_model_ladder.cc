@@ -52,19 +52,20 @@ TEST(ModelLadder, ContactTimeEstimateScalesWithSpeedOnABagItWasNotFittedTo) {
   EXPECT_NEAR(slow / fast / expected, 1.0, 0.10);
 }
 
-TEST(ModelLadder, RigidPlaneErrorIsTheSeriesSpringsAndPicksTheCheapestWithin) {
+TEST(ModelLadder, RigidPlaneErrorBoundsTheSeriesSpringsAndPicksTheCheapestWithin) {
   const coupling::LadderCriteria c = coupon();
   ASSERT_TRUE(c.quasi_static());
   const auto e = coupling::expected_errors(c);
   ASSERT_EQ(e.size(), 4u);
   EXPECT_EQ(e.front().rung, "rigid plane");
   // v0 sqrt(k_bag M) on the rigid plane against v0 sqrt(k M) on the plate, k the series
-  // stiffness of bag and plate.
+  // stiffness of bag and plate: the estimate is at least that (the plate's inertia lowers the
+  // peak further), and no cheaper rung is picked where the rigid plane's is within.
   const double series = 3.52e5 * 5.54e6 / (3.52e5 + 5.54e6);
-  EXPECT_NEAR(e.front().error, std::sqrt(3.52e5 / series) - 1, 1e-12);
+  EXPECT_GE(e.front().error, std::sqrt(3.52e5 / series) - 1);
   EXPECT_EQ(coupling::choose_rung(c, 0.01).rung, "plate");
   EXPECT_EQ(coupling::choose_rung(c, 0.025).rung, "modal plate");
-  EXPECT_EQ(coupling::choose_rung(c, 0.05).rung, "rigid plane");
+  EXPECT_EQ(coupling::choose_rung(c, e.front().error).rung, "rigid plane");
   // A plate a thousand times stiffer is the rigid plane to 3e-5.
   EXPECT_EQ(coupling::choose_rung(coupon(5.54e9), 0.001).rung, "rigid plane");
   // The measured rungs are not trusted off the measured settings.
@@ -74,6 +75,31 @@ TEST(ModelLadder, RigidPlaneErrorIsTheSeriesSpringsAndPicksTheCheapestWithin) {
   coarse = c;
   coarse.modal_cutoff = 20e3;
   EXPECT_TRUE(std::isinf(coupling::expected_errors(coarse)[2].error));
+}
+
+TEST(ModelLadder, EstimatesBoundWhatTheStiffnessStudyMeasured) {
+  // docs/coupled_experiment.md: the test-3 bag over eight seeds at 20 m/s on four plates, the
+  // criteria the runs printed, and each rung's measured peak difference from the full plate
+  // (mean, standard error; per cent). A rule that claims less than it measured is wrong.
+  struct Measured {
+    double stiffness_ratio, mass_ratio, periods, rigid, rigid_se, spring, spring_se, modal,
+        modal_se;
+  };
+  const Measured study[] = {{0.0636, 1.63, 7.12, 1.81, 1.31, -7.68, 0.99, -0.95, 0.70},
+                            {0.382, 3.26, 4.03, 28.96, 1.33, -5.68, 0.79, -0.51, 0.81},
+                            {2.68, 6.53, 2.14, 65.37, 2.90, -25.21, 0.23, 0.20, 0.33},
+                            {0.259, 1.85, 3.73, 28.66, 1.13, -1.58, 0.73, -1.29, 0.52}};
+  for (const Measured& m : study) {
+    coupling::LadderCriteria c = coupon();
+    c.plate_stiffness = c.bag_stiffness / m.stiffness_ratio;
+    c.plate_mass = c.impactor_mass / m.mass_ratio;
+    c.first_period = c.contact_time / m.periods;
+    ASSERT_TRUE(c.quasi_static());
+    const auto e = coupling::expected_errors(c);
+    EXPECT_GE(100 * e[0].error, std::abs(m.rigid) + m.rigid_se) << m.stiffness_ratio;
+    EXPECT_GE(100 * e[1].error, std::abs(m.spring) + m.spring_se) << m.stiffness_ratio;
+    EXPECT_GE(100 * e[2].error, std::abs(m.modal) + m.modal_se) << m.stiffness_ratio;
+  }
 }
 
 TEST(ModelLadder, ShortContactsAreLeftToThePlate) {

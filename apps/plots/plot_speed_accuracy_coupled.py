@@ -1,0 +1,140 @@
+"""Speed against accuracy on the default coupled scene (scripts/speed-accuracy-coupled.sh): for
+each knob (DEM step, coupling rate, plate mesh), each setting's wall time against its error
+from the knob's finest setting over the bag seeds (mean of the per-seed differences, standard
+error as the bar), with the chaos floor (the median standard error: what the seeds cannot
+resolve) and the energy ledger's error, which the chaos does not touch. Writes
+OUT/speed_accuracy_coupled.csv and OUT/speed_accuracy_coupled.png, prints a markdown table.
+
+usage: plot_speed_accuracy_coupled.py OUT
+"""
+import csv
+import glob
+import math
+import os
+import statistics
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+FORCE_N, TIME_S = 1.0471975511966e4, 1e-6  # the default coupled scene's units
+KNOBS = [("dt", "DEM step [T_c], rigid plane", lambda v: float(v)),
+         ("rate", "coupling rate n, modal plate", lambda v: float(v)),
+         ("mesh", "plate mesh (window cells), full plate",
+          lambda v: -math.prod(int(c) for c in v.split("x")))]
+MEASURES = ["peak", "pulse", "impulse", "deflection"]
+
+
+def rows(path):
+    return list(csv.DictReader(open(path)))
+
+
+def measures(d):
+    """One run's peak [N], pulse [ms] (windows above 2 % of the peak), impulse [N s], largest
+    deflection [mm], ledger error (of the incident energy) and wall time [s]."""
+    s = rows(os.path.join(d, "summary.csv"))[0]
+    f = rows(os.path.join(d, "force.csv"))
+    t = [float(r["t"]) for r in f]
+    F = [float(r["F"]) for r in f]
+    on = [k for k, x in enumerate(F) if x >= 0.02 * float(s["peak_force"])]
+    pulse = (t[on[-1]] - t[on[0]] + (t[1] - t[0])) * TIME_S * 1e3 if on else 0.0
+    e = [float(r["total"]) for r in rows(os.path.join(d, "energy.csv"))]
+    defl = os.path.join(d, "deflection.csv")
+    w = max(float(r["w_m"]) for r in rows(defl)) * 1e3 if os.path.exists(defl) else 0.0
+    return {"peak": float(s["peak_force"]) * FORCE_N, "pulse": pulse,
+            "impulse": float(s["impulse"]) * FORCE_N * TIME_S, "deflection": w,
+            "ledger": max(abs(x - e[0]) for x in e) / float(s["E_incident"]),
+            "wall": float(s["wall_seconds"])}
+
+
+def mean_se(v):
+    m = sum(v) / len(v)
+    sd = math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1)) if len(v) > 1 else 0.0
+    return m, sd / math.sqrt(len(v))
+
+
+def knob(out, key, order):
+    settings = {}
+    for d in glob.glob(os.path.join(out, key + "_*")):
+        if not os.path.isdir(d):
+            continue
+        runs = {os.path.basename(s)[4:]: measures(s)
+                for s in glob.glob(os.path.join(d, "seed*")) if os.path.exists(s + "/summary.csv")}
+        if runs:
+            settings[os.path.basename(d)[len(key) + 1:]] = runs
+    if not settings:
+        return []
+    names = sorted(settings, key=order)
+    ref = settings[names[0]]  # the finest setting
+    out_rows = []
+    for n in names:
+        seeds = sorted(set(settings[n]) & set(ref))
+        r = {"knob": key, "setting": n, "seeds": len(seeds),
+             "wall": mean_se([settings[n][s]["wall"] for s in seeds])[0],
+             "ledger": mean_se([settings[n][s]["ledger"] for s in seeds])[0]}
+        for m in MEASURES:
+            if ref[seeds[0]][m] == 0:
+                r[m] = (float("nan"), float("nan"))
+                continue
+            r[m] = mean_se([100 * (settings[n][s][m] / ref[s][m] - 1) for s in seeds])
+        out_rows.append(r)
+    return out_rows
+
+
+def main(out):
+    table = []
+    for key, _, order in KNOBS:
+        table += knob(out, key, order)
+    if not table:
+        sys.exit("plot_speed_accuracy_coupled.py: no runs in " + out)
+    with open(os.path.join(out, "speed_accuracy_coupled.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["knob", "setting", "seeds", "wall_s", "ledger_error"] +
+                   [m + x for m in MEASURES for x in ("_pct", "_pct_se")])
+        for r in table:
+            w.writerow([r["knob"], r["setting"], r["seeds"], r["wall"], r["ledger"]] +
+                       [v for m in MEASURES for v in r[m]])
+    print("| knob | setting | bags | wall [s] | peak [%] | pulse [%] | impulse [%] | largest "
+          "deflection [%] | ledger error |\n|---|---|---|---|---|---|---|---|---|")
+    for r in table:
+        cells = ["%+.2f ± %.2f" % r[m] if not math.isnan(r[m][0]) else "(none)" for m in MEASURES]
+        print("| %s | %s | %d | %.1f | %s | %.2e |" % (r["knob"], r["setting"], r["seeds"],
+                                                       r["wall"], " | ".join(cells), r["ledger"]))
+    fig, axes = plt.subplots(1, len(KNOBS), figsize=(5.2 * len(KNOBS), 4.3), squeeze=False)
+    for ax, (key, label, _) in zip(axes[0], KNOBS):
+        pts = [r for r in table if r["knob"] == key]
+        if not pts:
+            ax.set_visible(False)
+            continue
+        for m, colour in zip(MEASURES, ("C0", "C1", "C2", "C3")):
+            ok = [r for r in pts if not math.isnan(r[m][0])]
+            ax.errorbar([r["wall"] for r in ok], [abs(r[m][0]) for r in ok],
+                        yerr=[r[m][1] for r in ok], fmt="o-", color=colour, capsize=3, label=m)
+        floor = statistics.median(r["peak"][1] for r in pts[1:]) if len(pts) > 1 else 0
+        ax.axhline(floor, color="grey", ls="--", label="chaos floor (peak, median s.e.)")
+        for r in pts:
+            ax.annotate(r["setting"], (r["wall"], abs(r["peak"][0])), fontsize=7,
+                        xytext=(3, 3), textcoords="offset points")
+        ax2 = ax.twinx()
+        ax2.plot([r["wall"] for r in pts], [100 * r["ledger"] for r in pts], "k^:",
+                 label="ledger error")
+        ax2.set_ylabel("ledger error [% of incident energy]")
+        ax.set_xlabel("wall time of a run [s]")
+        ax.set_ylabel("|difference from the finest| [%]")
+        ax.set_title(label, fontsize=10)
+        ax.grid(alpha=0.3)
+        h1, l1 = ax.get_legend_handles_labels()
+        h2, l2 = ax2.get_legend_handles_labels()
+        ax.legend(h1 + h2, l1 + l2, fontsize=7)
+    fig.suptitle("Speed against accuracy over %d bags (mean ± standard error)"
+                 % max(r["seeds"] for r in table), fontsize=11)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "speed_accuracy_coupled.png"), dpi=110)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    main(sys.argv[1])
