@@ -126,7 +126,22 @@ std::unique_ptr<BuiltTarget> build_plate_rung(const TargetChoice& c, const Physi
                                               double dt) {
   if (c.type == "modal plate")
     return std::make_unique<BuiltModal>(plate_parameters(c), c, u);
-  return std::make_unique<BuiltPlate>(plate_parameters(c), c, u, dt);
+  try {
+    return std::make_unique<BuiltPlate>(plate_parameters(c), c, u, dt);
+  } catch (const fem::UnstableStep& e) {
+    // The plate's step is the scene's: name the entries that make it.
+    const long most = static_cast<long>(std::floor(e.critical_step / (dt * u.time())));
+    std::ostringstream o;
+    o << "Target/Coupling rate = " << c.rate << " with Run/Time step = " << dt
+      << " (a plate step of " << c.rate * dt * u.time() << " s) is past the explicit plate's "
+      << "critical step " << e.critical_step
+      << " s (Target/Plate file = " << (c.plate_file.empty() ? "the default coupon" : c.plate_file)
+      << "); allowed: "
+      << (most >= 1 ? "a coupling rate up to " + std::to_string(most) + ", or "
+                    : std::string("a smaller time step, or "))
+      << "Transient/Method = newmark or auto in the plate file";
+    throw std::invalid_argument(o.str());
+  }
 }
 
 } // namespace softimpact::coupling

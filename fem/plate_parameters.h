@@ -2,9 +2,18 @@
 // deal.II. Reading from a .prm file (deal.II ParameterHandler) lives in plate_parameters.cc.
 #pragma once
 
+#include <stdexcept>
 #include <string>
 
 namespace softimpact::fem {
+
+// The explicit scheme asked for a step past its stability limit (Transient/Enforce critical
+// step): a scene the plate cannot take, with the largest step it can.
+struct UnstableStep : std::runtime_error {
+  UnstableStep(const std::string& what, double critical)
+      : std::runtime_error(what), critical_step(critical) {}
+  double critical_step; // [s]
+};
 
 enum class MaterialType { isotropic, orthotropic };
 enum class SupportType { clamped, simply_supported, clamped_window };

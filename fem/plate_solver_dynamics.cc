@@ -32,7 +32,7 @@ void PlateSolver::start_dynamics(TimeMethod method, double dt) {
         << " s (2/omega_max of the lumped-mass mesh): the central-difference scheme would "
            "diverge. Use Transient/Time step <= "
         << dt_crit << " or the newmark method.";
-      throw std::runtime_error(s.str());
+      throw UnstableStep(s.str(), dt_crit);
     }
     stiffness_.vmult(internal_force_, u_);
     break;

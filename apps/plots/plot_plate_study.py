@@ -106,8 +106,8 @@ def main(out):
     r = [10 ** (e / 20) for e in range(-50, 11)]
     ax.plot(r, [100 * (math.sqrt(1 + x) - 1) for x in r], ":", color="C0",
             label="two springs in series")
-    ax.plot(r, [250 * (math.sqrt(1 + x) - 1) for x in r], "-", color="C0",
-            label="auto: rigid plane, 2.5 x series")
+    ax.plot(r, [300 * (math.sqrt(1 + x) - 1) for x in r], "-", color="C0",
+            label="auto: rigid plane, 3 x series")
     ax.axhline(26, color="C1", ls="-", label="auto: spring mass, 26 %")
     ax.axhline(2, color="C2", ls="-", label="auto: modal plate, 2 %")
     ax.set_xscale("log")

@@ -490,3 +490,23 @@ TEST(Cli, BagWiderThanThePlatesWindowIsRefusedBeforeAnyOutput) {
     EXPECT_FALSE(fs::exists(d + "/out")) << type;
   }
 }
+
+TEST(Cli, PlateStepPastTheExplicitLimitNamesTheRateBeforeAnyOutput) {
+  // An explicit plate (forced by its file) stepped every 3 DEM steps of 0.1 us: past its
+  // critical step, which the scene's rate and time step make.
+  const std::string d = temp_dir("plate_step");
+  const std::string plate =
+      write(d + "/plate.prm", "subsection Material\n  set Type = isotropic\nend\n"
+                              "subsection Mesh\n  set Cells x = 6\n  set Cells y = 4\nend\n"
+                              "subsection Transient\n  set Method = explicit\nend\n");
+  const auto r =
+      softimpact("run " +
+                 write(d + "/s.prm", target_scene(d, "  set Type = plate\n  set Coupling rate = 3\n"
+                                                     "  set Plate file = " +
+                                                         plate + "\n")) +
+                 " --out " + d + "/out");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("Target/Coupling rate = 3"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("allowed: a coupling rate up to"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/out"));
+}
