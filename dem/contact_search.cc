@@ -23,7 +23,8 @@ NeighborList::NeighborList(const NeighborList& o)
       generation_(o.generation_ == 0 ? 0 : next_generation++), offsets_(o.offsets_),
       neighbors_(o.neighbors_), x0_(o.x0_), y0_(o.y0_), z0_(o.z0_), cell_start_(o.cell_start_),
       cell_of_(o.cell_of_), sorted_(o.sorted_), px_(o.px_), py_(o.py_), pz_(o.pz_), pr_(o.pr_),
-      chunk_rows_(o.chunk_rows_), threads_(o.threads_), parallel_from_(o.parallel_from_) {}
+      chunk_rows_(o.chunk_rows_), threads_(o.threads_), parallel_from_(o.parallel_from_),
+      vector_scan_(o.vector_scan_) {}
 
 NeighborList& NeighborList::operator=(const NeighborList& o) {
   if (this != &o) {

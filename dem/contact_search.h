@@ -39,6 +39,7 @@ public:
   // The build tests 16 candidates at a time where the processor has AVX-512, one at a time
   // otherwise; false forces the scalar test (the list is the same: tests compare them).
   void set_vector_scan(bool on) { vector_scan_ = on; }
+  bool vector_scan() const { return vector_scan_; }
   static bool vector_scan_available();
 
   // Rebuilds the list when needed (or always with force); returns true when it rebuilt.

@@ -569,3 +569,16 @@ TEST(Conservation, EnergyErrorIsBoundedAndDoesNotDriftWithoutDamping) {
   // No drift: the mean error of the last quarter is no larger than the bound's tenth.
   EXPECT_LT(std::abs(last - first), 0.1 * bound);
 }
+
+TEST(NeighborList, ACopyKeepsItsScan) {
+  // A list told to scan without vectors stays so when copied or assigned (the copy
+  // constructor is written by hand: every member must be in it).
+  NeighborList scalar(0.5);
+  scalar.set_vector_scan(false);
+  const NeighborList copy(scalar);
+  EXPECT_FALSE(copy.vector_scan());
+  NeighborList assigned(0.5);
+  assigned = scalar;
+  EXPECT_FALSE(assigned.vector_scan());
+  EXPECT_TRUE(NeighborList(0.5).vector_scan()); // the default, for contrast
+}
