@@ -121,6 +121,8 @@ def main(out):
         ax2.plot([r["wall"] for r in pts], [100 * r["ledger"] for r in pts], "k^:",
                  label="ledger error")
         ax2.set_ylabel("ledger error [% of incident energy]")
+        ax.set_xscale("log")
+        ax.set_ylim(bottom=0)
         ax.set_xlabel("wall time of a run [s]")
         ax.set_ylabel("|difference from the finest| [%]")
         ax.set_title(label, fontsize=10)
