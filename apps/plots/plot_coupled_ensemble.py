@@ -6,7 +6,6 @@ its standard error as the error bar.
 usage: plot_coupled_ensemble.py OUT_PNG ENSEMBLE_CSV
 """
 import csv
-import math
 import sys
 
 import matplotlib
@@ -14,15 +13,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from spread import mean_se  # noqa: E402
+
 COLUMNS = {"peak force": "peak_force_N", "pulse": "pulse_ms", "impulse": "impulse_Ns",
            "largest deflection": "max_deflection_mm"}
 
-
-def mean_se(values):
-    n = len(values)
-    m = sum(values) / n
-    sd = math.sqrt(sum((v - m) ** 2 for v in values) / (n - 1)) if n > 1 else 0.0
-    return m, sd / math.sqrt(n)
 
 
 def differences(rows, targets, seeds, ref, measure):

@@ -18,14 +18,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from spread import mean_se  # noqa: E402
+
 RUNGS = ["rigid plane", "spring mass", "modal plate"]
 
-
-def mean_se(values):
-    n = len(values)
-    m = sum(values) / n
-    sd = math.sqrt(sum((v - m) ** 2 for v in values) / (n - 1)) if n > 1 else 0.0
-    return m, sd / math.sqrt(n)
 
 
 def study(folder):

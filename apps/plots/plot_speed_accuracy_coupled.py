@@ -19,6 +19,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from spread import mean_se  # noqa: E402
+
 FORCE_N, TIME_S = 1.0471975511966e4, 1e-6  # the default coupled scene's units
 KNOBS = [("dt", "DEM step [T_c], rigid plane", lambda v: float(v)),
          ("rate", "coupling rate n, modal plate", lambda v: float(v)),
@@ -48,11 +50,6 @@ def measures(d):
             "ledger": max(abs(x - e[0]) for x in e) / float(s["E_incident"]),
             "wall": float(s["wall_seconds"])}
 
-
-def mean_se(v):
-    m = sum(v) / len(v)
-    sd = math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1)) if len(v) > 1 else 0.0
-    return m, sd / math.sqrt(len(v))
 
 
 def knob(out, key, order):
