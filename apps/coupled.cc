@@ -210,13 +210,13 @@ std::string number(double x) {
   return o.str();
 }
 
-// Each target's histories beside the summary: the force in N over ms, the deflection (t, w in
-// r_moy and T_c, then s and m), the ledger (energy.csv, in the scene's units) and the load
-// map's picture.
+// Each target's histories beside the summary, from its run folder <target>/ to <target>_*.csv:
+// the force in N over ms, the deflection (t, w in r_moy and T_c, then s and m) and the ledger
+// (energy.csv, in the scene's units).
 void write_target_files(const std::string& out, const std::vector<RungResult>& rows,
                         const PhysicalScales& u) {
   for (const RungResult& r : rows) {
-    const std::string from = out + "/" + folder(r.rung), to = out + "/" + folder(r.rung);
+    const std::string from = out + "/" + folder(r.rung), to = from;
     const std::vector<double>&t = r.t, &f = r.force;
     dem::write_atomically(to + "_force.csv", [&](std::ostream& o) {
       o << "t_ms,F_N,t,F\n" << std::setprecision(10);
@@ -232,8 +232,6 @@ void write_target_files(const std::string& out, const std::vector<RungResult>& r
     }
   }
 }
-
-} // namespace
 
 // One bag of the scene: its seed, auto's criteria and pick for it, and its targets' results.
 struct SeedRun {
@@ -325,14 +323,11 @@ void write_seed_outputs(const std::string& dir, const SeedRun& r, const Scene& s
   std::vector<std::string> plot = {dir + "/coupling_rungs.png", number(s.units.force()),
                                    number(s.units.time()), title.str()};
   std::vector<std::string> ledger = {dir + "/ledger.png", number(s.units.time())};
-  for (const RungResult& x : r.rows) {
-    plot.insert(plot.end(), {dir + "/" + folder(x.rung), x.rung});
-    ledger.insert(ledger.end(), {dir + "/" + folder(x.rung), x.rung});
-  }
   std::vector<std::string> pressure = {dir + "/pressure.png", number(s.units.length),
                                        number(s.units.force()), number(s.units.time())};
   for (const RungResult& x : r.rows)
-    pressure.insert(pressure.end(), {dir + "/" + folder(x.rung), x.rung});
+    for (std::vector<std::string>* args : {&plot, &ledger, &pressure})
+      args->insert(args->end(), {dir + "/" + folder(x.rung), x.rung});
   run_plot("plot_coupling.py", plot);
   run_plot("plot_ledger.py", ledger);
   run_plot("plot_plate_pressure.py", pressure);
@@ -422,7 +417,10 @@ void write_ensemble(const std::string& dir, const std::vector<SeedRun>& seeds, d
       << seeds.front().criteria_text << "\n```\n\n## Every target\n\n| target |";
     for (const auto& x : measures())
       o << ' ' << x.first << " |";
-    o << " ledger error (largest) |\n|---|---|---|---|---|---|---|\n";
+    o << " ledger error (largest) |\n|---|";
+    for (std::size_t k = 0; k <= measures().size(); ++k)
+      o << "---|";
+    o << '\n';
     for (std::size_t k = 0; k < rows.size(); ++k) {
       o << "| " << rows[k].rung << " |";
       for (const auto& x : measures()) {
@@ -443,18 +441,21 @@ void write_ensemble(const std::string& dir, const std::vector<SeedRun>& seeds, d
     difference_table(o, seeds, plate);
     // auto's pick against what these bags measured: the pick holds where its mean peak
     // difference from the full plate, one standard error added, is within the tolerance.
-    for (std::size_t k = 0; k < rows.size(); ++k)
-      if (rows[k].rung == seeds.front().pick && k == plate)
-        o << "\nauto picked the full plate (the reference) for a tolerance of " << 100 * tolerance
-          << " %.\n";
-      else if (rows[k].rung == seeds.front().pick) {
-        const Spread d = relative_spread(seeds, k, plate, &RungResult::peak_n);
-        const double bound = std::abs(d.mean) + d.standard_error();
-        o << "\nauto picked " << rows[k].rung << " for a tolerance of " << 100 * tolerance
-          << " %: these bags put its peak at " << mean_se(d, 2) << " % of the full plate's ("
-          << (bound <= 100 * tolerance ? "within" : "outside") << " the tolerance, one "
-          << "standard error added).\n";
-      }
+    const std::size_t k = static_cast<std::size_t>(
+        std::find_if(rows.begin(), rows.end(),
+                     [&](const RungResult& x) { return x.rung == seeds.front().pick; }) -
+        rows.begin());
+    if (k == plate) {
+      o << "\nauto picked the full plate (the reference) for a tolerance of " << 100 * tolerance
+        << " %.\n";
+    } else if (k < rows.size()) {
+      const Spread d = relative_spread(seeds, k, plate, &RungResult::peak_n);
+      const double bound = std::abs(d.mean) + d.standard_error();
+      o << "\nauto picked " << rows[k].rung << " for a tolerance of " << 100 * tolerance
+        << " %: these bags put its peak at " << mean_se(d, 2) << " % of the full plate's ("
+        << (bound <= 100 * tolerance ? "within" : "outside") << " the tolerance, one "
+        << "standard error added).\n";
+    }
   });
   std::vector<std::string> plot = {dir + "/ensemble.png", dir + "/ensemble.csv"};
   run_plot("plot_coupled_ensemble.py", plot);
@@ -478,6 +479,8 @@ void report_to_terminal(const std::vector<SeedRun>& seeds, bool ensemble, const 
                 "ledger.png, pressure.png, <target>_force.csv, _deflection.csv, _ledger.csv and "
                 "one run folder per target\n");
 }
+
+} // namespace
 
 int coupled_command(const Args& args) {
   const Options o(args, {"--out", "--scene", "--jobs", "--cache-dir", "--seeds"}, {}, 0);
