@@ -1,5 +1,7 @@
 #include "apps/child_process.h"
 
+#include "coupling/job_ranks.h"
+
 #include <cerrno>
 #include <cstdlib>
 #include <fcntl.h>
@@ -11,6 +13,20 @@
 extern char** environ;
 
 namespace softimpact::app {
+
+namespace {
+// The environment a child starts with: this process's, less what mpirun set for its ranks (a
+// child of a rank is a process of its own: a run that builds a plate starts MPI on itself).
+std::vector<char*> child_environment() {
+  std::vector<char*> env;
+  const bool launched = coupling::launched_ranks() > 0;
+  for (char** e = environ; *e; ++e)
+    if (!launched || !coupling::is_launcher_entry(*e))
+      env.push_back(*e);
+  env.push_back(nullptr);
+  return env;
+}
+} // namespace
 
 int run_program(const std::vector<std::string>& argv, const std::string& working_directory,
                 bool quiet, const std::string& log_file) {
@@ -31,7 +47,8 @@ int run_program(const std::vector<std::string>& argv, const std::string& working
     posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   }
   pid_t pid = 0;
-  const int started = posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
+  std::vector<char*> env = child_environment();
+  const int started = posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), env.data());
   posix_spawn_file_actions_destroy(&actions);
   if (started != 0)
     return -1;

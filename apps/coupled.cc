@@ -2,12 +2,14 @@
 // default coupled scene, or --scene FILE) on the rigid plane and on each rung of the model
 // ladder, side by side as child processes (each rung a `softimpact run`: the plate's PETSc is
 // not shared between threads), then one summary in physical units, the rungs' charts and a
-// report with auto's criteria.
+// report with auto's criteria. Under mpirun the runs are spread over the ranks, each rank's runs
+// those of a serial call, and rank 0 writes the results.
 #include "apps/child_process.h"
 #include "apps/commands.h"
 #include "apps/parameters.h"
 #include "apps/statements.h"
 #include "apps/study.h"
+#include "coupling/job_ranks.h"
 #include "coupling/model_ladder.h"
 #include "dem/io.h"
 
@@ -259,37 +261,66 @@ SeedRun prepare_seed(Scene s, int seed) {
   return r;
 }
 
+// auto's criteria for every seed. Under mpirun each rank first obtains its share of the bags'
+// cubes, so that a cache to fill is filled in parallel; then every rank reads them all (the
+// plate's figures behind the criteria are collective).
+std::vector<SeedRun> prepare_seeds(const Scene& s, const std::vector<int>& list) {
+  const auto rank = static_cast<std::size_t>(coupling::job_rank());
+  const auto ranks = static_cast<std::size_t>(coupling::job_size());
+  if (ranks > 1)
+    coupling::on_every_job_rank_or_throw(
+        coupling::caught([&] {
+          for (std::size_t k = rank; k < list.size() && s.particles_file.empty(); k += ranks) {
+            Scene one = s;
+            one.grains.seed = static_cast<std::uint64_t>(list[k]);
+            obtain_cube(one, one.carve.radius, true);
+          }
+        }),
+        "coupled");
+  std::vector<SeedRun> out;
+  for (int seed : list)
+    out.push_back(prepare_seed(s, seed));
+  return out;
+}
+
 // Every (seed, rung) as a child `softimpact run` into dirs[seed]/<rung>, side by side, the
-// costliest rungs first. A failed child is an error with its last line (a refused scene:
-// exit 2, bad input).
+// costliest rungs first; under mpirun, this rank's share of them (every ranks-th, from its
+// rank). A failed child is an error with its last line (a refused scene: exit 2, bad input).
 void run_children(const std::vector<std::string>& base, const std::vector<SeedRun>& seeds,
                   const std::vector<std::string>& dirs, bool pass_seed, int jobs) {
   const std::vector<std::string> rungs = costliest_first();
-  const std::size_t n = rungs.size() * seeds.size();
-  std::vector<int> status(n, -1);
+  const auto rank = static_cast<std::size_t>(coupling::job_rank());
+  const auto ranks = static_cast<std::size_t>(coupling::job_size());
+  std::vector<std::size_t> mine;
+  for (std::size_t task = rank; task < rungs.size() * seeds.size(); task += ranks)
+    mine.push_back(task);
+  std::vector<int> status(mine.size(), -1);
   auto dir_of = [&](std::size_t task) {
     return dirs[task % seeds.size()] + "/" + folder(rungs[task / seeds.size()]);
   };
-  ProgressLine line("coupled");
+  ProgressLine line(ranks > 1 ? "coupled (rank 0's share)" : "coupled");
   std::mutex progress;
   std::size_t done = 0;
-  run_side_by_side(jobs, n, [&](std::size_t task) {
+  run_side_by_side(jobs, mine.size(), [&](std::size_t k) {
+    const std::size_t task = mine[k];
     std::vector<std::string> argv = base;
     argv.insert(argv.end(), {"--target", rungs[task / seeds.size()], "--out", dir_of(task)});
     if (pass_seed)
       argv.insert(argv.end(), {"--seed", std::to_string(seeds[task % seeds.size()].seed)});
-    status[task] = run_program(argv, "", false, dir_of(task) + ".log");
+    status[k] = run_program(argv, "", false, dir_of(task) + ".log");
     const std::lock_guard<std::mutex> lock(progress);
     ++done;
-    line.update(double(done) / n, std::to_string(done) + " of " + std::to_string(n) + " runs");
+    if (rank == 0)
+      line.update(double(done) / mine.size(),
+                  std::to_string(done) + " of " + std::to_string(mine.size()) + " runs");
   });
   line.finish();
-  for (std::size_t task = 0; task < n; ++task)
-    if (status[task] != 0) {
-      const std::string m = "coupled: the " + rungs[task / seeds.size()] + " run (" + dir_of(task) +
-                            ") failed (exit " + std::to_string(status[task]) +
-                            "): " + last_line(dir_of(task) + ".log");
-      if (status[task] == 2)
+  for (std::size_t k = 0; k < mine.size(); ++k)
+    if (status[k] != 0) {
+      const std::string m = "coupled: the " + rungs[mine[k] / seeds.size()] + " run (" +
+                            dir_of(mine[k]) + ") failed (exit " + std::to_string(status[k]) +
+                            "): " + last_line(dir_of(mine[k]) + ".log");
+      if (status[k] == 2)
         throw UsageError(m);
       throw std::runtime_error(m);
     }
@@ -462,7 +493,7 @@ void write_ensemble(const std::string& dir, const std::vector<SeedRun>& seeds, d
 }
 
 void report_to_terminal(const std::vector<SeedRun>& seeds, bool ensemble, const std::string& out,
-                        double seconds) {
+                        double seconds, int ranks) {
   for (const SeedRun& r : seeds)
     for (const RungResult& x : r.rows)
       std::cout << "  " << (ensemble ? "seed " + std::to_string(r.seed) + " " : "") << std::setw(12)
@@ -470,7 +501,8 @@ void report_to_terminal(const std::vector<SeedRun>& seeds, bool ensemble, const 
                 << x.pulse_ms << " ms, largest deflection " << x.deflection_mm << " mm, ledger "
                 << x.ledger << ", " << x.wall << " s\n";
   std::cout
-      << "coupled: " << seeds.size() * seeds.front().rows.size() << " runs in " << seconds
+      << "coupled: " << seeds.size() * seeds.front().rows.size() << " runs"
+      << (ranks > 1 ? " on " + std::to_string(ranks) + " ranks" : "") << " in " << seconds
       << " s; wrote " << out
       << (ensemble
               ? "/report.md, ensemble.csv, criteria.csv, ensemble.png and seed<N>/ "
@@ -480,20 +512,41 @@ void report_to_terminal(const std::vector<SeedRun>& seeds, bool ensemble, const 
                 "one run folder per target\n");
 }
 
+// The folder beside `out` where everything is made, with the scene's copy (the children read
+// it) and a folder per seed in an ensemble; made by rank 0, named to every rank.
+std::string make_stage(const std::string& out, const std::string& scene_path,
+                       const std::vector<SeedRun>& seeds, bool ensemble) {
+  std::string stage = out + ".partial-" + std::to_string(::getpid());
+  coupling::on_every_job_rank_or_throw(
+      coupling::caught([&] {
+        if (coupling::job_rank() != 0)
+          return;
+        make_directory(stage);
+        dem::write_atomically(stage + "/scene" + fs::path(scene_path).extension().string(),
+                              [&](std::ostream& f) {
+                                std::ifstream in(scene_path);
+                                f << in.rdbuf();
+                              });
+        for (const SeedRun& r : seeds)
+          if (ensemble)
+            make_directory(stage + "/seed" + std::to_string(r.seed));
+      }),
+      "coupled");
+  return coupling::from_first_job_rank(stage);
+}
+
 } // namespace
 
 int coupled_command(const Args& args) {
   const Options o(args, {"--out", "--scene", "--jobs", "--cache-dir", "--seeds"}, {}, 0);
-  // It starts its own runs, side by side: under mpirun every rank would start them all.
-  for (const char* size : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
-    if (const char* n = std::getenv(size); n && std::atoi(n) > 1)
-      throw UsageError("coupled starts its own runs: call it without mpirun (" + std::string(size) +
-                       " = " + n + ")");
   if (!o.has("--out"))
     throw UsageError("--out DIR is required (softimpact coupled --out DIR [--scene FILE])");
   const std::string out = o.get("--out");
-  const int jobs = static_cast<int>(
-      o.get_whole("--jobs", std::max(1u, std::thread::hardware_concurrency()), 1, 64));
+  // Under mpirun the ranks on one machine share its cores.
+  const int ranks = coupling::job_size(), rank = coupling::job_rank();
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const int jobs = static_cast<int>(o.get_whole(
+      "--jobs", std::max(1u, cores / static_cast<unsigned>(coupling::job_ranks_here())), 1, 64));
   // The scene is read (and refused) before anything is written. The default coupled scene
   // (shared/spec/coupled-scene.md) is scenes/coupled_plate.prm, copied beside the binary.
   const std::string given = o.get("--scene");
@@ -513,33 +566,27 @@ int coupled_command(const Args& args) {
         "--seeds: the scene's bag is read from Impactor/Particles file = " + s.particles_file +
         ", which no seed changes (allowed: --seeds with a bag "
         "carved from the cube)");
-  std::vector<SeedRun> seeds;
-  for (int seed : seed_list)
-    seeds.push_back(prepare_seed(s, seed));
-  std::cout << seeds.front().criteria_text << "\n";
+  std::vector<SeedRun> seeds = prepare_seeds(s, seed_list);
+  if (rank == 0)
+    std::cout << seeds.front().criteria_text << "\n";
 
   // Everything is made in a folder beside `out` and moved into place once whole: a run that
   // fails (a child refuses the scene, or dies) leaves no folder and the previous results.
-  const std::string stage = out + ".partial-" + std::to_string(::getpid());
-  make_directory(stage);
-  const std::string ext = fs::path(scene_path).extension().string(); // run reads .prm or .json
-  const std::string scene_copy = stage + "/scene" + ext;
-  dem::write_atomically(scene_copy, [&](std::ostream& f) {
-    std::ifstream in(scene_path);
-    f << in.rdbuf();
-  });
+  const std::string stage = make_stage(out, scene_path, seeds, ensemble);
   std::vector<std::string> dirs;
-  for (const SeedRun& r : seeds) {
+  for (const SeedRun& r : seeds)
     dirs.push_back(ensemble ? stage + "/seed" + std::to_string(r.seed) : stage);
-    if (ensemble)
-      make_directory(dirs.back());
-  }
-  std::vector<std::string> base = {executable_dir() + "/softimpact", "run", scene_copy};
+  std::vector<std::string> base = {executable_dir() + "/softimpact", "run",
+                                   stage + "/scene" + fs::path(scene_path).extension().string()};
   if (!s.cache_directory.empty())
     base.insert(base.end(), {"--cache-dir", s.cache_directory});
   const double t0 = wall_clock();
   try {
-    run_children(base, seeds, dirs, o.has("--seeds"), jobs);
+    coupling::on_every_job_rank_or_throw(
+        coupling::caught([&] { run_children(base, seeds, dirs, o.has("--seeds"), jobs); }),
+        "coupled");
+    if (rank != 0)
+      return 0; // rank 0 reads every rank's runs and writes the results once
     for (std::size_t k = 0; k < seeds.size(); ++k) {
       for (const std::string& r : coupling::ladder_rungs())
         seeds[k].rows.push_back(read_rung(dirs[k] + "/" + folder(r), r, s.units));
@@ -549,11 +596,12 @@ int coupled_command(const Args& args) {
       write_ensemble(stage, seeds, s.target.tolerance);
   } catch (...) {
     std::error_code ec;
-    fs::remove_all(stage, ec);
+    if (rank == 0)
+      fs::remove_all(stage, ec);
     throw;
   }
   move_into_place(stage, out);
-  report_to_terminal(seeds, ensemble, out, wall_clock() - t0);
+  report_to_terminal(seeds, ensemble, out, wall_clock() - t0, ranks);
   return 0;
 }
 

@@ -4,6 +4,7 @@
 #include "apps/parameters.h"
 #include "apps/statements.h"
 #include "apps/study.h"
+#include "coupling/job_ranks.h"
 #include "dem/io.h"
 
 #include <algorithm>
@@ -219,23 +220,79 @@ std::string mean_sd(const Spread& s) {
   return o.str();
 }
 
+// What the ensemble reads of one seed's study: each test's measures, steps and stop. Under
+// mpirun the ranks send it to rank 0 as text (doubles to 17 digits: the same bits back).
+struct SeedMeasures {
+  int seed = 0;
+  std::map<int, TestMeasures> tests;
+  std::map<int, long> steps;
+  std::map<int, std::string> stop;
+};
+
+SeedMeasures seed_measures(int seed, const Study& st) {
+  SeedMeasures m{seed, measures_of(st.rows, st.shapes), {}, {}};
+  for (const auto& [id, row] : st.rows) {
+    m.steps[id] = row.result.steps;
+    m.stop[id] = stop_label(row.result);
+  }
+  return m;
+}
+
+// A line per test: id, the measures, steps, then the stop (which may hold spaces).
+std::string as_text(const SeedMeasures& m) {
+  std::ostringstream o;
+  o << std::setprecision(17) << "seed " << m.seed << '\n';
+  for (const auto& [id, t] : m.tests)
+    o << id << ' ' << t.peak << ' ' << t.t_max << ' ' << t.pulse << ' ' << t.contact << ' '
+      << t.incident_energy << ' ' << t.maxima << ' ' << m.steps.at(id) << ' ' << m.stop.at(id)
+      << '\n';
+  return o.str();
+}
+
+// Every seed's measures in a rank's text (as_text, one after the other).
+std::vector<SeedMeasures> from_text(const std::string& text) {
+  std::vector<SeedMeasures> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream l(line);
+    if (line.rfind("seed ", 0) == 0) {
+      out.emplace_back();
+      l.ignore(5) >> out.back().seed;
+      continue;
+    }
+    int id = 0;
+    TestMeasures t;
+    long steps = 0;
+    std::string stop;
+    l >> id >> t.peak >> t.t_max >> t.pulse >> t.contact >> t.incident_energy >> t.maxima >> steps;
+    std::getline(l >> std::ws, stop);
+    if (!l || out.empty())
+      throw std::runtime_error("paper: a rank sent an unreadable line: " + line);
+    out.back().tests[id] = t;
+    out.back().steps[id] = steps;
+    out.back().stop[id] = stop;
+  }
+  return out;
+}
+
 // ensemble.csv (one row per seed and test) and ensemble.md: how many seeds each statement
 // holds for, each test's spread over the seeds, and the quantities behind statements 4 and 6
 // seed by seed.
-void write_ensemble(const std::string& dir, const std::vector<int>& seeds,
-                    const std::vector<Study>& studies, double window) {
+void write_ensemble(const std::string& dir, const std::vector<SeedMeasures>& bags, double window) {
+  std::vector<int> seeds;
   std::vector<std::map<int, TestMeasures>> measures;
-  for (const Study& st : studies)
-    measures.push_back(measures_of(st.rows, st.shapes));
+  for (const SeedMeasures& b : bags) {
+    seeds.push_back(b.seed);
+    measures.push_back(b.tests);
+  }
   dem::write_atomically(dir + "/ensemble.csv", [&](std::ostream& f) {
     f << "seed,test,peak_force,t_max,pulse,maxima,contact_time,steps,stop\n"
       << std::setprecision(10);
     for (std::size_t k = 0; k < seeds.size(); ++k)
-      for (const auto& [id, m] : measures[k]) {
-        const coupling::ImpactResult& r = studies[k].rows.at(id).result;
+      for (const auto& [id, m] : measures[k])
         f << seeds[k] << ',' << id << ',' << m.peak << ',' << m.t_max << ',' << m.pulse << ','
-          << m.maxima << ',' << m.contact << ',' << r.steps << ',' << stop_label(r) << '\n';
-      }
+          << m.maxima << ',' << m.contact << ',' << bags[k].steps.at(id) << ','
+          << bags[k].stop.at(id) << '\n';
   });
   dem::write_atomically(dir + "/ensemble.md", [&](std::ostream& f) {
     f << std::setprecision(4);
@@ -318,6 +375,12 @@ void write_ensemble(const std::string& dir, const std::vector<int>& seeds,
   });
 }
 
+// Tests side by side on this rank: the machine's share of the cores under mpirun, unless
+// --jobs says.
+int jobs_per_rank(int jobs, bool given) {
+  return given ? jobs : std::max(1, jobs / coupling::job_ranks_here());
+}
+
 } // namespace
 
 int paper_command(const Args& args) {
@@ -359,24 +422,52 @@ int paper_command(const Args& args) {
   // bags). A bag is chaotic (docs/speed_accuracy.md): a verdict that one bag gives may not
   // survive another, and the spread over seeds says which ones do.
   const std::vector<int> seeds = distinct_seeds(o, static_cast<int>(base.grains.seed));
+  // Under mpirun the bags are spread over the ranks, each rank's study the bits of a serial
+  // one, and rank 0 writes the ensemble.
+  const int ranks = coupling::job_size(), rank = coupling::job_rank();
+  const int rank_jobs = jobs_per_rank(jobs, o.has("--jobs")); // collective: every rank asks
   if (seeds.size() == 1) {
     base.grains.seed = static_cast<std::uint64_t>(seeds.front());
-    run_study(base, tests, jobs, dir);
+    if (rank == 0)
+      run_study(base, tests, rank_jobs, dir);
     return 0;
   }
-  make_directory(dir);
-  // An ensemble of an earlier call must not outlive a failure of this one.
-  std::filesystem::remove(dir + "/ensemble.md");
-  std::filesystem::remove(dir + "/ensemble.csv");
-  std::vector<Study> studies;
-  for (int seed : seeds) {
-    Scene s = base;
-    s.grains.seed = static_cast<std::uint64_t>(seed);
-    std::cerr << "seed " << seed << " (" << studies.size() + 1 << " of " << seeds.size() << ")\n";
-    studies.push_back(run_study(s, tests, jobs, dir + "/seed" + std::to_string(seed)));
-  }
-  write_ensemble(dir, seeds, studies, base.impact.window);
-  std::cout << "ensemble of " << seeds.size() << " bags: wrote " << dir
+  coupling::on_every_job_rank_or_throw(coupling::caught([&] {
+                                         if (rank != 0)
+                                           return;
+                                         make_directory(dir);
+                                         // An ensemble of an earlier call must not outlive a
+                                         // failure of this one.
+                                         std::filesystem::remove(dir + "/ensemble.md");
+                                         std::filesystem::remove(dir + "/ensemble.csv");
+                                       }),
+                                       "paper");
+  std::string mine;
+  coupling::on_every_job_rank_or_throw(
+      coupling::caught([&] {
+        for (std::size_t k = static_cast<std::size_t>(rank); k < seeds.size();
+             k += static_cast<std::size_t>(ranks)) {
+          Scene s = base;
+          s.grains.seed = static_cast<std::uint64_t>(seeds[k]);
+          std::cerr << "seed " << seeds[k] << " (" << k + 1 << " of " << seeds.size() << ")\n";
+          const Study st = run_study(s, tests, rank_jobs, dir + "/seed" + std::to_string(seeds[k]));
+          mine += as_text(seed_measures(seeds[k], st));
+        }
+      }),
+      "paper");
+  const std::vector<std::string> sent = coupling::gathered_at_first_job_rank(mine);
+  if (rank != 0)
+    return 0;
+  std::map<int, SeedMeasures> by_seed;
+  for (const std::string& text : sent)
+    for (SeedMeasures& m : from_text(text))
+      by_seed[m.seed] = std::move(m);
+  std::vector<SeedMeasures> bags;
+  for (int seed : seeds)
+    bags.push_back(by_seed.at(seed));
+  write_ensemble(dir, bags, base.impact.window);
+  std::cout << "ensemble of " << seeds.size() << " bags"
+            << (ranks > 1 ? " on " + std::to_string(ranks) + " ranks" : "") << ": wrote " << dir
             << "/ensemble.md and ensemble.csv (each seed's study in " << dir << "/seed<N>)\n";
   return 0;
 }

@@ -246,8 +246,6 @@ void cross_check(const Scene& s, const std::string& where) {
     fail("Impactor/Particles file and Joints file go together: set both or neither");
 }
 
-} // namespace
-
 // JSON scenes are turned into .prm text first, so that a bad value gets the same message as in
 // a .prm file (deal.II's own JSON reader does not name the entry). Objects are subsections,
 // strings or numbers are entries.
@@ -265,6 +263,8 @@ void json_to_prm(const boost::property_tree::ptree& node, const std::string& ind
     }
   }
 }
+
+} // namespace
 
 Scene default_scene() {
   ParameterHandler prm;

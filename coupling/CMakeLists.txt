@@ -7,15 +7,17 @@ target_compile_options(softimpact_coupling PRIVATE ${SOFTIMPACT_WARNINGS})
 
 # The target factory and the deal.II plate as a deformable target: only this library links fem/
 # (through its deal.II-free plate_model.h), so the rest of coupling/ builds without deal.II; a
-# build without the plate gets the factory with plate rungs that refuse.
+# build without the plate gets the factory with plate rungs that refuse. MPI comes with the
+# plate: job_ranks.cc spreads ensembles over its ranks (SOFTIMPACT_HAVE_MPI).
 if(TARGET softimpact_fem)
   add_library(softimpact_coupling_plate STATIC target_choice.cc plate_rungs.cc plate_body.cc
-              reduction_cache.cc)
+              reduction_cache.cc job_ranks.cc)
   target_link_libraries(softimpact_coupling_plate softimpact_coupling softimpact_fem)
+  target_compile_definitions(softimpact_coupling_plate PRIVATE SOFTIMPACT_HAVE_MPI)
   target_compile_options(softimpact_coupling_plate PRIVATE ${SOFTIMPACT_WARNINGS})
 else()
   # Without deal.II the same factory, whose plate rungs refuse to run.
-  add_library(softimpact_coupling_plate STATIC target_choice.cc no_plate_rungs.cc)
+  add_library(softimpact_coupling_plate STATIC target_choice.cc no_plate_rungs.cc job_ranks.cc)
   target_link_libraries(softimpact_coupling_plate softimpact_coupling)
   target_compile_options(softimpact_coupling_plate PRIVATE ${SOFTIMPACT_WARNINGS})
 endif()

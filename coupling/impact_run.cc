@@ -64,12 +64,13 @@ void ImpactRun::check_exchange_rate() const {
   if (step * omega <= exchange_limit)
     return;
   std::ostringstream o;
-  o << "the target steps every " << period << " DEM steps (Delta = " << step
+  o << "Target/Coupling rate = " << period << " steps the target every " << period
+    << " DEM steps (Delta = " << step
     << " T_c), but the exchange is stable only while Delta times the fastest grain-on-target "
        "contact frequency ("
-    << omega << " / T_c) stays below " << exchange_limit << ": use a coupling rate <= "
+    << omega << " / T_c) stays below " << exchange_limit << ": allowed Target/Coupling rate <= "
     << std::max(1L, static_cast<long>(exchange_limit / (omega * p_.dt)))
-    << " or allow it explicitly (Allow unstable time step = true) to study the failure";
+    << " (or Run/Allow unstable time step = true, to study the failure)";
   throw std::invalid_argument(o.str());
 }
 

@@ -18,7 +18,7 @@ constexpr double default_skin = 0.5;
 
 class NeighborList {
 public:
-  explicit NeighborList(double skin = 0.3) : skin_(skin) {}
+  explicit NeighborList(double skin = default_skin) : skin_(skin) {}
   // A copy is a list of its own: it gets a generation of its own, so that a list kept on
   // the terms of the original (a wall's) is not taken for the copy's.
   NeighborList(const NeighborList& o);

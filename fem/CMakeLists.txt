@@ -8,6 +8,7 @@ add_library(softimpact_fem
   plate_solver_dynamics.cc
   plate_output.cc
   plate_model.cc
+  ranks.cc
   plate_solver_interface.cc
   plate_command.cc)
 target_include_directories(softimpact_fem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..

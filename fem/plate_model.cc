@@ -29,33 +29,6 @@ void to_arrays(const std::vector<Vec3>& in, std::vector<PlateModel::Vec3>& out) 
 }
 } // namespace
 
-void ensure_mpi() {
-  int ready = 0;
-  MPI_Initialized(&ready);
-  if (ready)
-    return;
-  static int argc = 1;
-  static char name[] = "softimpact";
-  static char* args[] = {name, nullptr};
-  static char** argv = args;
-  // Finalised at exit, after every plate (local objects) is gone.
-  static dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-}
-
-int process_rank() {
-  ensure_mpi();
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  return rank;
-}
-
-bool on_every_rank(bool condition) {
-  ensure_mpi();
-  int mine = condition ? 1 : 0, all = 0;
-  MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_LAND, MPI_COMM_WORLD);
-  return all != 0;
-}
-
 SpringEquivalent spring_equivalent(const PlateParameters& parameters) {
   ensure_mpi();
   PlateParameters p = parameters;

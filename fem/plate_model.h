@@ -11,20 +11,11 @@
 #include <vector>
 
 #include "plate_parameters.h"
+#include "ranks.h"
 
 namespace softimpact::fem {
 
 class PlateSolver;
-
-// Initialises MPI (and PETSc) for the rest of the process unless the caller already did: a
-// program that builds a plate need not know about MPI. Idempotent.
-void ensure_mpi();
-// This process's rank in MPI_COMM_WORLD (initialising MPI if need be): under mpirun every rank
-// runs the same DEM, and only rank 0 writes.
-int process_rank();
-// Whether a condition holds on every rank (collective): ranks that must take the same branch
-// into collective work agree on it first.
-bool on_every_rank(bool condition);
 
 // The plate reduced to a spring and mass: the static stiffness at the top-face centre (point
 // load, deflection read at the mid-plane centre: the top-face point under a point force is

@@ -1,6 +1,6 @@
 add_subdirectory(dem)
 add_subdirectory(coupling)
 add_subdirectory(apps)
-if(TARGET softimpact_fem AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fem/CMakeLists.txt)
+if(TARGET softimpact_fem)
   add_subdirectory(fem)
 endif()

@@ -2,6 +2,10 @@ add_executable(test_cli test_cli.cc)
 target_link_libraries(test_cli PRIVATE GTest::gtest_main)
 target_compile_definitions(test_cli PRIVATE SOFTIMPACT_BIN="$<TARGET_FILE:softimpact>")
 add_dependencies(test_cli softimpact)
+# Ensembles spread over ranks (mpirun -np 2 softimpact coupled --seeds): MPI comes with the plate.
+if(TARGET softimpact_fem AND MPIEXEC_EXECUTABLE)
+  target_compile_definitions(test_cli PRIVATE SOFTIMPACT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 include(GoogleTest)
 gtest_discover_tests(test_cli PROPERTIES LABELS apps)
 

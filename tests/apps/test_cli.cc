@@ -2,10 +2,13 @@
 // non-zero exit and no output; a small scene runs end to end.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <string>
@@ -20,8 +23,8 @@ struct Outcome {
   std::string output; // stdout and stderr together
 };
 
-Outcome softimpact(const std::string& args) {
-  const std::string cmd = std::string(SOFTIMPACT_BIN) + " " + args + " 2>&1";
+Outcome run_shell(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};
@@ -29,6 +32,10 @@ Outcome softimpact(const std::string& args) {
     out += buf.data();
   const int status = pipe ? pclose(pipe) : -1;
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+Outcome softimpact(const std::string& args) {
+  return run_shell(std::string(SOFTIMPACT_BIN) + " " + args);
 }
 
 std::string temp_dir(const std::string& name) {
@@ -229,7 +236,7 @@ TEST(Cli, SpringMassRunWritesTheDeflectionAndRefusesAnUnstableRate) {
   // A rate of 100 DEM steps (10 T_c) is far past the exchange's stable range.
   auto r = softimpact("run " + scene + " --rate 100");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("use a coupling rate <="), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("allowed Target/Coupling rate <="), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d + "/out"));
   r = softimpact("run " + scene);
   ASSERT_EQ(r.code, 0) << r.output;
@@ -344,7 +351,7 @@ TEST(Cli, CoupledRunsEveryTargetSideBySideAndSummarisesInPhysicalUnits) {
                  write(d + "/r.prm", target_scene(d, "  set Plate file = " + plate +
                                                          "\n  set Coupling rate = 100\n")));
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("coupling rate"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("Target/Coupling rate"), std::string::npos) << r.output;
   for (const auto& e : fs::directory_iterator(d))
     EXPECT_EQ(e.path().filename().string().find("none"), std::string::npos) << e.path();
   // Refused before any output: a scene that is not there, one without physical units.
@@ -470,6 +477,97 @@ TEST(Cli, CoupledOverSeedsKeepsEachBagAndItsSerialRun) {
   EXPECT_NE(r.output.find("twice"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d + "/twice"));
 }
+
+#if defined(SOFTIMPACT_MPIEXEC)
+namespace {
+// A CSV file's lines without their columns named in `drop` (wall times differ run to run).
+std::vector<std::string> lines_without(const std::string& path,
+                                       const std::vector<std::string>& drop) {
+  std::ifstream in(path);
+  std::vector<std::string> out;
+  std::vector<bool> keep;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream cells(line);
+    std::string kept;
+    std::size_t c = 0;
+    for (std::string cell; std::getline(cells, cell, ','); ++c) {
+      if (keep.size() <= c) // the header decides
+        keep.push_back(std::find(drop.begin(), drop.end(), cell) == drop.end());
+      if (keep[c])
+        kept += cell + ',';
+    }
+    out.push_back(kept);
+  }
+  return out;
+}
+
+std::string bytes_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+} // namespace
+
+TEST(Cli, CoupledOnTwoRanksGivesEachBagTheBitsOfTheSerialRun) {
+  // mpirun -np 2 spreads the (seed, target) runs over the ranks; every number of the ensemble
+  // and of each bag's folder is the serial call's, but the wall times, and rank 0 alone
+  // writes them. A run one rank refuses stops both and leaves nothing.
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 0);
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 0);
+  const std::string d = temp_dir("coupled_ranks");
+  const std::string plate =
+      write(d + "/plate.prm", "subsection Material\n  set Type = isotropic\nend\n"
+                              "subsection Mesh\n  set Cells x = 6\n  set Cells y = 4\nend\n");
+  const std::string scene =
+      write(d + "/s.prm", target_scene(d, "  set Plate file = " + plate + "\n") +
+                              "subsection Run\n  set Snapshots = false\nend\n");
+  const std::string mpi = std::string(SOFTIMPACT_MPIEXEC) + " -np 2 --oversubscribe ";
+  auto r = softimpact("coupled --out " + d + "/serial --scene " + scene + " --seeds 3,4");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string cmd = "coupled --out " + d + "/ranks --scene " + scene + " --seeds 3,4";
+  r = run_shell(mpi + SOFTIMPACT_BIN + " " + cmd);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("8 runs on 2 ranks"), std::string::npos) << r.output;
+  for (const char* f : {"ensemble.csv", "seed3/summary.csv", "seed4/summary.csv"})
+    EXPECT_EQ(lines_without(d + "/serial/" + f, {"wall_seconds"}),
+              lines_without(d + "/ranks/" + f, {"wall_seconds"}))
+        << f;
+  for (const char* f : {"criteria.csv", "seed3/plate/force.csv", "seed4/plate/deflection.csv",
+                        "seed4/modal_plate/energy.csv", "seed3/rigid_plane/force.csv"})
+    EXPECT_EQ(bytes_of(d + "/serial/" + f), bytes_of(d + "/ranks/" + f)) << f;
+  // A coupling rate past the exchange's stable range: the deformable rungs' runs refuse it,
+  // on whichever rank they run.
+  const std::string bad = write(d + "/bad.prm", target_scene(d, "  set Plate file = " + plate +
+                                                                    "\n  set Coupling rate = "
+                                                                    "400\n"));
+  r = run_shell(mpi + SOFTIMPACT_BIN + " coupled --out " + d + "/bad --scene " + bad);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("Coupling rate"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/bad"));
+  for (const auto& e : fs::directory_iterator(d))
+    EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
+}
+
+TEST(Cli, PaperOnTwoRanksGivesEachBagTheBitsOfTheSerialRun) {
+  // paper --seeds on two ranks: each rank compacts its bags' cubes into one cache and runs
+  // their studies; rank 0 writes the ensemble, the same bytes as a serial call's on that cache.
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 0);
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 0);
+  const std::string d = temp_dir("paper_ranks");
+  const std::string args = " paper --tests 4,7 --seeds 5,6 --cache-dir " + d + "/cache --out ";
+  auto r = run_shell(std::string(SOFTIMPACT_MPIEXEC) + " -np 2 --oversubscribe " + SOFTIMPACT_BIN +
+                     args + d + "/ranks");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("ensemble of 2 bags on 2 ranks"), std::string::npos) << r.output;
+  r = softimpact(args + d + "/serial");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(r.output.find("compacting"), std::string::npos) << r.output; // the ranks' cubes
+  for (const char* f : {"ensemble.csv", "ensemble.md", "seed5/test4_force.csv",
+                        "seed6/test7_force.csv", "seed6/test4_rings.csv"}) {
+    EXPECT_FALSE(bytes_of(d + "/ranks/" + f).empty()) << f;
+    EXPECT_EQ(bytes_of(d + "/serial/" + f), bytes_of(d + "/ranks/" + f)) << f;
+  }
+}
+#endif
 
 TEST(Cli, BagWiderThanThePlatesWindowIsRefusedBeforeAnyOutput) {
   // The R = 4 mm bag on a coupon whose clamped window is 8 x 5 mm: it would land on the clamp.
