@@ -1,12 +1,11 @@
 #include "apps/parameters.h"
 
+#include "apps/scene_file.h"
+
 #include "coupling/window_average.h"
 
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/parameter_handler.h>
-
-#include <boost/property_tree/json_parser.hpp>
-#include <boost/property_tree/ptree.hpp>
 
 #include <cmath>
 #include <fstream>
@@ -246,24 +245,6 @@ void cross_check(const Scene& s, const std::string& where) {
     fail("Impactor/Particles file and Joints file go together: set both or neither");
 }
 
-// JSON scenes are turned into .prm text first, so that a bad value gets the same message as in
-// a .prm file (deal.II's own JSON reader does not name the entry). Objects are subsections,
-// strings or numbers are entries.
-void json_to_prm(const boost::property_tree::ptree& node, const std::string& indent,
-                 std::ostringstream& out) {
-  for (const auto& [key, child] : node) {
-    if (key.empty())
-      throw UsageError("JSON arrays are not parameters (near '" + child.data() + "')");
-    if (child.empty()) {
-      out << indent << "set " << key << " = " << child.data() << "\n";
-    } else {
-      out << indent << "subsection " << key << "\n";
-      json_to_prm(child, indent + "  ", out);
-      out << indent << "end\n";
-    }
-  }
-}
-
 } // namespace
 
 Scene default_scene() {
@@ -275,33 +256,16 @@ Scene default_scene() {
 }
 
 Scene read_scene(const std::string& path) {
-  {
-    std::ifstream probe(path);
-    if (!probe)
-      throw UsageError("cannot open the parameter file '" + path + "'");
-  }
   const bool json = path.size() > 5 && path.substr(path.size() - 5) == ".json";
   const bool prm_ext = path.size() > 4 && path.substr(path.size() - 4) == ".prm";
   if (!json && !prm_ext)
     throw UsageError("parameter file '" + path + "' must end in .prm or .json");
+  const SceneText scene = scene_text(path);
   ParameterHandler prm;
   declare(prm);
   try {
-    if (json) {
-      boost::property_tree::ptree tree;
-      try {
-        boost::property_tree::read_json(path, tree);
-      } catch (const boost::property_tree::json_parser_error& e) {
-        throw UsageError("in parameter file '" + path + "': line " + std::to_string(e.line()) +
-                         ": " + e.message());
-      }
-      std::ostringstream text;
-      json_to_prm(tree, "", text);
-      std::istringstream in(text.str());
-      prm.parse_input(in, path + " (as .prm)");
-    } else {
-      prm.parse_input(path);
-    }
+    std::istringstream in(scene.text);
+    prm.parse_input(in, scene.label);
   } catch (const UsageError&) {
     throw;
   } catch (const dealii::ExceptionBase& e) {

@@ -266,6 +266,46 @@ std::string shell_quoted(const std::string& s) {
 }
 } // namespace
 
+TEST(Cli, SceneFilesThatOverflowedTheStackAreRefused) {
+  // Each of these ended in a segmentation fault (deal.II follows includes, boost reads JSON,
+  // both by recursion): now a one-line message and exit 2, before any output.
+  const std::string d = temp_dir("stack");
+  const std::string self = write(d + "/self.prm", "include " + d + "/self.prm\n");
+  write(d + "/a.prm", "# a comment\ninclude " + d + "/b.prm\n");
+  write(d + "/b.prm", "  include   " + d + "/a.prm  # back\n");
+  std::string deep_object, deep_array = "{\"Run\": ";
+  for (int k = 0; k < 100000; ++k)
+    deep_object += "{\"a\": ";
+  deep_object += "1" + std::string(100000, '}');
+  deep_array += std::string(100000, '[') + std::string(100000, ']') + "}";
+  write(d + "/object.json", deep_object);
+  write(d + "/array.json", deep_array);
+  // A value over two lines would smuggle an entry of its own into the scene.
+  write(d + "/smuggle.json",
+        "{\"Run\": {\"Output directory\": \"" + d + "/out\\nset Time step = 5\"}}");
+  fs::create_directories(d + "/folder.prm");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {self, "includes itself"},
+      {d + "/a.prm", "includes itself"},
+      {d + "/object.json", "nested deeper than 32"},
+      {d + "/array.json", "nested deeper than 32"},
+      {d + "/smuggle.json", "spans several lines"},
+      {d + "/folder.prm", "is a directory"}};
+  for (const auto& [file, says] : cases) {
+    const auto r = softimpact("run " + file + " --out " + d + "/out");
+    EXPECT_EQ(r.code, 2) << file << ": " << r.output;
+    EXPECT_NE(r.output.find(says), std::string::npos) << file << ": " << r.output;
+    EXPECT_NE(r.output.find(file), std::string::npos) << file << ": " << r.output;
+    EXPECT_FALSE(fs::exists(d + "/out")) << file;
+  }
+  // An include without a cycle is read as deal.II reads it: the included scene runs, into
+  // its own output directory.
+  write(d + "/bag.prm", small_scene(d));
+  const auto r = softimpact("run " + write(d + "/top.prm", "include " + d + "/bag.prm\n"));
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(d + "/out/summary.csv"));
+}
+
 TEST(Cli, HostileOutputPathRunsNothing) {
   const std::string d = temp_dir("hostile");
   const std::string out = d + "/o'; touch " + d + "/pwned; echo '$(touch " + d + "/pwned2)";
