@@ -4,6 +4,7 @@
 #include "dem/io.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <iomanip>
 #include <ostream>
 
@@ -21,7 +22,8 @@ std::string numbered(const std::string& stem, std::size_t k) {
 
 Snapshots::Snapshots(const std::string& dir, const Scene& s, coupling::ElasticTarget* target,
                      bool writer)
-    : dir_(dir), target_(target), writer_(writer), time_unit_(1), window_(s.impact.window) {
+    : dir_(dir), frames_(dir + "/vtk.partial"), target_(target), writer_(writer), time_unit_(1),
+      window_(s.impact.window) {
   if (s.units.active()) {
     frame_.length = s.units.length;
     frame_.velocity = s.units.velocity();
@@ -33,17 +35,26 @@ Snapshots::Snapshots(const std::string& dir, const Scene& s, coupling::ElasticTa
     frame_.x0 = o[0];
     frame_.y0 = o[1];
   }
-  if (writer_)
-    make_directory(dir_ + "/vtk");
+  if (writer_) {
+    std::error_code ec;
+    std::filesystem::remove_all(frames_, ec); // a killed run's
+    make_directory(frames_);
+  }
+}
+
+Snapshots::~Snapshots() {
+  std::error_code ec;
+  if (writer_ && !finished_)
+    std::filesystem::remove_all(frames_, ec);
 }
 
 void Snapshots::take(std::size_t k, double t, const dem::DemSystem& sys) {
   times_.push_back(t * time_unit_);
   // Collective for a distributed plate: every rank writes its piece.
-  target_files_.push_back(target_ ? target_->write_snapshot(dir_ + "/vtk", k, window_) : "");
+  target_files_.push_back(target_ ? target_->write_snapshot(frames_, k, window_) : "");
   if (!writer_)
     return;
-  dem::write_atomically(dir_ + "/vtk/" + numbered("grains", k), [&](std::ostream& o) {
+  dem::write_atomically(frames_ + "/" + numbered("grains", k), [&](std::ostream& o) {
     dem::write_vtu(o, sys.particles, sys.joints, frame_);
   });
 }
@@ -52,8 +63,13 @@ void Snapshots::finish(const coupling::LoadMap& map) {
   if (!writer_)
     return;
   for (std::size_t k = 0; k < times_.size() && k < map.windows(); ++k)
-    dem::write_atomically(dir_ + "/vtk/" + numbered("load", k),
+    dem::write_atomically(frames_ + "/" + numbered("load", k),
                           [&](std::ostream& o) { map.write_grid_vtu(o, k, frame_); });
+  namespace fs = std::filesystem;
+  fs::remove(dir_ + "/impact.pvd");
+  fs::remove_all(dir_ + "/vtk");
+  fs::rename(frames_, dir_ + "/vtk");
+  finished_ = true;
   dem::write_atomically(dir_ + "/impact.pvd", [&](std::ostream& o) {
     o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
       << "<Collection>\n"

@@ -21,17 +21,23 @@ public:
   Snapshots(const std::string& dir, const Scene& s, coupling::ElasticTarget* target, bool writer);
   // At the end of window k, with the DEM's state of now (t: the window's end, in T_c).
   void take(std::size_t k, double t, const dem::DemSystem& sys);
-  // After the run: each window's load grid, then impact.pvd.
+  // After the run: each window's load grid, then the frames replace the folder's vtk/ and
+  // impact.pvd lists them. Until then they are in vtk.partial/, which a run that fails
+  // removes (the destructor): the previous series stays whole.
   void finish(const coupling::LoadMap& map);
+  ~Snapshots();
+  Snapshots(const Snapshots&) = delete;
+  Snapshots& operator=(const Snapshots&) = delete;
 
 private:
-  std::string dir_;
+  std::string dir_, frames_; // the run's folder, and the frames' until finish()
   coupling::ElasticTarget* target_;
   bool writer_;
   dem::VtuFrame frame_;
   double time_unit_, window_;
   std::vector<double> times_;             // window ends, in the files' time unit
   std::vector<std::string> target_files_; // the body's file per window (empty: none)
+  bool finished_ = false;
 };
 
 } // namespace softimpact::app

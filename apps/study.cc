@@ -266,6 +266,8 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
       throw UsageError(e.what()); // a scene the run refuses: before any output
     }
   }();
+  // A run that fails leaves no folder it made (and no frames: Snapshots).
+  const bool fresh = (files.force || files.loads) && !std::filesystem::exists(dir);
   if (files.force || files.loads)
     make_directory(dir);
   // The deflection under the impact point, at the target's steps (every 10 DEM steps at most).
@@ -303,7 +305,17 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
       o << "t = " << std::setprecision(5) << p.t << ", F = " << std::setprecision(3) << p.force;
       line.update(std::min(0.99, p.step / p.expected_steps), o.str());
     });
-  coupling::ImpactResult r = run.run();
+  coupling::ImpactResult r = [&] {
+    try {
+      return run.run();
+    } catch (...) {
+      series.reset();
+      std::error_code ec;
+      if (fresh)
+        std::filesystem::remove(dir, ec); // only if empty: nothing else was written yet
+      throw;
+    }
+  }();
   line.finish();
   if (const coupling::ElasticTarget* e = target->elastic(); e && files.progress) {
     double deepest = 0;

@@ -142,11 +142,18 @@ double ImpactRun::step(long n) {
   target_.add_contact_forces(q, sys_.dashpot_velocities(), sys_.model, target_step_);
   sys_.end_step(dt);
   target_.take_impulses(sys_.events().impulses, q, dt);
+  // A step past the stable range (allowed to study it) can put a contact at a non-finite
+  // place within one step, before the periodic check: nothing non-finite reaches the map.
+  for (const ContactRecord& c : target_step_.contacts)
+    if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.fz))
+      blow_up(n, n * dt, "a contact with the target is at a non-finite place or force");
   // Impulse of target contacts that opened or closed inside the step (forces.h): part of
   // what the target received, spread as a force over the step.
   double event_impulse = 0;
   for (const dem::ImpulseCorrection& c : sys_.events().impulses)
     if (c.j == dem::wall_index) {
+      if (!std::isfinite(c.jz) || !std::isfinite(q.x[c.i]) || !std::isfinite(q.y[c.i]))
+        blow_up(n, n * dt, "a grain's impulse on the target is non-finite");
       event_impulse += c.jz;
       if (load_map_)
         load_map_->add_impulse(n, q.x[c.i], q.y[c.i], c.jz);

@@ -23,12 +23,15 @@ void LoadMap::deposit(std::size_t k, double x, double y, double load) {
   }
   const double half = 0.5 * p_.cell * p_.cells_per_side;
   const double dx = x - p_.centre_x, dy = y - p_.centre_y;
-  const int r = std::min(p_.rings - 1, static_cast<int>(std::hypot(dx, dy) / p_.ring_width));
-  ring_impulse_[k][r] += load;
-  const long ix = static_cast<long>(std::floor((dx + half) / p_.cell));
-  const long iy = static_cast<long>(std::floor((dy + half) / p_.cell));
-  if (ix >= 0 && iy >= 0 && ix < p_.cells_per_side && iy < p_.cells_per_side)
-    grid_impulse_[k][iy * p_.cells_per_side + ix] += load;
+  if (!std::isfinite(dx) || !std::isfinite(dy) || !std::isfinite(load)) // never an index
+    throw std::invalid_argument("load map: a load at a non-finite place or of non-finite size");
+  // Compared as doubles before any cast: a grain flung far (a diverging run) stays in range.
+  const double ring = std::hypot(dx, dy) / p_.ring_width;
+  ring_impulse_[k][ring < p_.rings - 1 ? static_cast<int>(ring) : p_.rings - 1] += load;
+  const double cx = std::floor((dx + half) / p_.cell), cy = std::floor((dy + half) / p_.cell);
+  const double n = p_.cells_per_side;
+  if (cx >= 0 && cy >= 0 && cx < n && cy < n)
+    grid_impulse_[k][static_cast<std::size_t>(cy * n + cx)] += load;
 }
 
 void LoadMap::add(long step, const std::vector<ContactRecord>& contacts) {

@@ -518,6 +518,34 @@ TEST(Cli, CoupledOverSeedsKeepsEachBagAndItsSerialRun) {
   EXPECT_FALSE(fs::exists(d + "/twice"));
 }
 
+TEST(Cli, ADivergingRunIsAnErrorAndKeepsThePreviousResults) {
+  // A step far past the stability guard, allowed to study the failure: the grains fly off
+  // within a few steps. This was a segmentation fault (a grain flung far indexed the load map
+  // out of range); now exit 3 with the step and the reason, and no folder of its own.
+  const std::string d = temp_dir("diverge");
+  for (const char* dt : {"2", "8"}) {
+    const std::string scene =
+        write(d + "/s.prm", small_scene(d, std::string("  set Time step = ") + dt +
+                                               "\n  set Force window = " + dt +
+                                               "\n  set Allow unstable time step = true\n"));
+    const auto r = softimpact("run " + scene);
+    EXPECT_EQ(r.code, 3) << dt << ": " << r.output;
+    EXPECT_NE(r.output.find("diverged at step"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(d + "/out")) << dt;
+  }
+  // Into the folder of a good run: its files, the ParaView series among them, stay whole.
+  auto r = softimpact("run " + write(d + "/good.prm", small_scene(d)));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::vector<std::string> frames = pvd_files(d + "/out/impact.pvd");
+  ASSERT_FALSE(frames.empty());
+  r = softimpact("run " + d + "/s.prm");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_EQ(pvd_files(d + "/out/impact.pvd"), frames);
+  for (const std::string& f : frames)
+    EXPECT_TRUE(fs::exists(d + "/out/" + f)) << f;
+  EXPECT_FALSE(fs::exists(d + "/out/vtk.partial"));
+}
+
 #if defined(SOFTIMPACT_MPIEXEC)
 namespace {
 // A CSV file's lines without their columns named in `drop` (wall times differ run to run).
