@@ -51,6 +51,15 @@ else()
   message(WARNING "No python3 with matplotlib found: figures will not be drawn")
 endif()
 
+# AddressSanitizer and UndefinedBehaviorSanitizer on every target of ours (docs/reliability.md):
+# for hunting memory and undefined-behaviour errors, several times slower; never for timing.
+option(SOFTIMPACT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(SOFTIMPACT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Strict warnings on our own code only.
 set(SOFTIMPACT_WARNINGS -Wall -Wextra -Wpedantic)
 

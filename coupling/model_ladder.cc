@@ -66,10 +66,10 @@ std::vector<RungEstimate> expected_errors(const LadderCriteria& c) {
     // Measured at the modal rung's default cut-off and every DEM step: not carried elsewhere.
     const bool as_measured = c.modal_cutoff >= 50e3 && c.rate == 1;
     e.push_back({as_measured ? spring_error : unknown,
-                 as_measured ? "measured, 8 bags on each of 4 plates at 2 speeds"
+                 as_measured ? "measured, 8 bags on each of 4 plates at 13 and 20 m/s"
                              : "measured only at coupling rate 1"});
     e.push_back({as_measured ? modal_error : unknown,
-                 as_measured ? "measured, 8 bags on each of 4 plates at 2 speeds"
+                 as_measured ? "measured, 8 bags on each of 4 plates at 13 and 20 m/s"
                              : "measured only at a 50 kHz cut-off or above, coupling rate 1"});
   } else if (c.small_mass()) {
     // The bag as a mass on its spring against the plate's point impedance (oracles.md): the

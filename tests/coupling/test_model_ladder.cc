@@ -94,17 +94,30 @@ TEST(ModelLadder, EstimatesBoundWhatTheStiffnessStudyMeasured) {
                             {0.185, 3.26, 5.79, 19.60, 2.12, -6.73, 1.06, 1.03, 0.50},
                             {1.3, 6.53, 3.07, 47.06, 2.15, -19.77, 0.42, -0.45, 0.55},
                             {0.126, 1.85, 5.35, 15.30, 2.62, -5.33, 1.09, 0.57, 0.90}};
-  for (const Measured& m : study) {
+  // Each rung's claim against |mean| + se times one standard error.
+  auto check = [](const Measured& m, double se) {
     coupling::LadderCriteria c = coupon();
     c.plate_stiffness = c.bag_stiffness / m.stiffness_ratio;
     c.plate_mass = c.impactor_mass / m.mass_ratio;
     c.first_period = c.contact_time / m.periods;
     ASSERT_TRUE(c.quasi_static());
     const auto e = coupling::expected_errors(c);
-    EXPECT_GE(100 * e[0].error, std::abs(m.rigid) + m.rigid_se) << m.stiffness_ratio;
-    EXPECT_GE(100 * e[1].error, std::abs(m.spring) + m.spring_se) << m.stiffness_ratio;
-    EXPECT_GE(100 * e[2].error, std::abs(m.modal) + m.modal_se) << m.stiffness_ratio;
-  }
+    EXPECT_GE(100 * e[0].error, std::abs(m.rigid) + se * m.rigid_se) << m.stiffness_ratio;
+    EXPECT_GE(100 * e[1].error, std::abs(m.spring) + se * m.spring_se) << m.stiffness_ratio;
+    EXPECT_GE(100 * e[2].error, std::abs(m.modal) + se * m.modal_se) << m.stiffness_ratio;
+  };
+  for (const Measured& m : study)
+    check(m, 1);
+  // At 5 m/s the contact lasts 5.3 ms and the per-seed differences spread more: eight bags
+  // give standard errors of 0.6 to 2.8 % and cannot bound a 1 or 2 % claim. There the rule
+  // must not be contradicted: no measured mean beyond its claim by more than one standard
+  // error.
+  const Measured slow[] = {{0.00621, 1.63, 22.8, 2.89, 2.46, -1.76, 2.82, 0.27, 2.57},
+                           {0.0253, 1.85, 11.9, 2.20, 1.06, -1.60, 1.34, -1.44, 1.36},
+                           {0.0373, 3.26, 12.9, 4.42, 1.83, -1.28, 2.16, 1.72, 2.12},
+                           {0.262, 6.53, 6.85, 26.81, 1.92, -9.06, 0.61, 1.30, 0.70}};
+  for (const Measured& m : slow)
+    check(m, -1);
 }
 
 TEST(ModelLadder, ShortContactsAreLeftToThePlate) {
