@@ -14,8 +14,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <iterator>
 #include <sstream>
 #include <thread>
 #include <unistd.h>
@@ -96,6 +98,48 @@ std::string cube_key(const Scene& s, int n) {
   return o.str();
 }
 
+// The cube of a cache file, or why not (`why` not empty): another key (a hash collision), a
+// header that does not read, a body whose checksum or grain count is not the header's.
+dem::CompactedCube cached_cube(const std::string& path, const std::string& key, int per_side,
+                               std::string& why) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head;
+  std::getline(in, head);
+  const std::string body{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const std::size_t bar = head.find(" | "), sum = head.rfind(" | sum ");
+  dem::CompactedCube cube;
+  if (head.rfind("# ", 0) != 0 || bar == std::string::npos || head.substr(2, bar - 2) != key) {
+    why = "has another key or no header";
+    return cube;
+  }
+  if (sum == std::string::npos || sum <= bar || head.substr(sum + 7) != dem::fnv1a_hex(body)) {
+    why = "does not match its checksum (truncated, edited, or of an older version)";
+    return cube;
+  }
+  std::istringstream rep(head.substr(bar + 3, sum - bar - 3));
+  dem::CompactionReport& r = cube.report;
+  int conv = 0;
+  rep >> cube.side >> r.steps >> conv >> r.solid_fraction >> r.core_solid_fraction >>
+      r.mean_overlap >> r.contacts_per_grain >> r.growth;
+  if (!rep) {
+    why = "has a header that does not read";
+    return cube;
+  }
+  r.converged = conv != 0;
+  r.box_side = cube.side;
+  try {
+    cube.grains = dem::read_particles_csv(path);
+  } catch (const dem::InputError& e) {
+    why = std::string("does not read (") + e.what() + ")";
+    return cube;
+  }
+  const std::size_t expected = static_cast<std::size_t>(per_side) * per_side * per_side;
+  if (cube.grains.size() != expected)
+    why =
+        "holds " + std::to_string(cube.grains.size()) + " grains, not " + std::to_string(expected);
+  return cube;
+}
+
 } // namespace
 
 dem::CompactedCube obtain_cube(const Scene& s, double largest_radius, bool verbose) {
@@ -105,28 +149,19 @@ dem::CompactedCube obtain_cube(const Scene& s, double largest_radius, bool verbo
   const std::string key = cube_key(s, c.grains_per_side);
   const std::string dir = cache_directory(s);
   const std::string path = dir + "/cube-" + dem::fnv1a_hex(key) + ".csv";
-  // The cube file is particles.csv with a first comment line: the key, then the report.
+  // The cube file is particles.csv with a first comment line: the key, the report, and the
+  // checksum of the rest. A file that fails any of them is reported and compacted again.
   if (fs::exists(path)) {
-    const std::string head = dem::read_comment_line(path);
-    const auto bar = head.find(" | ");
-    if (bar != std::string::npos && head.substr(0, bar) == key) {
-      dem::CompactedCube cube;
-      std::istringstream rep(head.substr(bar + 3));
-      dem::CompactionReport& r = cube.report;
-      int conv = 0;
-      rep >> cube.side >> r.steps >> conv >> r.solid_fraction >> r.core_solid_fraction >>
-          r.mean_overlap >> r.contacts_per_grain >> r.growth;
-      if (rep) {
-        r.converged = conv != 0;
-        r.box_side = cube.side;
-        cube.grains = dem::read_particles_csv(path);
-        if (verbose)
-          std::cerr << "compacted cube: " << cube.grains.size() << " grains, from cache " << path
-                    << "\n";
-        return cube;
-      }
+    std::string why;
+    dem::CompactedCube cube = cached_cube(path, key, c.grains_per_side, why);
+    if (why.empty()) {
+      if (verbose)
+        std::cerr << "compacted cube: " << cube.grains.size() << " grains, from cache " << path
+                  << "\n";
+      return cube;
     }
-    std::cerr << "warning: ignoring the unreadable cache file " << path << "\n";
+    std::cerr << "warning: the cache file " << path << " " << why
+              << ": compacting the cube again to replace it\n";
   }
   if (verbose)
     std::cerr << "compacting a cube of " << c.grains_per_side << "^3 grains (once; cached in "
@@ -149,11 +184,14 @@ dem::CompactedCube obtain_cube(const Scene& s, double largest_radius, bool verbo
   std::error_code ec;
   fs::create_directories(dir, ec);
   try {
+    std::ostringstream body;
+    dem::write_particles_csv(body, cube.grains);
     dem::write_atomically(path, [&](std::ostream& o) {
       o << "# " << key << " | " << std::setprecision(17) << cube.side << ' ' << r.steps << ' '
         << int(r.converged) << ' ' << r.solid_fraction << ' ' << r.core_solid_fraction << ' '
-        << r.mean_overlap << ' ' << r.contacts_per_grain << ' ' << r.growth << "\n";
-      dem::write_particles_csv(o, cube.grains);
+        << r.mean_overlap << ' ' << r.contacts_per_grain << ' ' << r.growth << " | sum "
+        << dem::fnv1a_hex(body.str()) << "\n"
+        << body.str();
     });
   } catch (const std::exception& e) {
     std::cerr << "warning: could not cache the compacted cube: " << e.what() << "\n";

@@ -45,6 +45,11 @@ std::string temp_dir(const std::string& name) {
   return d.string();
 }
 
+std::string bytes_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 std::string write(const std::string& path, const std::string& text) {
   std::ofstream(path) << text;
   return path;
@@ -189,6 +194,51 @@ TEST(Cli, SmallSceneRunsEndToEnd) {
   // No temporary file is left behind.
   for (const auto& e : fs::directory_iterator(d + "/out"))
     EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+TEST(Cli, ACubeCacheThatFailsItsChecksIsCompactedAgain) {
+  // A cached cube truncated, with a grain moved, with its header broken or without its
+  // checksum (an older version's) is reported, compacted again and replaced: the run's results
+  // are those of the first run (compaction is deterministic), and the cache file is whole again.
+  const std::string d = temp_dir("cache_integrity");
+  const std::string prm = write(d + "/s.prm", small_scene(d, "  set Snapshots = false\n"));
+  auto r = softimpact("run " + prm);
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::string cube;
+  for (const auto& e : fs::directory_iterator(d + "/cache"))
+    cube = e.path().string();
+  ASSERT_NE(cube.find("/cube-"), std::string::npos) << cube;
+  std::ifstream in(cube);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);)
+    lines.push_back(l);
+  ASSERT_EQ(lines.size(), 2u + 729u); // header, column names, 9^3 grains
+  const std::string whole = bytes_of(cube), force = bytes_of(d + "/out/force.csv");
+  auto join = [](const std::vector<std::string>& v) {
+    std::string t;
+    for (const std::string& l : v)
+      t += l + "\n";
+    return t;
+  };
+  std::vector<std::string> moved = lines, unsummed = lines;
+  const std::size_t comma = moved[100].find(',');
+  moved[100].insert(comma + 1, "1"); // the grain's x gains a leading digit
+  unsummed[0] = unsummed[0].substr(0, unsummed[0].rfind(" | sum "));
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"truncated", join({lines.begin(), lines.begin() + 400})},
+      {"moved", join(moved)},
+      {"header", "# garbage\n" + join({lines.begin() + 1, lines.end()})},
+      {"older", join(unsummed)}};
+  for (const auto& [name, text] : cases) {
+    write(cube, text);
+    r = softimpact("run " + prm);
+    ASSERT_EQ(r.code, 0) << name << ": " << r.output;
+    EXPECT_NE(r.output.find("warning: the cache file " + cube), std::string::npos)
+        << name << ": " << r.output;
+    EXPECT_NE(r.output.find("compacting a cube"), std::string::npos) << name;
+    EXPECT_EQ(bytes_of(d + "/out/force.csv"), force) << name;
+    EXPECT_EQ(bytes_of(cube), whole) << name;
+  }
 }
 
 namespace {
@@ -569,10 +619,6 @@ std::vector<std::string> lines_without(const std::string& path,
   return out;
 }
 
-std::string bytes_of(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 } // namespace
 
 TEST(Cli, CoupledOnTwoRanksGivesEachBagTheBitsOfTheSerialRun) {
