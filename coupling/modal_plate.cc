@@ -44,7 +44,7 @@ void ModalPlate::advance(double dt, const std::vector<double>& f) {
   const std::size_t modes = omega_.size();
   modal_load_.assign(modes, 0.0);
   for (std::size_t j : loaded_) {
-    const double* s = &shape_[j * modes];
+    const double* s = shape_.data() + j * modes; // no element to bind with no mode
     for (std::size_t m = 0; m < modes; ++m)
       modal_load_[m] += s[m] * f[j];
   }
@@ -53,14 +53,14 @@ void ModalPlate::advance(double dt, const std::vector<double>& f) {
   std::vector<double>& g = quasi_static_; // G f: the modes above the cut-off, at once
   g.assign(n, 0.0);
   for (std::size_t j : loaded_) {
-    const double* column = &flexibility_[j * n];
+    const double* column = flexibility_.data() + j * n;
     for (std::size_t i = 0; i < n; ++i)
       g[i] += column[i] * f[j];
   }
   double work = 0;
   for (std::size_t i = 0; i < n; ++i) {
     double w = g[i], v = 0;
-    const double* s = &shape_[i * modes];
+    const double* s = shape_.data() + i * modes;
     for (std::size_t m = 0; m < modes; ++m) {
       w += s[m] * q_[m];
       v += s[m] * q_dot_[m];
