@@ -7,6 +7,10 @@
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <boost/property_tree/ptree.hpp>
+#include <boost/property_tree/xml_parser.hpp>
+
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -280,11 +284,53 @@ Scene read_scene(const std::string& path) {
   return s;
 }
 
+namespace {
+
+// deal.II's XML output spells an entry's name with every character but letters and digits as
+// _XX (hex): the name back.
+std::string demangled(const std::string& name) {
+  std::string out;
+  for (std::size_t k = 0; k < name.size(); ++k)
+    if (name[k] == '_' && k + 2 < name.size() && std::isxdigit(name[k + 1]) &&
+        std::isxdigit(name[k + 2])) {
+      out += static_cast<char>(std::stoi(name.substr(k + 1, 2), nullptr, 16));
+      k += 2;
+    } else {
+      out += name[k];
+    }
+  return out;
+}
+
+// A section of the XML tree as .prm text: each entry with its meaning, its type and range,
+// and its default; subsections nested.
+void write_section(std::ostream& o, const boost::property_tree::ptree& node,
+                   const std::string& indent) {
+  for (const auto& [key, child] : node) {
+    if (child.count("value")) {
+      o << indent << "# " << child.get<std::string>("documentation") << "\n"
+        << indent << "# allowed: " << child.get<std::string>("pattern_description") << "\n"
+        << indent << "set " << demangled(key) << " = " << child.get<std::string>("default_value")
+        << "\n\n";
+    } else {
+      o << indent << "subsection " << demangled(key) << "\n";
+      write_section(o, child, indent + "  ");
+      o << indent << "end\n\n";
+    }
+  }
+}
+
+} // namespace
+
 std::string documented_parameters() {
   ParameterHandler prm;
   declare(prm);
+  std::stringstream xml;
+  prm.print_parameters(xml, ParameterHandler::OutputStyle::XML);
+  boost::property_tree::ptree tree;
+  boost::property_tree::read_xml(xml, tree);
   std::ostringstream o;
-  prm.print_parameters(o, ParameterHandler::OutputStyle::PRM);
+  o << "# Every entry of a scene file: its meaning, type and range, and its default.\n\n";
+  write_section(o, tree.get_child("ParameterHandler"), "");
   return o.str();
 }
 

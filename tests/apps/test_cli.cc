@@ -356,6 +356,27 @@ TEST(Cli, SceneFilesThatOverflowedTheStackAreRefused) {
   EXPECT_TRUE(fs::exists(d + "/out/summary.csv"));
 }
 
+TEST(Cli, ParametersPrintEachEntrysTypeAndRangeAndReadBack) {
+  // `softimpact parameters` says it lists every entry's meaning, type, range and default:
+  // each `set` line follows its "# allowed:" line, and the listing is a scene file that reads
+  // back (here with the small scene's entries after it, so that it runs quickly).
+  const std::string d = temp_dir("parameters");
+  const auto r = softimpact("parameters");
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::istringstream in(r.output);
+  std::string previous;
+  int entries = 0;
+  for (std::string line; std::getline(in, line); previous = line)
+    if (line.find("set ") != std::string::npos && line.find(" = ") != std::string::npos) {
+      ++entries;
+      EXPECT_NE(previous.find("# allowed: ["), std::string::npos) << line;
+    }
+  EXPECT_GE(entries, 30); // every section listed (40 entries when written)
+  EXPECT_NE(r.output.find("[Double 1e-06...10 (inclusive)]"), std::string::npos); // Time step
+  const auto run = softimpact("run " + write(d + "/p.prm", r.output + small_scene(d)));
+  EXPECT_EQ(run.code, 0) << run.output;
+}
+
 TEST(Cli, HostileOutputPathRunsNothing) {
   const std::string d = temp_dir("hostile");
   const std::string out = d + "/o'; touch " + d + "/pwned; echo '$(touch " + d + "/pwned2)";
