@@ -381,6 +381,49 @@ int jobs_per_rank(int jobs, bool given) {
   return given ? jobs : std::max(1, jobs / coupling::job_ranks_here());
 }
 
+// The studies of several bags, each rank's share of the seeds (every ranks-th from its rank),
+// then the ensemble from rank 0.
+int run_ensemble(const Scene& base, const std::vector<int>& tests, const std::vector<int>& seeds,
+                 int rank_jobs, const std::string& dir) {
+  const int ranks = coupling::job_size(), rank = coupling::job_rank();
+  // An ensemble of an earlier call must not outlive a failure of this one.
+  auto clear_ensemble = [&] {
+    if (rank != 0)
+      return;
+    make_directory(dir);
+    std::filesystem::remove(dir + "/ensemble.md");
+    std::filesystem::remove(dir + "/ensemble.csv");
+  };
+  coupling::on_every_job_rank_or_throw(coupling::caught(clear_ensemble), "paper");
+  std::string mine; // this rank's bags' measures, for rank 0
+  auto run_my_seeds = [&] {
+    for (std::size_t k = static_cast<std::size_t>(rank); k < seeds.size();
+         k += static_cast<std::size_t>(ranks)) {
+      Scene s = base;
+      s.grains.seed = static_cast<std::uint64_t>(seeds[k]);
+      std::cerr << "seed " << seeds[k] << " (" << k + 1 << " of " << seeds.size() << ")\n";
+      const Study st = run_study(s, tests, rank_jobs, dir + "/seed" + std::to_string(seeds[k]));
+      mine += as_text(seed_measures(seeds[k], st));
+    }
+  };
+  coupling::on_every_job_rank_or_throw(coupling::caught(run_my_seeds), "paper");
+  const std::vector<std::string> sent = coupling::gathered_at_first_job_rank(mine);
+  if (rank != 0)
+    return 0;
+  std::map<int, SeedMeasures> by_seed;
+  for (const std::string& text : sent)
+    for (SeedMeasures& m : from_text(text))
+      by_seed[m.seed] = std::move(m);
+  std::vector<SeedMeasures> bags;
+  for (int seed : seeds)
+    bags.push_back(by_seed.at(seed));
+  write_ensemble(dir, bags, base.impact.window);
+  std::cout << "ensemble of " << seeds.size() << " bags"
+            << (ranks > 1 ? " on " + std::to_string(ranks) + " ranks" : "") << ": wrote " << dir
+            << "/ensemble.md and ensemble.csv (each seed's study in " << dir << "/seed<N>)\n";
+  return 0;
+}
+
 } // namespace
 
 int paper_command(const Args& args) {
@@ -424,52 +467,14 @@ int paper_command(const Args& args) {
   const std::vector<int> seeds = distinct_seeds(o, static_cast<int>(base.grains.seed));
   // Under mpirun the bags are spread over the ranks, each rank's study the bits of a serial
   // one, and rank 0 writes the ensemble.
-  const int ranks = coupling::job_size(), rank = coupling::job_rank();
   const int rank_jobs = jobs_per_rank(jobs, o.has("--jobs")); // collective: every rank asks
   if (seeds.size() == 1) {
     base.grains.seed = static_cast<std::uint64_t>(seeds.front());
-    if (rank == 0)
+    if (coupling::job_rank() == 0) // one bag: one rank
       run_study(base, tests, rank_jobs, dir);
     return 0;
   }
-  coupling::on_every_job_rank_or_throw(coupling::caught([&] {
-                                         if (rank != 0)
-                                           return;
-                                         make_directory(dir);
-                                         // An ensemble of an earlier call must not outlive a
-                                         // failure of this one.
-                                         std::filesystem::remove(dir + "/ensemble.md");
-                                         std::filesystem::remove(dir + "/ensemble.csv");
-                                       }),
-                                       "paper");
-  std::string mine;
-  coupling::on_every_job_rank_or_throw(
-      coupling::caught([&] {
-        for (std::size_t k = static_cast<std::size_t>(rank); k < seeds.size();
-             k += static_cast<std::size_t>(ranks)) {
-          Scene s = base;
-          s.grains.seed = static_cast<std::uint64_t>(seeds[k]);
-          std::cerr << "seed " << seeds[k] << " (" << k + 1 << " of " << seeds.size() << ")\n";
-          const Study st = run_study(s, tests, rank_jobs, dir + "/seed" + std::to_string(seeds[k]));
-          mine += as_text(seed_measures(seeds[k], st));
-        }
-      }),
-      "paper");
-  const std::vector<std::string> sent = coupling::gathered_at_first_job_rank(mine);
-  if (rank != 0)
-    return 0;
-  std::map<int, SeedMeasures> by_seed;
-  for (const std::string& text : sent)
-    for (SeedMeasures& m : from_text(text))
-      by_seed[m.seed] = std::move(m);
-  std::vector<SeedMeasures> bags;
-  for (int seed : seeds)
-    bags.push_back(by_seed.at(seed));
-  write_ensemble(dir, bags, base.impact.window);
-  std::cout << "ensemble of " << seeds.size() << " bags"
-            << (ranks > 1 ? " on " + std::to_string(ranks) + " ranks" : "") << ": wrote " << dir
-            << "/ensemble.md and ensemble.csv (each seed's study in " << dir << "/seed<N>)\n";
-  return 0;
+  return run_ensemble(base, tests, seeds, rank_jobs, dir);
 }
 
 } // namespace softimpact::app
