@@ -267,16 +267,15 @@ SeedRun prepare_seed(Scene s, int seed) {
 std::vector<SeedRun> prepare_seeds(const Scene& s, const std::vector<int>& list) {
   const auto rank = static_cast<std::size_t>(coupling::job_rank());
   const auto ranks = static_cast<std::size_t>(coupling::job_size());
+  auto fill_my_cubes = [&] {
+    for (std::size_t k = rank; k < list.size() && s.particles_file.empty(); k += ranks) {
+      Scene one = s;
+      one.grains.seed = static_cast<std::uint64_t>(list[k]);
+      obtain_cube(one, one.carve.radius, true);
+    }
+  };
   if (ranks > 1)
-    coupling::on_every_job_rank_or_throw(
-        coupling::caught([&] {
-          for (std::size_t k = rank; k < list.size() && s.particles_file.empty(); k += ranks) {
-            Scene one = s;
-            one.grains.seed = static_cast<std::uint64_t>(list[k]);
-            obtain_cube(one, one.carve.radius, true);
-          }
-        }),
-        "coupled");
+    coupling::on_every_job_rank_or_throw(coupling::caught(fill_my_cubes), "coupled");
   std::vector<SeedRun> out;
   for (int seed : list)
     out.push_back(prepare_seed(s, seed));
@@ -517,21 +516,18 @@ void report_to_terminal(const std::vector<SeedRun>& seeds, bool ensemble, const 
 std::string make_stage(const std::string& out, const std::string& scene_path,
                        const std::vector<SeedRun>& seeds, bool ensemble) {
   std::string stage = out + ".partial-" + std::to_string(::getpid());
-  coupling::on_every_job_rank_or_throw(
-      coupling::caught([&] {
-        if (coupling::job_rank() != 0)
-          return;
-        make_directory(stage);
-        dem::write_atomically(stage + "/scene" + fs::path(scene_path).extension().string(),
-                              [&](std::ostream& f) {
-                                std::ifstream in(scene_path);
-                                f << in.rdbuf();
-                              });
-        for (const SeedRun& r : seeds)
-          if (ensemble)
-            make_directory(stage + "/seed" + std::to_string(r.seed));
-      }),
-      "coupled");
+  auto make = [&] {
+    if (coupling::job_rank() != 0)
+      return;
+    make_directory(stage);
+    std::ifstream in(scene_path);
+    dem::write_atomically(stage + "/scene" + fs::path(scene_path).extension().string(),
+                          [&](std::ostream& f) { f << in.rdbuf(); });
+    for (const SeedRun& r : seeds)
+      if (ensemble)
+        make_directory(stage + "/seed" + std::to_string(r.seed));
+  };
+  coupling::on_every_job_rank_or_throw(coupling::caught(make), "coupled");
   return coupling::from_first_job_rank(stage);
 }
 
