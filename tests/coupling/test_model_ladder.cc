@@ -111,7 +111,8 @@ TEST(ModelLadder, EstimatesBoundWhatTheStiffnessStudyMeasured) {
   // At 5 m/s the contact lasts 5.3 ms and the per-seed differences spread more: eight bags
   // give standard errors of 0.6 to 2.8 % and cannot bound a 1 or 2 % claim. There the rule
   // must not be contradicted: no measured mean beyond its claim by more than one standard
-  // error.
+  // error. (Sixteen bags on the 4 mm coupon, docs/coupled_experiment.md, put the rigid plane
+  // at +2.58 +- 1.56 %: 1.1 standard errors above the claim; the rule is open there.)
   const Measured slow[] = {{0.00621, 1.63, 22.8, 2.89, 2.46, -1.76, 2.82, 0.27, 2.57},
                            {0.0253, 1.85, 11.9, 2.20, 1.06, -1.60, 1.34, -1.44, 1.36},
                            {0.0373, 3.26, 12.9, 4.42, 1.83, -1.28, 2.16, 1.72, 2.12},
