@@ -523,8 +523,8 @@ std::string make_stage(const std::string& out, const std::string& scene_path,
     std::ifstream in(scene_path);
     dem::write_atomically(stage + "/scene" + fs::path(scene_path).extension().string(),
                           [&](std::ostream& f) { f << in.rdbuf(); });
-    for (const SeedRun& r : seeds)
-      if (ensemble)
+    if (ensemble)
+      for (const SeedRun& r : seeds)
         make_directory(stage + "/seed" + std::to_string(r.seed));
   };
   coupling::on_every_job_rank_or_throw(coupling::caught(make), "coupled");

@@ -12,7 +12,6 @@
 
 #include <cctype>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <sstream>
 
@@ -260,10 +259,6 @@ Scene default_scene() {
 }
 
 Scene read_scene(const std::string& path) {
-  const bool json = path.size() > 5 && path.substr(path.size() - 5) == ".json";
-  const bool prm_ext = path.size() > 4 && path.substr(path.size() - 4) == ".prm";
-  if (!json && !prm_ext)
-    throw UsageError("parameter file '" + path + "' must end in .prm or .json");
   const SceneText scene = scene_text(path);
   ParameterHandler prm;
   declare(prm);

@@ -130,7 +130,11 @@ void json_to_prm(const std::string& path, const boost::property_tree::ptree& nod
 } // namespace
 
 SceneText scene_text(const std::string& path) {
-  if (path.size() > 5 && path.substr(path.size() - 5) == ".json") {
+  const bool json = path.size() > 5 && path.substr(path.size() - 5) == ".json";
+  const bool prm = path.size() > 4 && path.substr(path.size() - 4) == ".prm";
+  if (!json && !prm)
+    throw UsageError("parameter file '" + path + "' must end in .prm or .json");
+  if (json) {
     const std::string text = file_text(path, "");
     check_json_depth(path, text);
     boost::property_tree::ptree tree;

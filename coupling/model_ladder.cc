@@ -22,6 +22,12 @@ constexpr double modal_error = 0.020;
 // leave out, lowers the peak further on the 2 mm plates); the rule takes 3.
 constexpr double series_margin = 3.0;
 
+std::string margin_text() {
+  std::ostringstream o;
+  o << series_margin;
+  return o.str();
+}
+
 std::string percent(double e) {
   std::ostringstream o;
   o.precision(2);
@@ -62,7 +68,8 @@ std::vector<RungEstimate> expected_errors(const LadderCriteria& c) {
     // the stiffness, v0 sqrt(k M), and the rigid plane leaves the plate's spring out; its
     // peak over the plate's is sqrt(1 + k_bag / k_plate), times the study's margin.
     e.push_back({series_margin * (std::sqrt(1.0 + c.stiffness_ratio()) - 1.0),
-                 "the bag and the plate as two springs in series, times 3 as measured"});
+                 "the bag and the plate as two springs in series, times " + margin_text() +
+                     " as measured"});
     // Measured at the modal rung's default cut-off and every DEM step: not carried elsewhere.
     const bool as_measured = c.modal_cutoff >= 50e3 && c.rate == 1;
     e.push_back({as_measured ? spring_error : unknown,

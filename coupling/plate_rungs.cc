@@ -134,9 +134,7 @@ std::unique_ptr<BuiltTarget> build_plate_rung(const TargetChoice& c, const Physi
     std::ostringstream o;
     o << "Target/Coupling rate = " << c.rate << " with Run/Time step = " << dt
       << " (a plate step of " << c.rate * dt * u.time() << " s) is past the explicit plate's "
-      << "critical step " << e.critical_step
-      << " s (Target/Plate file = " << (c.plate_file.empty() ? "the default coupon" : c.plate_file)
-      << "); allowed: "
+      << "critical step " << e.critical_step << " s (" << plate_file_entry(c) << "); allowed: "
       << (most >= 1 ? "a coupling rate up to " + std::to_string(most) + ", or "
                     : std::string("a smaller time step, or "))
       << "Transient/Method = newmark or auto in the plate file";

@@ -80,6 +80,10 @@ bool is_plate_type(const std::string& type) {
   return type == "plate" || type == "modal plate" || type == "auto";
 }
 
+std::string plate_file_entry(const TargetChoice& c) {
+  return "Target/Plate file = " + (c.plate_file.empty() ? "the default coupon" : c.plate_file);
+}
+
 bool writes_output(const TargetChoice& c) {
   return !is_plate_type(c.type) || plate_rank() == 0;
 }
@@ -135,9 +139,8 @@ void check_bag_fits(const TargetChoice& c, const PhysicalScales& u, const BagSca
   std::ostringstream o;
   o << "Impactor/Radius = " << bag.radius << " (" << radius * 1e3
     << " mm): the bag is wider than the plate's free span, " << span[0] * 1e3 << " x "
-    << span[1] * 1e3
-    << " mm (Target/Plate file = " << (c.plate_file.empty() ? "the default coupon" : c.plate_file)
-    << "); allowed: a radius up to " << half * 1e3 << " mm";
+    << span[1] * 1e3 << " mm (" << plate_file_entry(c) << "); allowed: a radius up to "
+    << half * 1e3 << " mm";
   throw std::invalid_argument(o.str());
 }
 } // namespace

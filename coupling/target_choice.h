@@ -53,6 +53,9 @@ public:
 // throws std::invalid_argument naming the entry.
 void check_target(const TargetChoice& choice);
 
+// "Target/Plate file = FILE" as messages name it ("the default coupon" when none is given).
+std::string plate_file_entry(const TargetChoice& choice);
+
 // Whether this process writes the run's output: always for the rigid plane and the spring
 // mass; for a plate, the MPI rank 0 (under mpirun every rank runs the same DEM and exchange).
 bool writes_output(const TargetChoice& choice);

@@ -231,14 +231,4 @@ JointSet read_joints_csv(const std::string& path, const ParticleSet& p) {
   return joints;
 }
 
-std::string read_comment_line(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  if (in && std::getline(in, line) && !line.empty() && line[0] == '#') {
-    std::size_t b = line.find_first_not_of("# ");
-    return b == std::string::npos ? std::string() : line.substr(b);
-  }
-  return {};
-}
-
 } // namespace softimpact::dem

@@ -44,7 +44,4 @@ JointSet read_joints_csv(const std::string& path, const ParticleSet& p);
 // FNV-1a of a text as 16 hex digits: the caches' keys and checksums (not cryptographic).
 std::string fnv1a_hex(const std::string& text);
 
-// The first comment line of a file, without '#' and spaces; empty if none.
-std::string read_comment_line(const std::string& path);
-
 } // namespace softimpact::dem
