@@ -228,6 +228,7 @@ int bench_command(const Args& args) {
   if (!o.has("--out"))
     throw UsageError("--out DIR is required");
   const std::string dir = o.get("--out");
+  check_output_directory(dir, "--out");
   const std::vector<int> tests = o.get_int_list("--tests", {3, 4}, 1, 7);
   const std::vector<int> threads = o.get_int_list("--threads", {1, 2}, 1, 256);
   // Every figure is a ratio to the one-thread run (LAMMPS runs on one core), so the list

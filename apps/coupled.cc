@@ -7,6 +7,8 @@
 #include "apps/child_process.h"
 #include "apps/commands.h"
 #include "apps/parameters.h"
+#include "apps/resources.h"
+#include "apps/result_folder.h"
 #include "apps/statements.h"
 #include "apps/study.h"
 #include "coupling/job_ranks.h"
@@ -22,6 +24,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -194,16 +197,6 @@ std::string last_line(const std::string& log) {
     if (!line.empty())
       last = line;
   return last;
-}
-
-// Replaces `out` (if any) by the complete `stage`.
-void move_into_place(const std::string& stage, const std::string& out) {
-  const std::string old = out + ".old-" + std::to_string(::getpid());
-  std::error_code ec;
-  if (fs::exists(out))
-    fs::rename(out, old);
-  fs::rename(stage, out);
-  fs::remove_all(old, ec);
 }
 
 std::string number(double x) {
@@ -513,13 +506,32 @@ void report_to_terminal(const std::vector<SeedRun>& seeds, bool ensemble, const 
 
 // The folder beside `out` where everything is made, with the scene's copy (the children read
 // it) and a folder per seed in an ensemble; made by rank 0, named to every rank.
-std::string make_stage(const std::string& out, const std::string& scene_path,
-                       const std::vector<SeedRun>& seeds, bool ensemble) {
-  std::string stage = out + ".partial-" + std::to_string(::getpid());
+// Every (seed, rung) run and every cube to compact: what the command asks of the machine.
+std::vector<RunDemand> demand(const Scene& s, const std::vector<int>& seeds) {
+  std::vector<RunDemand> d;
+  for (int seed : seeds) {
+    Scene one = s;
+    one.grains.seed = static_cast<std::uint64_t>(seed);
+    for (RunDemand& c : cube_demand(one, one.carve.radius))
+      d.push_back(std::move(c));
+    for (const std::string& r : coupling::ladder_rungs()) {
+      one.target.type = r;
+      d.push_back(run_demand(one, true));
+    }
+  }
+  return d;
+}
+
+// Rank 0 makes the result folder's stage (apps/result_folder.h), with the scene and the
+// seeds' folders; every rank gets its path.
+std::string make_stage(std::optional<ResultFolder>& folder, const std::string& out,
+                       const std::string& scene_path, const std::vector<SeedRun>& seeds,
+                       bool ensemble) {
   auto make = [&] {
     if (coupling::job_rank() != 0)
       return;
-    make_directory(stage);
+    folder.emplace(out);
+    const std::string& stage = folder->path();
     std::ifstream in(scene_path);
     dem::write_atomically(stage + "/scene" + fs::path(scene_path).extension().string(),
                           [&](std::ostream& f) { f << in.rdbuf(); });
@@ -528,16 +540,18 @@ std::string make_stage(const std::string& out, const std::string& scene_path,
         make_directory(stage + "/seed" + std::to_string(r.seed));
   };
   coupling::on_every_job_rank_or_throw(coupling::caught(make), "coupled");
-  return coupling::from_first_job_rank(stage);
+  return coupling::from_first_job_rank(folder ? folder->path() : "");
 }
 
 } // namespace
 
 int coupled_command(const Args& args) {
-  const Options o(args, {"--out", "--scene", "--jobs", "--cache-dir", "--seeds"}, {}, 0);
+  const Options o(args, {"--out", "--scene", "--jobs", "--cache-dir", "--seeds", "--max-hours"},
+                  {"--no-limits"}, 0);
   if (!o.has("--out"))
     throw UsageError("--out DIR is required (softimpact coupled --out DIR [--scene FILE])");
   const std::string out = o.get("--out");
+  check_output_directory(out, "--out");
   // Under mpirun the ranks on one machine share its cores.
   const int ranks = coupling::job_size(), rank = coupling::job_rank();
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
@@ -562,41 +576,40 @@ int coupled_command(const Args& args) {
         "--seeds: the scene's bag is read from Impactor/Particles file = " + s.particles_file +
         ", which no seed changes (allowed: --seeds with a bag "
         "carved from the cube)");
+  coupling::on_every_job_rank_or_throw(
+      coupling::caught([&] { check_fits_here(o, demand(s, seed_list), jobs * ranks, out); }),
+      "coupled");
   std::vector<SeedRun> seeds = prepare_seeds(s, seed_list);
   if (rank == 0)
     std::cout << seeds.front().criteria_text << "\n";
 
   // Everything is made in a folder beside `out` and moved into place once whole: a run that
   // fails (a child refuses the scene, or dies) leaves no folder and the previous results.
-  const std::string stage = make_stage(out, scene_path, seeds, ensemble);
+  std::optional<ResultFolder> result;
+  const std::string stage = make_stage(result, out, scene_path, seeds, ensemble);
   std::vector<std::string> dirs;
   for (const SeedRun& r : seeds)
     dirs.push_back(ensemble ? stage + "/seed" + std::to_string(r.seed) : stage);
+  // The children's resources were checked here, all of them together.
   std::vector<std::string> base = {executable_dir() + "/softimpact", "run",
-                                   stage + "/scene" + fs::path(scene_path).extension().string()};
+                                   stage + "/scene" + fs::path(scene_path).extension().string(),
+                                   "--no-limits"};
   if (!s.cache_directory.empty())
     base.insert(base.end(), {"--cache-dir", s.cache_directory});
   const double t0 = wall_clock();
-  try {
-    coupling::on_every_job_rank_or_throw(
-        coupling::caught([&] { run_children(base, seeds, dirs, o.has("--seeds"), jobs); }),
-        "coupled");
-    if (rank != 0)
-      return 0; // rank 0 reads every rank's runs and writes the results once
-    for (std::size_t k = 0; k < seeds.size(); ++k) {
-      for (const std::string& r : coupling::ladder_rungs())
-        seeds[k].rows.push_back(read_rung(dirs[k] + "/" + folder(r), r, s.units));
-      write_seed_outputs(dirs[k], seeds[k], s);
-    }
-    if (ensemble)
-      write_ensemble(stage, seeds, s.target.tolerance);
-  } catch (...) {
-    std::error_code ec;
-    if (rank == 0)
-      fs::remove_all(stage, ec);
-    throw;
+  coupling::on_every_job_rank_or_throw(
+      coupling::caught([&] { run_children(base, seeds, dirs, o.has("--seeds"), jobs); }),
+      "coupled");
+  if (rank != 0)
+    return 0; // rank 0 reads every rank's runs and writes the results once
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    for (const std::string& r : coupling::ladder_rungs())
+      seeds[k].rows.push_back(read_rung(dirs[k] + "/" + folder(r), r, s.units));
+    write_seed_outputs(dirs[k], seeds[k], s);
   }
-  move_into_place(stage, out);
+  if (ensemble)
+    write_ensemble(stage, seeds, s.target.tolerance);
+  result->commit();
   report_to_terminal(seeds, ensemble, out, wall_clock() - t0, ranks);
   return 0;
 }

@@ -2,6 +2,8 @@
 // checks the paper's seven statements (spec/model.md section 7) against our numbers.
 #include "apps/commands.h"
 #include "apps/parameters.h"
+#include "apps/resources.h"
+#include "apps/result_folder.h"
 #include "apps/statements.h"
 #include "apps/study.h"
 #include "coupling/job_ranks.h"
@@ -123,8 +125,9 @@ struct Study {
 };
 
 Study run_study(const Scene& base, const std::vector<int>& tests, int jobs,
-                const std::string& dir) {
-  make_directory(dir);
+                const std::string& out) {
+  ResultFolder folder(out); // the study replaces `out` once whole
+  const std::string& dir = folder.path();
   const double t0 = wall_clock();
   const dem::CompactedCube cube = obtain_cube(base, 23.0, true);
   struct Job {
@@ -207,8 +210,9 @@ Study run_study(const Scene& base, const std::vector<int>& tests, int jobs,
   for (const char* f : {"fig3a.png", "fig3b.png", "fig4.png"})
     if (std::filesystem::exists(dir + "/" + f))
       figures += std::string(", ") + f; // a figure needs at least one of its tests
+  folder.commit();
   std::cout << "paper study: " << rows.size() << " tests in " << std::setprecision(3) << total
-            << " s (" << jobs << " at a time); wrote " << dir << "/summary.csv, report.md"
+            << " s (" << jobs << " at a time); wrote " << out << "/summary.csv, report.md"
             << figures << "\n";
   return {std::move(rows), std::move(shapes)};
 }
@@ -375,6 +379,22 @@ void write_ensemble(const std::string& dir, const std::vector<SeedMeasures>& bag
   });
 }
 
+// Every seed's cube (if not cached) and tests: what the study asks of the machine.
+std::vector<RunDemand> demand(const Scene& base, const std::vector<int>& tests,
+                              const std::vector<int>& seeds) {
+  std::vector<RunDemand> d;
+  for (int seed : seeds) {
+    Scene s = base;
+    s.grains.seed = static_cast<std::uint64_t>(seed);
+    s.snapshots = false; // the study writes no ParaView series
+    for (RunDemand& c : cube_demand(s, 23.0))
+      d.push_back(std::move(c));
+    for (int id : tests)
+      d.push_back(run_demand(paper_scene(s, id), true));
+  }
+  return d;
+}
+
 // Tests side by side on this rank: the machine's share of the cores under mpirun, unless
 // --jobs says.
 int jobs_per_rank(int jobs, bool given) {
@@ -390,7 +410,9 @@ int run_ensemble(const Scene& base, const std::vector<int>& tests, const std::ve
   auto clear_ensemble = [&] {
     if (rank != 0)
       return;
-    make_directory(dir);
+    make_directory(dir); // each seed's study a result folder of its own inside
+    dem::write_atomically(dir + "/" + result_marker,
+                          [](std::ostream& o) { o << "written by softimpact\n"; });
     std::filesystem::remove(dir + "/ensemble.md");
     std::filesystem::remove(dir + "/ensemble.csv");
   };
@@ -429,11 +451,12 @@ int run_ensemble(const Scene& base, const std::vector<int>& tests, const std::ve
 int paper_command(const Args& args) {
   const Options o(args,
                   {"--out", "--tests", "--cache-dir", "--dt", "--threads", "--jobs", "--max-steps",
-                   "--target-overlap", "--stop-fraction", "--seeds"},
-                  {"--repulsive-only"}, 0);
+                   "--target-overlap", "--stop-fraction", "--seeds", "--max-hours"},
+                  {"--repulsive-only", "--no-limits"}, 0);
   if (!o.has("--out"))
     throw UsageError("--out DIR is required (softimpact paper --out DIR)");
   const std::string dir = o.get("--out");
+  check_output_directory(dir, "--out");
   std::vector<int> tests = o.get_int_list("--tests", {1, 2, 3, 4, 5, 6, 7}, 1, 7);
   std::sort(tests.begin(), tests.end());
   tests.erase(std::unique(tests.begin(), tests.end()), tests.end());
@@ -467,6 +490,11 @@ int paper_command(const Args& args) {
   const std::vector<int> seeds = distinct_seeds(o, static_cast<int>(base.grains.seed));
   // Under mpirun the bags are spread over the ranks, each rank's study the bits of a serial
   // one, and rank 0 writes the ensemble.
+  coupling::on_every_job_rank_or_throw(coupling::caught([&] {
+                                         check_fits_here(o, demand(base, tests, seeds),
+                                                         jobs * coupling::job_size(), dir);
+                                       }),
+                                       "paper");
   const int rank_jobs = jobs_per_rank(jobs, o.has("--jobs")); // collective: every rank asks
   if (seeds.size() == 1) {
     base.grains.seed = static_cast<std::uint64_t>(seeds.front());

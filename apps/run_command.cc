@@ -1,11 +1,15 @@
 // `softimpact run` and `softimpact build`: one scene from a parameter file.
 #include "apps/commands.h"
 #include "apps/parameters.h"
+#include "apps/resources.h"
+#include "apps/result_folder.h"
 #include "apps/study.h"
+#include "coupling/job_ranks.h"
 #include "dem/io.h"
 
 #include <iostream>
 #include <limits>
+#include <optional>
 
 namespace softimpact::app {
 
@@ -31,7 +35,7 @@ void check_scene_files(const Scene& s) {
 } // namespace
 
 int build_command(const Args& args) {
-  const Options o(args, {"--out", "--cache-dir", "--threads"}, {}, 1);
+  const Options o(args, {"--out", "--cache-dir", "--threads", "--max-hours"}, {"--no-limits"}, 1);
   Scene s = scene_from(o);
   if (o.has("--cache-dir"))
     s.cache_directory = o.get("--cache-dir");
@@ -39,7 +43,9 @@ int build_command(const Args& args) {
   if (!o.has("--out"))
     throw UsageError("--out DIR is required");
   const std::string dir = o.get("--out");
+  check_output_directory(dir, "--out");
   check_scene_files(s);
+  check_fits_here(o, cube_demand(s, s.carve.radius), 1, dir);
   dem::Impactor bag;
   dem::CompactedCube cube;
   if (s.particles_file.empty()) {
@@ -48,13 +54,15 @@ int build_command(const Args& args) {
   } else {
     bag = obtain_impactor(s, nullptr);
   }
-  make_directory(dir);
-  dem::write_atomically(dir + "/particles.csv",
+  ResultFolder folder(dir);
+  const std::string& stage = folder.path();
+  dem::write_atomically(stage + "/particles.csv",
                         [&](std::ostream& f) { dem::write_particles_csv(f, bag.particles); });
-  dem::write_atomically(dir + "/joints.csv",
+  dem::write_atomically(stage + "/joints.csv",
                         [&](std::ostream& f) { dem::write_joints_csv(f, bag.joints); });
-  dem::write_atomically(dir + "/bag.vtu",
+  dem::write_atomically(stage + "/bag.vtu",
                         [&](std::ostream& f) { dem::write_vtu(f, bag.particles, bag.joints); });
+  folder.commit();
   std::cout << "bag R = " << s.carve.radius << ": " << bag.particles.size() << " grains, "
             << bag.envelope_count << " in the envelope, " << bag.joints.size()
             << " joints, M_T = " << dem::total_mass(bag.particles);
@@ -65,8 +73,9 @@ int build_command(const Args& args) {
 }
 
 int run_command(const Args& args) {
-  const Options o(args, {"--out", "--cache-dir", "--threads", "--target", "--rate", "--seed"}, {},
-                  1);
+  const Options o(
+      args, {"--out", "--cache-dir", "--threads", "--target", "--rate", "--seed", "--max-hours"},
+      {"--no-limits"}, 1);
   if (o.positional().empty())
     throw UsageError("run needs a parameter file (softimpact run FILE.prm)");
   Scene s = read_scene(o.positional()[0]);
@@ -86,18 +95,31 @@ int run_command(const Args& args) {
   s.grains.seed = static_cast<std::uint64_t>(
       o.get_whole("--seed", static_cast<long>(s.grains.seed), 0, std::numeric_limits<int>::max()));
   const std::string dir = o.get("--out", s.output_directory);
+  check_output_directory(dir, o.has("--out") ? "--out" : "Run/Output directory");
   check_scene_files(s);
+  std::vector<RunDemand> demand = cube_demand(s, s.carve.radius);
+  demand.push_back(run_demand(s, true));
+  check_fits_here(o, demand, 1, dir);
   dem::CompactedCube cube;
   if (s.particles_file.empty())
     cube = obtain_cube(s, s.carve.radius, true);
   const dem::Impactor bag = obtain_impactor(s, s.particles_file.empty() ? &cube : nullptr);
-  // Under mpirun (a plate target) every rank runs the same impactor; rank 0 alone writes.
-  if (!coupling::writes_output(s.target)) {
+  // Everything goes into a stage that replaces `dir` once whole (apps/result_folder.h).
+  // Under mpirun (a plate target) every rank runs the same impactor; rank 0 alone writes, the
+  // others only their pieces of the plate's frames, into the same stage.
+  const bool writer = coupling::writes_output(s.target);
+  std::optional<ResultFolder> folder;
+  coupling::on_every_job_rank_or_throw(coupling::caught([&] {
+                                         if (writer)
+                                           folder.emplace(dir);
+                                       }),
+                                       "run");
+  const std::string stage = coupling::from_first_job_rank(writer ? folder->path() : "");
+  if (!writer) {
     std::cout.setstate(std::ios::failbit);
-    run_impact(s, bag, dir, RunFiles{false, false, "", false, s.snapshots, false}, "impact");
+    run_impact(s, bag, stage, RunFiles{false, false, "", false, s.snapshots, false}, "impact");
     return 0;
   }
-  // run_impact makes the directory once the run is set up (a refused target leaves nothing).
   SummaryRow row{0,
                  s.carve.radius,
                  s.impact.speed,
@@ -106,10 +128,11 @@ int run_command(const Args& args) {
                  bag.envelope_count,
                  bag.joints.size(),
                  {}};
-  row.result = run_impact(s, bag, dir, RunFiles{true, true, "", true, s.snapshots}, "impact");
-  write_summary_csv(dir + "/summary.csv", {row});
-  write_energy_csv(dir + "/energy.csv", row.result);
-  run_plot("plot_loads.py", {dir + "/rings.csv", dir + "/loads.png", "scene"});
+  row.result = run_impact(s, bag, stage, RunFiles{true, true, "", true, s.snapshots}, "impact");
+  write_summary_csv(stage + "/summary.csv", {row});
+  write_energy_csv(stage + "/energy.csv", row.result);
+  run_plot("plot_loads.py", {stage + "/rings.csv", stage + "/loads.png", "scene"});
+  folder->commit();
   print_summary(row, s.units);
   std::cout << "wrote " << dir << "/summary.csv, force.csv, energy.csv, rings.csv, grid.csv, "
             << (s.target.type == "rigid plane" ? "" : "deflection.csv, target.csv, ") << "loads.png"

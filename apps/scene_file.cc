@@ -19,9 +19,19 @@ namespace fs = std::filesystem;
 constexpr int include_depth = 8; // a scene has none or one
 constexpr int json_depth = 32;   // a scene has two levels
 
+constexpr std::uintmax_t largest_scene = 1 << 20; // bytes; the longest scene has 2 kB
+
 std::string file_text(const std::string& path, const std::string& named_by) {
-  if (fs::is_directory(path))
+  std::error_code ec;
+  if (fs::is_directory(path, ec))
     throw UsageError(named_by + "'" + path + "' is a directory (allowed: a .prm or .json file)");
+  // A device or a pipe would be read without end (/dev/zero, /dev/stdin).
+  if (fs::exists(path, ec) && !fs::is_regular_file(path, ec))
+    throw UsageError(named_by + "'" + path +
+                     "' is not a regular file (allowed: a .prm or .json file)");
+  if (fs::exists(path, ec) && fs::file_size(path, ec) > largest_scene)
+    throw UsageError(named_by + "'" + path + "' has " + std::to_string(fs::file_size(path, ec)) +
+                     " bytes (allowed: a parameter file of at most 1 MiB)");
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw UsageError(named_by + "cannot open the parameter file '" + path + "'");

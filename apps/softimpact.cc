@@ -58,7 +58,9 @@ const char* usage =
     "  plate FILE.prm\n"
     "        the deal.II plate on its own (static, modal, transient); works under mpirun\n"
     "Every DEM command also takes --threads N (default 1; use 2 on a quiet 2-core machine);\n"
-    "the results are the same bits for any N.\n";
+    "the results are the same bits for any N. paper, run, coupled and build refuse before\n"
+    "any work what surely exceeds this machine's memory or disk, or --max-hours H (default\n"
+    "48), naming the entry; --no-limits runs anyway.\n";
 
 } // namespace
 
@@ -108,7 +110,7 @@ int main(int argc, char** argv) {
   } catch (const softimpact::dem::InputError& e) {
     std::cerr << "softimpact " << cmd << ": " << e.what() << "\n";
     return 2;
-  } catch (const softimpact::coupling::BlowUpError& e) {
+  } catch (const softimpact::dem::Diverged& e) { // a run or a compaction blew up
     std::cerr << "softimpact " << cmd << ": " << e.what() << "\n";
     return 3;
   } catch (const std::invalid_argument& e) {

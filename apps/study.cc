@@ -1,4 +1,5 @@
 #include "apps/study.h"
+#include "dem/stability.h"
 
 #include "apps/snapshots.h"
 
@@ -66,6 +67,29 @@ int cube_grains_per_side(const Scene& s, double largest_radius) {
   if (s.compaction.grains_per_side > 0)
     return s.compaction.grains_per_side;
   return dem::grains_per_side_for(std::max(largest_radius, 23.0), s.carve.shell_half_width);
+}
+
+void check_output_directory(const std::string& dir, const std::string& named_by) {
+  auto refuse = [&](const std::string& why) {
+    throw UsageError(named_by + " = '" + dir.substr(0, 80) + (dir.size() > 80 ? "..." : "") + "' " +
+                     why);
+  };
+  if (dir.empty())
+    refuse("is empty (allowed: a directory path)");
+  if (dir.size() > 4000)
+    refuse("has " + std::to_string(dir.size()) + " bytes (allowed: a path of at most 4000)");
+  for (const fs::path& part : fs::path(dir))
+    if (part.string().size() > 255)
+      refuse("has a name of " + std::to_string(part.string().size()) +
+             " bytes (allowed: at most 255 per name)");
+  std::error_code ec;
+  fs::path p = fs::absolute(dir, ec);
+  if (fs::exists(p, ec) && !fs::is_directory(p, ec))
+    refuse("exists and is not a directory (allowed: a directory, or a path to make one)");
+  while (!fs::exists(p, ec) && p.has_parent_path() && p != p.parent_path())
+    p = p.parent_path();
+  if (!fs::is_directory(p, ec))
+    refuse("lies under " + p.string() + ", which is not a directory");
 }
 
 void make_directory(const std::string& dir) {
@@ -142,13 +166,18 @@ dem::CompactedCube cached_cube(const std::string& path, const std::string& key, 
 
 } // namespace
 
+std::string cube_path(const Scene& s, double largest_radius) {
+  return cache_directory(s) + "/cube-" +
+         dem::fnv1a_hex(cube_key(s, cube_grains_per_side(s, largest_radius))) + ".csv";
+}
+
 dem::CompactedCube obtain_cube(const Scene& s, double largest_radius, bool verbose) {
   dem::CompactionParameters c = s.compaction;
   c.grains_per_side = cube_grains_per_side(s, largest_radius);
   c.threads = s.threads;
   const std::string key = cube_key(s, c.grains_per_side);
   const std::string dir = cache_directory(s);
-  const std::string path = dir + "/cube-" + dem::fnv1a_hex(key) + ".csv";
+  const std::string path = cube_path(s, largest_radius);
   // The cube file is particles.csv with a first comment line: the key, the report, and the
   // checksum of the rest. A file that fails any of them is reported and compacted again.
   if (fs::exists(path)) {
@@ -168,10 +197,22 @@ dem::CompactedCube obtain_cube(const Scene& s, double largest_radius, bool verbo
               << dir << ")\n";
   ProgressLine line("compaction");
   const double t0 = now_seconds();
-  dem::CompactedCube cube = dem::compact(s.grains, c, [&](long step, double) {
-    // The run ends on convergence, typically within a fifth of the step cap.
-    line.update(std::min(0.99, step / (0.2 * c.max_steps)), "step " + std::to_string(step));
-  });
+  dem::CompactedCube cube = [&] {
+    try {
+      return dem::compact(s.grains, c, [&](long step, double) {
+        // The run ends on convergence, typically within a fifth of the step cap.
+        line.update(std::min(0.99, step / (0.2 * c.max_steps)), "step " + std::to_string(step));
+      });
+    } catch (const dem::Diverged& e) {
+      std::ostringstream o;
+      o << "the compaction of the cube diverged (" << e.what()
+        << ") with Contact/Stiffness = " << s.grains.stiffness
+        << ", Impactor/Radius spread = " << s.grains.radius_spread
+        << ", Compaction/Damping ratio = " << c.alpha << ", Compaction/Drag = " << c.drag
+        << "; no cube was cached";
+      throw dem::Diverged(o.str());
+    }
+  }();
   line.finish();
   const auto& r = cube.report;
   if (verbose)
@@ -326,12 +367,8 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
         series->take(static_cast<std::size_t>(n / per_window - 1), n * dt, sys);
     });
 
-  coupling::LoadMapParameters lp = s.loads;
-  const double extent = s.carve.radius + s.carve.shell_half_width;
-  if (lp.rings == 0)
-    lp.rings = static_cast<int>(std::ceil(2.0 * extent / lp.ring_width));
-  if (lp.cells_per_side == 0)
-    lp.cells_per_side = static_cast<int>(std::ceil(4.0 * extent / lp.cell));
+  const coupling::LoadMapParameters lp =
+      coupling::sized_for(s.loads, s.carve.radius + s.carve.shell_half_width);
   coupling::LoadMap map(lp, s.impact.window, s.impact.dt);
   if (files.loads)
     run.set_load_map(&map);

@@ -31,6 +31,9 @@ constexpr double pulse_fraction = 0.02;
 // up to the paper's size is carved from the paper's cube.
 int cube_grains_per_side(const Scene& s, double largest_radius);
 
+// Where the cache keeps the cube of a scene (which may not be there yet).
+std::string cube_path(const Scene& s, double largest_radius);
+
 // The compacted cube: read from the cache when one with the same construction parameters is
 // there, else compacted and stored.
 dem::CompactedCube obtain_cube(const Scene& s, double largest_radius, bool verbose);
@@ -86,6 +89,9 @@ void steps_per_window_or_throw(double window, double dt);
 std::string executable_dir();
 
 // Makes dir (and parents); throws UsageError naming it if impossible.
+// Refuses, before any work, an output path that cannot be made (empty, a name over 255
+// bytes, a file in its way); named_by: "--out" or "Run/Output directory".
+void check_output_directory(const std::string& dir, const std::string& named_by);
 void make_directory(const std::string& dir);
 
 // Runs the plotting script `name` (in share/softimpact next to the binary) with args; returns

@@ -3,6 +3,7 @@
 // velocity Verlet fails.
 #include "apps/commands.h"
 #include "apps/parameters.h"
+#include "apps/result_folder.h"
 #include "apps/study.h"
 #include "dem/io.h"
 #include "dem/random.h"
@@ -62,8 +63,10 @@ int sweep_command(const Args& args) {
   // with the others (on this VM two runs at once keep 80 to 99 % of their speed
   // alone, docs/performance.md), so the default keeps every run alone.
   const int jobs = static_cast<int>(o.get_whole("--jobs", 1, 1, 64));
-  const std::string dir = o.get("--out");
-  make_directory(dir);
+  const std::string out = o.get("--out");
+  check_output_directory(out, "--out");
+  ResultFolder folder(out); // replaces `out` once whole
+  const std::string& dir = folder.path();
   const dem::CompactedCube cube = obtain_cube(s, 23.0, true);
   const dem::Impactor bag = obtain_impactor(s, &cube);
 
@@ -152,7 +155,8 @@ int sweep_command(const Args& args) {
     }
   });
   run_plot("plot_sweep.py", {dir + "/sweep.csv", dir + "/speed_accuracy.png"});
-  std::cout << "wrote " << dir << "/sweep.csv and speed_accuracy.png\n";
+  folder.commit();
+  std::cout << "wrote " << out << "/sweep.csv and speed_accuracy.png\n";
   return 0;
 }
 

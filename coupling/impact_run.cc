@@ -134,7 +134,7 @@ double ImpactRun::step(long n) {
   dem::ParticleSet& q = sys_.particles;
   try {
     sys_.begin_step(dt);
-  } catch (const std::runtime_error& e) { // the contact search met a non-finite position
+  } catch (const dem::Diverged& e) { // the contact search met a non-finite position
     blow_up(n, n * dt, e.what());
   }
   target_.move_surface(n * dt);
@@ -231,12 +231,7 @@ ImpactResult ImpactRun::run() {
   r.ledger.push_back(first);
   r.step_force.push_back(target_step_.normal_force);
 
-  // Rough length of the run for the progress display: the approach, a contact of a few bag
-  // radii of travel, and the wait after release.
-  const double approach = p_.speed > 0 ? (p_.gap - 0.5) / p_.speed : 0;
-  const double contact_guess = p_.speed > 0 ? 2.0 * bag_radius_ / p_.speed : 0;
-  double expected =
-      std::min<double>(p_.max_steps, (approach + contact_guess + p_.stop_after_release) / dt);
+  double expected = expected_steps(p_, bag_radius_);
 
   StopRule stop(p_, windows.per_window(), windows.window());
   long n = 0;
@@ -275,6 +270,15 @@ ImpactResult ImpactRun::run() {
   r.particle_steps_per_second =
       r.wall_seconds > 0 ? q.size() * double(r.steps) / r.wall_seconds : 0;
   return r;
+}
+
+double expected_steps(const ImpactParameters& p, double bag_radius) {
+  if (p.speed <= 0)
+    return static_cast<double>(p.max_steps); // the bag never arrives: the cap ends the run
+  const double approach = (p.gap - 0.5) / p.speed;
+  const double contact_guess = 2.0 * bag_radius / p.speed;
+  return std::min<double>(p.max_steps,
+                          std::ceil((approach + contact_guess + p.stop_after_release) / p.dt));
 }
 
 } // namespace softimpact::coupling

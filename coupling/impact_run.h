@@ -103,8 +103,8 @@ struct ImpactResult {
 };
 
 // Thrown when a run diverges; says where and suggests why.
-struct BlowUpError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct BlowUpError : dem::Diverged {
+  using dem::Diverged::Diverged;
 };
 
 struct Progress {
@@ -157,6 +157,11 @@ private:
 };
 
 const char* to_string(StopReason r);
+
+// Rough length of a run in steps: the approach, a contact of a few bag radii of travel, and
+// the wait after release, capped by the step limit (the progress line, and the resources a
+// scene asks for before it runs).
+double expected_steps(const ImpactParameters& p, double bag_radius);
 
 // Largest Delta omega of the exchange with a target that steps every n DEM steps (Delta = n dt,
 // omega the fastest grain-on-target contact frequency): half the measured limit of stability.

@@ -9,6 +9,14 @@
 
 namespace softimpact::coupling {
 
+LoadMapParameters sized_for(LoadMapParameters p, double extent) {
+  if (p.rings == 0)
+    p.rings = static_cast<int>(std::ceil(2.0 * extent / p.ring_width));
+  if (p.cells_per_side == 0)
+    p.cells_per_side = static_cast<int>(std::ceil(4.0 * extent / p.cell));
+  return p;
+}
+
 LoadMap::LoadMap(const LoadMapParameters& p, double window, double dt)
     : p_(p), window_(window), dt_(dt), per_window_(steps_per_window(window, dt)) {
   if (p.ring_width <= 0 || p.rings < 1 || p.cell <= 0 || p.cells_per_side < 1)

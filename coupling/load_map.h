@@ -18,6 +18,10 @@ struct LoadMapParameters {
   int cells_per_side = 50;           // grid covers cells_per_side * cell, centred on the axis
 };
 
+// The parameters with rings 0 / cells 0 sized to cover a bag of radius `extent` (R + e):
+// rings out to 2 extent, a grid 4 extent wide.
+LoadMapParameters sized_for(LoadMapParameters p, double extent);
+
 class LoadMap {
 public:
   LoadMap(const LoadMapParameters& p, double window, double dt);

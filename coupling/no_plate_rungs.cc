@@ -19,6 +19,9 @@ PlateFigures plate_figures(const TargetChoice& c) {
 std::array<double, 2> plate_free_span(const TargetChoice& c) {
   refuse(c, "the plate's geometry");
 }
+unsigned long plate_unknowns(const TargetChoice& c) {
+  refuse(c, "the plate's mesh");
+}
 void check_plate_file(const TargetChoice& c) {
   refuse(c, "the plate file " + c.plate_file);
 }

@@ -110,6 +110,10 @@ std::array<double, 2> plate_free_span(const TargetChoice& c) {
   return {{p.length_x, p.length_y}};
 }
 
+unsigned long plate_unknowns(const TargetChoice& c) {
+  return fem::degrees_of_freedom(plate_parameters(c));
+}
+
 void check_plate_file(const TargetChoice& c) {
   try {
     fem::read_plate_parameters(c.plate_file);

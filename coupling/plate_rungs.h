@@ -20,6 +20,9 @@ struct PlateFigures {
 PlateFigures plate_figures(const TargetChoice& choice);
 // The sides of the plate's free span [m]: its clamped window, or the whole plate.
 std::array<double, 2> plate_free_span(const TargetChoice& choice);
+// The full plate's degrees of freedom (Q2 hexahedra: three per node), from its parameters
+// alone, before anything is built.
+unsigned long plate_unknowns(const TargetChoice& choice);
 // Reads the choice's plate file; throws std::invalid_argument naming Target/Plate file.
 void check_plate_file(const TargetChoice& choice);
 // This process's MPI rank (0 without MPI).

@@ -1,5 +1,6 @@
 #include "dem/contact_search.h"
 
+#include "dem/stability.h"
 #include "dem/thread_team.h"
 
 #include <algorithm>
@@ -90,8 +91,7 @@ void NeighborList::build(const ParticleSet& p) {
     const double c[3] = {p.x[i], p.y[i], p.z[i]};
     for (int a = 0; a < 3; ++a) {
       if (!std::isfinite(c[a]))
-        throw std::runtime_error("NeighborList: particle " + std::to_string(i) +
-                                 " has a non-finite position");
+        throw Diverged("particle " + std::to_string(i) + " has a non-finite position");
       lo[a] = std::min(lo[a], c[a]);
       hi[a] = std::max(hi[a], c[a]);
     }

@@ -55,10 +55,18 @@ ParticleSet grid_of_grains(const GrainParameters& g, int n, double* side) {
   return p;
 }
 
+namespace {
+// A random close packing of the bag's grains, near the compacted cube's core.
+constexpr double packing_fraction = 0.62;
+} // namespace
+
 int grains_per_side_for(double radius, double e, double margin) {
-  // Spacing of a random packing near phi = 0.62 with unit mean radius.
-  const double spacing = std::cbrt(4.0 / 3.0 * M_PI / 0.62);
+  const double spacing = std::cbrt(4.0 / 3.0 * M_PI / packing_fraction);
   return static_cast<int>(std::ceil(2.0 * (radius + e + margin) / spacing)) + 1;
+}
+
+double expected_grains(double r) {
+  return packing_fraction * r * r * r; // (4/3 pi r^3) phi / (4/3 pi 1^3)
 }
 
 namespace {
@@ -111,6 +119,10 @@ CompactedCube compact(const GrainParameters& g, const CompactionParameters& c,
     }
   };
 
+  // The default step is stable for the paper's K = 1 (critical near 0.34); a contact's
+  // critical step shrinks as 1 / sqrt(K).
+  const double kmax = *std::max_element(p.stiffness.begin(), p.stiffness.end());
+  const double dt = c.dt / std::sqrt(std::max(1.0, kmax));
   double scale = 1.0;
   ForceTally t = sys.initialise_forces();
   external_forces(t);
@@ -121,17 +133,17 @@ CompactedCube compact(const GrainParameters& g, const CompactionParameters& c,
     // shrink when it is denser, and slow down as it gets close.
     const double mean = t.overlap_sum / static_cast<double>(std::max<std::size_t>(t.active, n));
     const double rate = c.max_growth_rate * std::clamp(1.0 - mean / c.target_overlap, -1.0, 1.0);
-    const double next = scale * (1.0 + rate * c.dt);
+    const double next = scale * (1.0 + rate * dt);
     if (next > scale)
       sys.neighbors.add_radius_growth(rmax0 * (next - scale));
     scale = next;
     for (std::size_t i = 0; i < n; ++i)
       p.radius[i] = r0[i] * scale;
 
-    sys.begin_step(c.dt);
+    sys.begin_step(dt);
     t = sys.compute_internal_forces();
     external_forces(t);
-    sys.end_step(c.dt);
+    sys.end_step(dt);
 
     if (step % 500 == 499) {
       const double per_contact = t.active ? t.overlap_sum / t.active : 0.0;

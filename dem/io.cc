@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -116,7 +117,12 @@ struct CsvReader {
   std::ifstream in;
   long line_no = 0;
 
-  explicit CsvReader(const std::string& p) : path(p), in(p) {
+  explicit CsvReader(const std::string& p) : path(p) {
+    // A device or a pipe would be read without end (/dev/zero, /dev/stdin).
+    std::error_code ec;
+    if (std::filesystem::exists(p, ec) && !std::filesystem::is_regular_file(p, ec))
+      throw InputError("'" + path + "' is not a regular file (allowed: a .csv file)");
+    in.open(p);
     if (!in)
       throw InputError("cannot open '" + path + "': " + std::strerror(errno));
   }

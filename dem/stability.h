@@ -7,9 +7,15 @@
 #include "dem/particles.h"
 
 #include <cstddef>
+#include <stdexcept>
 #include <string>
 
 namespace softimpact::dem {
+
+// A run whose state stopped being finite: the explicit step was past its stable range.
+struct Diverged : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 struct StabilityEstimate {
   double omega_max = 0;         // bound on the highest angular frequency

@@ -2,6 +2,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -249,29 +250,54 @@ void validate(const PlateParameters& p) {
     fail("Transient/Time step", p.time_step, "must be <= Transient/End time");
 }
 
-PlateParameters parse_plate_parameters(const std::string& prm_text) {
+namespace {
+
+// deal.II follows `include` lines by recursion (a file that includes itself overflows the
+// stack): a plate file has no use for them, so none is read.
+void refuse_includes(const std::string& text, const std::string& name) {
+  std::istringstream lines(text);
+  std::string line;
+  for (int n = 1; std::getline(lines, line); ++n) {
+    const std::size_t a = line.find_first_not_of(" \t");
+    if (a != std::string::npos && line.compare(a, 7, "include") == 0)
+      throw std::runtime_error(name + " line " + std::to_string(n) +
+                               ": 'include' is not read in a plate file (allowed: the "
+                               "plate's entries, docs/plate.md)");
+  }
+}
+
+PlateParameters parse_named(const std::string& prm_text, const std::string& name) {
+  refuse_includes(prm_text, name);
   ParameterHandler prm;
   declare(prm);
   try {
     prm.parse_input_from_string(prm_text);
   } catch (const std::exception& e) {
-    rethrow_clear(e, "(text)");
+    rethrow_clear(e, name);
   }
   return extract(prm);
 }
 
+} // namespace
+
+PlateParameters parse_plate_parameters(const std::string& prm_text) {
+  return parse_named(prm_text, "(text)");
+}
+
 PlateParameters read_plate_parameters(const std::string& prm_file) {
-  std::ifstream in(prm_file);
+  // A device or a pipe would be read without end; a plate file has a few hundred bytes.
+  std::error_code ec;
+  if (std::filesystem::exists(prm_file, ec) && !std::filesystem::is_regular_file(prm_file, ec))
+    throw std::runtime_error("'" + prm_file + "' is not a regular file (allowed: a .prm file)");
+  if (std::filesystem::exists(prm_file, ec) && std::filesystem::file_size(prm_file, ec) > (1 << 20))
+    throw std::runtime_error("'" + prm_file +
+                             "' is over 1 MiB (allowed: a .prm file of at most 1 MiB)");
+  std::ifstream in(prm_file, std::ios::binary);
   if (!in)
     throw std::runtime_error("Cannot open parameter file '" + prm_file + "'");
-  ParameterHandler prm;
-  declare(prm);
-  try {
-    prm.parse_input(prm_file);
-  } catch (const std::exception& e) {
-    rethrow_clear(e, "'" + prm_file + "'");
-  }
-  return extract(prm);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_named(text.str(), "'" + prm_file + "'");
 }
 
 std::string default_plate_parameters_text() {

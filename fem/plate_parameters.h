@@ -74,6 +74,8 @@ PlateParameters read_plate_parameters(const std::string& prm_file);
 PlateParameters parse_plate_parameters(const std::string& prm_text);
 // The documented defaults in .prm syntax.
 std::string default_plate_parameters_text();
+// The plate's unknowns on its Q2 mesh, counted from the parameters before anything is built.
+unsigned long degrees_of_freedom(const PlateParameters& p);
 // Cross-parameter checks (window inside plate, ...); throws std::runtime_error.
 void validate(const PlateParameters& p);
 

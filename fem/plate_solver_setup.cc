@@ -45,6 +45,20 @@ std::vector<double> window_steps(double length, double window, unsigned int n_wi
 
 } // namespace
 
+unsigned long degrees_of_freedom(const PlateParameters& p) {
+  unsigned long layers = p.layers_isotropic;
+  if (p.material == MaterialType::orthotropic)
+    layers = p.element_layers > 0
+                 ? p.element_layers
+                 : p.layers_per_group * group_plies(parse_layup(p.layup), p.thickness).size();
+  const bool window = p.support == SupportType::clamped_window;
+  const unsigned long nx =
+      window ? window_steps(p.length_x, p.window_x, p.cells_x).size() : p.cells_x;
+  const unsigned long ny =
+      window ? window_steps(p.length_y, p.window_y, p.cells_y).size() : p.cells_y;
+  return 3ul * (2 * nx + 1) * (2 * ny + 1) * (2 * layers + 1); // Q2: three per node
+}
+
 PlateSolver::PlateSolver(const PlateParameters& parameters, MPI_Comm communicator)
     : prm_(parameters), comm_(communicator), triangulation_(communicator),
       // Q2 with full 3x3x3 Gauss does not lock on thin plates (environment.md); its nodes are

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -64,6 +65,14 @@ std::string small_scene(const std::string& dir, const std::string& extra_run = "
 }
 
 } // namespace
+
+// A build without the plate (SOFTIMPACT_WITH_FEM=OFF, the sanitizer run) refuses plate
+// targets, which other tests check; these need them.
+#ifdef SOFTIMPACT_HAVE_PLATE
+#define NEEDS_THE_PLATE()
+#else
+#define NEEDS_THE_PLATE() GTEST_SKIP() << "this build has no deal.II plate"
+#endif
 
 TEST(Cli, UnknownEntryIsNamed) {
   const std::string d = temp_dir("unknown");
@@ -265,6 +274,7 @@ TEST(Cli, DeformableTargetWithoutUnitsIsRefusedBeforeAnyOutput) {
 }
 
 TEST(Cli, BadTargetChoicesAreNamed) {
+  NEEDS_THE_PLATE();
   const std::string d = temp_dir("target_bad");
   const std::string scene = write(d + "/s.prm", target_scene(d, "  set Type = spring mass\n"));
   auto r = softimpact("run " + scene + " --target wood");
@@ -389,6 +399,7 @@ TEST(Cli, HostileOutputPathRunsNothing) {
 }
 
 TEST(Cli, AutoPrintsItsCriteriaAndPicksTheRigidPlaneForASmallBag) {
+  NEEDS_THE_PLATE();
   // An R = 4 bag (about 1 g) on the default 4 mm coupon: a small-mass impact whose rigid-plane
   // error against the plate's point impedance is about 1 %, within a 5 % tolerance.
   const std::string d = temp_dir("target_auto");
@@ -406,6 +417,7 @@ TEST(Cli, AutoPrintsItsCriteriaAndPicksTheRigidPlaneForASmallBag) {
 }
 
 TEST(Cli, CoupledRunsEveryTargetSideBySideAndSummarisesInPhysicalUnits) {
+  NEEDS_THE_PLATE();
   // A small bag on a coarse aluminium coupon, so that every rung runs in seconds.
   const std::string d = temp_dir("coupled");
   const std::string plate =
@@ -506,6 +518,7 @@ std::vector<double> vtu_array(const std::string& path, const std::string& name) 
 } // namespace
 
 TEST(Cli, CoupledOverSeedsKeepsEachBagAndItsSerialRun) {
+  NEEDS_THE_PLATE();
   // Two bags of the small scene: each seed's outputs in its own folder, one ensemble row per
   // seed and target, and each row the same bits as that bag run alone with `run --seed`.
   const std::string d = temp_dir("coupled_seeds");
@@ -587,6 +600,86 @@ TEST(Cli, CoupledOverSeedsKeepsEachBagAndItsSerialRun) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("twice"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d + "/twice"));
+}
+
+// Values inside each entry's range that no machine here can hold: refused before any work,
+// naming the entry, the estimate and the limit (apps/resources.h); --no-limits runs anyway.
+TEST(Cli, ScenesThatCannotFitThisMachineAreRefusedBeforeAnyOutput) {
+  const std::string d = temp_dir("limits");
+  struct Case {
+    std::string scene, entry, resource;
+  };
+  // 1e8 grid cells of 8 bytes in each of the hundreds of windows the contact spans: hundreds
+  // of GB. A cube for a bag of radius 1000: about 1e9 grains of a few hundred bytes.
+  const std::vector<Case> cases = {
+      {"subsection Load map\n  set Cells per side = 10000\nend\n"
+       "subsection Run\n  set Force window = 0.1\nend\n",
+       "Load map/Cells per side = 10000", "of memory"},
+      {"subsection Impactor\n  set Radius = 1000\nend\n", "Impactor/Radius = 1000", "of memory"},
+  };
+  for (const Case& c : cases) {
+    const auto r = softimpact("run " + write(d + "/s.prm", c.scene) + " --out " + d + "/out");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find(c.entry), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(c.resource), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("--no-limits"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(d + "/out")) << r.output;
+  }
+  // The small scene takes seconds: more than a millionth of an hour, which --no-limits lifts.
+  const std::string small = write(d + "/small.prm", small_scene(d));
+  auto r = softimpact("run " + small + " --max-hours 1e-6");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("of wall time, and --max-hours allows"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/out"));
+  r = softimpact("run " + small + " --max-hours 1e-6 --no-limits");
+  EXPECT_EQ(r.code, 0) << r.output;
+  // A scene that includes a device, and an output path no file system takes.
+  r = softimpact("run " + write(d + "/z.prm", "include /dev/zero\n"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("/dev/zero' is not a regular file"), std::string::npos) << r.output;
+  r = softimpact("run " + small + " --out " + d + "/" + std::string(300, 'x'));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--out = "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("at most 255 per name"), std::string::npos) << r.output;
+}
+
+// A run writes into a stage beside its folder and takes the folder's place in one exchange
+// (apps/result_folder.h): killed at any instant, the folder is the previous result, whole;
+// the dead run's stage goes with the next run into the same place.
+TEST(Cli, AKilledRunLeavesThePreviousResultsWholeAndItsStageGoesNext) {
+  const std::string d = temp_dir("killed");
+  const std::string out = d + "/out";
+  auto r = softimpact("run " + write(d + "/s.prm", small_scene(d)) + " --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string before = bytes_of(out + "/summary.csv");
+  // A bag that never arrives: the step cap (a million steps) ends it, many seconds later.
+  const std::string slow = write(d + "/slow.prm", small_scene(d, "  set Impact speed = 0\n"
+                                                                 "  set Max steps = 1000000\n"));
+  r = run_shell(std::string(SOFTIMPACT_BIN) + " run " + slow + " --out " + out +
+                " > /dev/null 2>&1 & pid=$!; for i in $(seq 200); do ls -d " + out +
+                ".partial-* > /dev/null 2>&1 && break; sleep 0.1; done; sleep 0.3; "
+                "kill -9 $pid; wait $pid; echo killed");
+  ASSERT_NE(r.output.find("killed"), std::string::npos) << r.output;
+  std::vector<std::string> stages;
+  for (const auto& e : fs::directory_iterator(d))
+    if (e.path().filename().string().rfind("out.partial-", 0) == 0)
+      stages.push_back(e.path().string());
+  ASSERT_EQ(stages.size(), 1u) << "the killed run had not staged its folder";
+  EXPECT_EQ(bytes_of(out + "/summary.csv"), before);
+  EXPECT_TRUE(fs::exists(out + "/force.csv"));
+  r = softimpact("run " + d + "/s.prm --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(stages[0])) << "the dead run's stage stayed";
+  EXPECT_EQ(bytes_of(out + "/summary.csv").substr(0, 40), before.substr(0, 40));
+  // A folder of the user's own files is never replaced.
+  fs::create_directories(d + "/mine");
+  write(d + "/mine/thesis.tex", "mine");
+  r = softimpact("run " + d + "/s.prm --out " + d + "/mine");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("holds files that softimpact did not write"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(bytes_of(d + "/mine/thesis.tex"), "mine");
+  EXPECT_EQ(std::distance(fs::directory_iterator(d + "/mine"), fs::directory_iterator()), 1);
 }
 
 TEST(Cli, ADivergingRunIsAnErrorAndKeepsThePreviousResults) {
@@ -705,6 +798,7 @@ TEST(Cli, PaperOnTwoRanksGivesEachBagTheBitsOfTheSerialRun) {
 #endif
 
 TEST(Cli, BagWiderThanThePlatesWindowIsRefusedBeforeAnyOutput) {
+  NEEDS_THE_PLATE();
   // The R = 4 mm bag on a coupon whose clamped window is 8 x 5 mm: it would land on the clamp.
   const std::string d = temp_dir("wide_bag");
   const std::string plate =
@@ -725,6 +819,7 @@ TEST(Cli, BagWiderThanThePlatesWindowIsRefusedBeforeAnyOutput) {
 }
 
 TEST(Cli, PlateStepPastTheExplicitLimitNamesTheRateBeforeAnyOutput) {
+  NEEDS_THE_PLATE();
   // An explicit plate (forced by its file) stepped every 3 DEM steps of 0.1 us: past its
   // critical step, which the scene's rate and time step make.
   const std::string d = temp_dir("plate_step");

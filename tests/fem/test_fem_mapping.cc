@@ -6,8 +6,8 @@
 #include <cmath>
 #include <random>
 
-#include "fem/plate_solver.h"
 #include "fem/plate_model.h"
+#include "fem/plate_solver.h"
 #include "plate_test_util.h"
 
 using namespace softimpact::fem;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "fem/plate_model.h"
 #include "fem/plate_solver.h"
 #include "plate_test_util.h"
 
@@ -109,4 +110,24 @@ TEST(StaticPlate, NinetyDegreePlyIsTheMirrorImageOfZero) {
   }
   EXPECT_GT(w[0], 0.0);
   EXPECT_NEAR(w[1] / w[0], 1.0, 1e-9);
+}
+
+// The resource check counts the plate's unknowns before building it (apps/resources.h): the
+// count must be the built mesh's, for every way the parameters shape the mesh.
+TEST(PlateMesh, UnknownsCountedFromTheParametersAreTheBuiltMeshs) {
+  std::vector<PlateParameters> cases(5);
+  cases[0].support = SupportType::clamped_window; // the default coupon: rims around the window
+  cases[1].support = SupportType::clamped;
+  cases[2].element_layers = 0; // layers per ply group
+  cases[2].layup = "[0/90]_s";
+  cases[2].layers_per_group = 2;
+  cases[3].material = MaterialType::isotropic;
+  cases[3].layers_isotropic = 3;
+  cases[4].cells_x = 5;
+  cases[4].cells_y = 3;
+  cases[4].window_x = 0.05;
+  for (const PlateParameters& p : cases) {
+    PlateModel m(p);
+    EXPECT_EQ(degrees_of_freedom(p), m.degrees_of_freedom());
+  }
 }

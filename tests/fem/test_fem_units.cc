@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 
@@ -115,5 +116,20 @@ TEST(Parameters, BadValueNamesTheEntryValueAndRange) {
     FAIL();
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("Layup"), std::string::npos) << e.what();
+  }
+}
+
+// deal.II follows `include` lines by recursion: a plate file that includes itself overflowed
+// the stack, and /dev/zero was read without end. Both are refused with their name.
+TEST(Parameters, IncludesAndFilesThatAreNotFilesAreRefused) {
+  const std::string self = ::testing::TempDir() + "/softimpact_self_including_plate.prm";
+  std::ofstream(self) << "subsection Mesh\n  set Cells x = 4\nend\ninclude " << self << "\n";
+  for (const std::string& file : {self, std::string("/dev/zero"), std::string("/tmp")}) {
+    try {
+      read_plate_parameters(file);
+      ADD_FAILURE() << file << " was read";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
+    }
   }
 }

@@ -1,0 +1,97 @@
+#include "apps/result_folder.h"
+#include "apps/parameters.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <stdio.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace softimpact::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Whether `name` is `base` + tag + the pid of a process that no longer runs.
+bool dead_commands_folder(const std::string& name, const std::string& base,
+                          const std::string& tag) {
+  const std::string prefix = base + tag;
+  if (name.rfind(prefix, 0) != 0)
+    return false;
+  const std::string digits = name.substr(prefix.size());
+  if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos ||
+      digits.size() > 9)
+    return false;
+  const pid_t pid = static_cast<pid_t>(std::stol(digits));
+  return ::kill(pid, 0) != 0 && errno == ESRCH;
+}
+
+void remove_dead_stages(const fs::path& out) {
+  std::error_code ec;
+  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  const std::string base = out.filename().string();
+  for (const auto& e : fs::directory_iterator(parent, ec)) {
+    const std::string name = e.path().filename().string();
+    if (dead_commands_folder(name, base, ".partial-") || dead_commands_folder(name, base, ".old-"))
+      fs::remove_all(e.path(), ec);
+  }
+}
+
+bool replaceable(const fs::path& out) {
+  std::error_code ec;
+  return fs::is_empty(out, ec) || fs::exists(out / result_marker, ec);
+}
+
+} // namespace
+
+ResultFolder::ResultFolder(const std::string& out) : out_(out) {
+  fs::path o = fs::path(out).lexically_normal();
+  if (o.filename().empty())
+    o = o.parent_path(); // "results/" names "results"
+  out_ = o.string();
+  std::error_code ec;
+  if (fs::exists(o, ec) && !fs::is_directory(o, ec))
+    throw UsageError("the output '" + out_ + "' is a file (allowed: a directory)");
+  if (fs::is_directory(o, ec) && !replaceable(o))
+    throw UsageError("the output directory '" + out_ +
+                     "' holds files that softimpact did not "
+                     "write (allowed: a new or empty directory, or an earlier result, which "
+                     "the new one replaces)");
+  if (o.has_parent_path())
+    fs::create_directories(o.parent_path(), ec);
+  remove_dead_stages(o);
+  stage_ = out_ + ".partial-" + std::to_string(::getpid());
+  fs::remove_all(stage_, ec);
+  if (!fs::create_directory(stage_, ec))
+    throw UsageError("cannot create the output directory '" + stage_ + "': " + ec.message());
+  std::ofstream(stage_ + "/" + result_marker) << "written by softimpact\n";
+}
+
+ResultFolder::~ResultFolder() {
+  std::error_code ec;
+  if (!committed_)
+    fs::remove_all(stage_, ec);
+}
+
+void ResultFolder::commit() {
+  std::error_code ec;
+  if (fs::exists(out_, ec)) {
+    // One step: DIR is the old result or the new one at every instant.
+    if (::renameat2(AT_FDCWD, stage_.c_str(), AT_FDCWD, out_.c_str(), RENAME_EXCHANGE) != 0)
+      throw std::runtime_error("cannot move the result into '" + out_ +
+                               "': " + std::strerror(errno));
+    committed_ = true;
+    fs::remove_all(stage_, ec); // now the previous result
+    return;
+  }
+  fs::rename(stage_, out_);
+  committed_ = true;
+}
+
+} // namespace softimpact::app

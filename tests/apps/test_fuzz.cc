@@ -1,0 +1,432 @@
+// A seeded, bounded fuzzer of the scene file and the files it names (docs/reliability.md):
+// hundreds of mutated scenes on a tiny bag, each run as a user would run it. Every outcome must
+// be a finished run (exit 0, finite results) or a clean refusal (exit 2, or 3 for a run that
+// diverged) with a one-line message; never a signal, a hang, a library banner, a command run
+// from a value, or a file left behind by a failed run.
+//
+// SOFTIMPACT_FUZZ_SEED and SOFTIMPACT_FUZZ_CASES replay or extend a campaign.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdlib>
+#include <fcntl.h>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <random>
+#include <set>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Outcome {
+  int code = -1;  // exit code, or -1
+  int signal = 0; // the signal that ended it, or 0
+  bool hung = false;
+  std::string output;
+};
+
+// argv run in `cwd`, output to a file, killed after `limit` seconds.
+Outcome run_child(const std::vector<std::string>& args, const std::string& cwd, double limit) {
+  const std::string log = cwd + "/../child.log";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (::chdir(cwd.c_str()) != 0)
+      ::_exit(127);
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    std::vector<char*> argv;
+    for (const std::string& a : args)
+      argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  Outcome o;
+  int status = 0;
+  const auto start = std::chrono::steady_clock::now();
+  while (::waitpid(pid, &status, WNOHANG) == 0) {
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > limit) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      o.hung = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (WIFEXITED(status))
+    o.code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status) && !o.hung)
+    o.signal = WTERMSIG(status);
+  std::ifstream in(log, std::ios::binary);
+  o.output.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return o;
+}
+
+// Everything under dir, but the cube cache (a failed run may leave a valid cube there).
+std::set<std::string> listing(const fs::path& dir) {
+  std::set<std::string> out;
+  for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator();
+       ++it) {
+    const std::string rel = fs::relative(it->path(), dir).string();
+    if (rel.rfind("cache", 0) == 0) {
+      it.disable_recursion_pending();
+      continue;
+    }
+    out.insert(rel);
+  }
+  return out;
+}
+
+// The tiny scene: a bag of radius 2 (about 27 grains) from a 6^3 cube, no frames.
+const std::vector<std::pair<std::string, std::vector<std::pair<std::string, std::string>>>>
+    base_scene = {
+        {"Impactor", {{"Radius", "2"}, {"Seed", "7"}, {"Radius spread", "0.1"}}},
+        {"Compaction", {{"Grains per side", "6"}, {"Cache directory", "cache"}}},
+        {"Contact", {{"Damping ratio", "0.01"}, {"Stiffness", "1"}}},
+        {"Load map", {{"Rings", "0"}, {"Cell size", "2"}}},
+        {"Run",
+         {{"Output directory", "out"},
+          {"Snapshots", "false"},
+          {"Time step", "0.1"},
+          {"Impact speed", "0.02"},
+          {"Stop time after release", "100"}}},
+        {"Target", {{"Type", "rigid plane"}}},
+};
+
+// An entry a mutation may set, with its pattern as `softimpact parameters` prints it
+// ("[Double 0...0.99 (inclusive)]"), so that half the values fall inside its range and reach
+// the run, not just the parser.
+struct Entry {
+  std::string section, key, pattern;
+};
+
+std::vector<Entry> listed_entries(const std::string& listing) {
+  std::vector<Entry> out;
+  std::istringstream in(listing);
+  std::string line, section, pattern;
+  while (std::getline(in, line)) {
+    const std::size_t a = line.find_first_not_of(' ');
+    if (a == std::string::npos)
+      continue;
+    if (line.compare(a, 11, "subsection ") == 0)
+      section = line.substr(a + 11);
+    else if (line.compare(a, 11, "# allowed: ") == 0)
+      pattern = line.substr(a + 11);
+    else if (line.compare(a, 4, "set ") == 0)
+      out.push_back({section, line.substr(a + 4, line.find(" = ") - a - 4), pattern});
+  }
+  out.push_back({"Nowhere", "Radius", ""}); // no such section
+  out.push_back({"Run", "Tme step", ""});   // no such entry
+  return out;
+}
+
+const std::vector<std::string> values = {
+    "0",
+    "1",
+    "-1",
+    "2",
+    "0.5",
+    "3",
+    "7",
+    "10",
+    "100",
+    "1e3",
+    "1e6",
+    "1e9",
+    "2147483647",
+    "2147483648",
+    "99999999999999999999",
+    "1e308",
+    "-1e308",
+    "1e-300",
+    "nan",
+    "inf",
+    "-inf",
+    "",
+    "abc",
+    "1,2",
+    "0x10",
+    "1e",
+    "true",
+    "false",
+    "yes",
+    "0.0001",
+    "0.99",
+    "0.999999",
+    "rigid plane",
+    "spring mass",
+    "modal plate",
+    "plate",
+    "auto",
+    "out2",
+    "sub/dir",
+    "o'; touch pwned; '",
+    "$(touch pwned)",
+    "`touch pwned`",
+    "a\\",
+    "cache",
+    "bag/particles.csv",
+    "bag/joints.csv",
+    "bad.csv",
+    "plate.prm",
+    "badplate.prm",
+    "missing",
+    "/dev/zero",
+    ".",
+    "scene.prm",
+    std::string(3000, 'x'),
+    "\xff\xfe",
+    "1 # comment",
+};
+
+struct Fuzzer {
+  std::mt19937_64 rng;
+  explicit Fuzzer(std::uint64_t seed) : rng(seed) {}
+  std::size_t below(std::size_t n) {
+    return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng);
+  }
+  const std::string& any(const std::vector<std::string>& v) { return v[below(v.size())]; }
+
+  // Half the time a value inside the entry's pattern (log-uniform over its range, capped at
+  // 1e6), else one of the hostile values.
+  std::string value(const Entry& e) {
+    double lo = 0, hi = 0;
+    const bool whole = e.pattern.rfind("[Integer range ", 0) == 0;
+    const bool real = e.pattern.rfind("[Double ", 0) == 0;
+    if (below(2) == 0 && (whole || real)) {
+      std::istringstream range(e.pattern.substr(whole ? 15 : 8));
+      std::string l, h;
+      std::getline(range, l, '.');
+      range.ignore(2);
+      range >> h;
+      lo = std::atof(l.c_str());
+      hi = h.rfind("MAX", 0) == 0 ? 1e6 : std::min(1e6, std::atof(h.c_str()));
+      const double x =
+          lo <= 0
+              ? std::uniform_real_distribution<double>(0, 1)(rng) * std::min(hi, 10.0)
+              : std::exp(std::uniform_real_distribution<double>(std::log(lo), std::log(hi))(rng));
+      std::ostringstream o;
+      if (whole)
+        o << static_cast<long>(std::llround(x));
+      else
+        o << x;
+      return o.str();
+    }
+    if (below(2) == 0 && e.pattern.rfind("[Selection ", 0) == 0) {
+      std::vector<std::string> choices;
+      std::istringstream in(e.pattern.substr(11, e.pattern.size() - 13));
+      for (std::string c; std::getline(in, c, '|');)
+        choices.push_back(c);
+      return any(choices);
+    }
+    return any(values);
+  }
+
+  std::string prm_text(std::map<std::string, std::map<std::string, std::string>>& scene) {
+    std::ostringstream o;
+    for (const auto& [section, set] : scene) {
+      o << "subsection " << section << "\n";
+      for (const auto& [k, v] : set)
+        o << "  set " << k << " = " << v << "\n";
+      o << "end\n";
+    }
+    return o.str();
+  }
+
+  std::string json_text(std::map<std::string, std::map<std::string, std::string>>& scene) {
+    std::ostringstream o;
+    o << "{";
+    bool first_section = true;
+    for (const auto& [section, set] : scene) {
+      o << (first_section ? "" : ",") << "\n \"" << section << "\": {";
+      bool first = true;
+      for (const auto& [k, v] : set) {
+        o << (first ? "" : ", ") << "\"" << k << "\": ";
+        if (below(5) == 0)
+          o << v; // a bare value: a number, or broken JSON
+        else
+          o << "\"" << v << "\"";
+        first = false;
+      }
+      o << "}";
+      first_section = false;
+    }
+    o << "\n}\n";
+    return o.str();
+  }
+
+  // Damage to the text itself: a cut, a flipped byte, a dropped or repeated line, a stray
+  // line, deep nesting, an include.
+  void damage(std::string& t, bool json) {
+    switch (below(9)) {
+    case 0:
+      t.resize(below(t.size() + 1));
+      break;
+    case 1:
+      if (!t.empty())
+        t[below(t.size())] = static_cast<char>(below(256));
+      break;
+    case 2: {
+      const std::size_t a = t.find('\n', below(t.size()));
+      if (a != std::string::npos)
+        t.erase(a, t.find('\n', a + 1) - a);
+      break;
+    }
+    case 3: {
+      const std::size_t a = t.rfind('\n', below(t.size()));
+      const std::size_t b = t.find('\n', a + 1);
+      if (a != std::string::npos && b != std::string::npos)
+        t.insert(b, t.substr(a, b - a));
+      break;
+    }
+    case 4:
+      t.insert(t.rfind('\n', below(t.size())) + 1,
+               any({"end\n", "subsection Run\n", "set Time step\n", "set = 3\n",
+                    "subsection Run\n  subsection Deeper\n  end\nend\n"}));
+      break;
+    case 5:
+      if (json)
+        t = std::string(200, '[') + t;
+      else
+        t = "include " + any({"scene.prm", "missing.prm", "/dev/zero", "other.prm", "."}) + "\n" +
+            t;
+      break;
+    case 6:
+      t.insert(below(t.size() + 1), std::string(1, '\0'));
+      break;
+    case 7:
+      t += json ? "{" : "subsection Run\n";
+      break;
+    default:
+      for (char& c : t)
+        if (c == '\n' && below(8) == 0)
+          c = ' ';
+    }
+  }
+};
+
+// Data files the scene may name: the tiny bag (built by softimpact itself, which also fills
+// the cube cache), a damaged copy, and a plate, whole and damaged.
+void write_data_files(const std::string& d) {
+  std::ostringstream scene;
+  for (const auto& [section, set] : base_scene) {
+    scene << "subsection " << section << "\n";
+    for (const auto& [k, v] : set)
+      scene << "  set " << k << " = " << v << "\n";
+    scene << "end\n";
+  }
+  std::ofstream(d + "/tiny.prm") << scene.str();
+  const Outcome built = run_child({SOFTIMPACT_BIN, "build", "tiny.prm", "--out", "bag"}, d, 120);
+  ASSERT_EQ(built.code, 0) << built.output;
+  fs::remove(d + "/tiny.prm");
+  std::ifstream in(d + "/bag/particles.csv");
+  std::string bad((std::istreambuf_iterator<char>(in)), {});
+  bad.resize(bad.size() * 2 / 3); // a cut bag: a last line broken off
+  bad += ",nan,-1\n";
+  std::ofstream(d + "/bad.csv") << bad;
+  std::ofstream(d + "/plate.prm") << "subsection Material\n  set Type = isotropic\nend\n"
+                                     "subsection Mesh\n  set Cells x = 2\n  set Cells y = 2\nend\n";
+  std::ofstream(d + "/badplate.prm") << "subsection Mesh\n  set Cells x = -3\nend\ninclude "
+                                        "badplate.prm\n";
+  std::ofstream(d + "/other.prm") << "include scene.prm\n";
+}
+
+} // namespace
+
+TEST(Fuzz, MutatedScenesEndInAResultOrACleanRefusal) {
+  const char* seed_env = std::getenv("SOFTIMPACT_FUZZ_SEED");
+  const char* cases_env = std::getenv("SOFTIMPACT_FUZZ_CASES");
+  const std::uint64_t seed = seed_env ? std::strtoull(seed_env, nullptr, 10) : 20261216;
+  const int cases = cases_env ? std::atoi(cases_env) : 300;
+  const fs::path root = fs::path(::testing::TempDir()) / "softimpact_fuzz";
+  fs::remove_all(root);
+  const std::string box = (root / "box").string();
+  fs::create_directories(box);
+  write_data_files(box);
+  const Outcome listed = run_child({SOFTIMPACT_BIN, "parameters"}, box, 60);
+  ASSERT_EQ(listed.code, 0) << listed.output;
+  const std::vector<Entry> entries = listed_entries(listed.output);
+  ASSERT_GT(entries.size(), 30u) << listed.output;
+  Fuzzer fz(seed);
+  std::map<std::string, int> tally;
+  for (int c = 0; c < cases; ++c) {
+    std::map<std::string, std::map<std::string, std::string>> scene;
+    for (const auto& [section, set] : base_scene)
+      for (const auto& [k, v] : set)
+        scene[section][k] = v;
+    const std::size_t changes = 1 + fz.below(2);
+    for (std::size_t k = 0; k < changes; ++k) {
+      const Entry& e = entries[fz.below(entries.size())];
+      scene[e.section][e.key] = fz.value(e);
+    }
+    const bool json = fz.below(5) == 0;
+    std::string text = json ? fz.json_text(scene) : fz.prm_text(scene);
+    if (fz.below(3) == 0)
+      fz.damage(text, json);
+    const std::string name = json ? "scene.json" : "scene.prm";
+    const std::set<std::string> before = listing(box);
+    std::ofstream(box + "/" + name, std::ios::binary) << text;
+    const std::set<std::string> with_scene = listing(box);
+    const auto t0 = std::chrono::steady_clock::now();
+    const Outcome o = run_child({SOFTIMPACT_BIN, "run", name, "--max-hours", "0.003"}, box, 120);
+    const std::string where = "case " + std::to_string(c) +
+                              " (SOFTIMPACT_FUZZ_SEED=" + std::to_string(seed) + "), " + name +
+                              ":\n" + text + "\n--- output:\n" + o.output;
+    ASSERT_FALSE(o.hung) << "ran past 120 s: " << where;
+    ASSERT_EQ(o.signal, 0) << "ended by signal " << o.signal << ": " << where;
+    ASSERT_TRUE(o.code == 0 || o.code == 2 || o.code == 3) << "exit " << o.code << ": " << where;
+    EXPECT_FALSE(fs::exists(box + "/pwned")) << where;
+    EXPECT_EQ(o.output.find("Stacktrace"), std::string::npos) << where;
+    EXPECT_EQ(o.output.find("-------------"), std::string::npos) << where;
+    EXPECT_EQ(o.output.find("terminate called"), std::string::npos) << where;
+    if (std::getenv("SOFTIMPACT_FUZZ_VERBOSE"))
+      std::cout << c << " exit " << o.code << " after "
+                << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+                << " s: " << o.output.substr(0, 300) << "\n";
+    const std::set<std::string> after = listing(box);
+    if (o.code == 0) {
+      ++tally["0: ran"];
+      // Whatever folder it wrote holds a summary with finite numbers; then it goes.
+      for (const std::string& f : after)
+        if (!with_scene.count(f) && fs::path(f).filename() == "summary.csv") {
+          std::ifstream in(box + "/" + f);
+          const std::string s((std::istreambuf_iterator<char>(in)), {});
+          EXPECT_EQ(s.find("nan"), std::string::npos) << where;
+          EXPECT_EQ(s.find("inf"), std::string::npos) << where;
+        }
+    } else {
+      ++tally[std::to_string(o.code) + (o.code == 2 ? ": refused" : ": diverged")];
+      // One line from softimpact, and nothing left behind.
+      std::size_t lines = 0;
+      std::istringstream in(o.output);
+      for (std::string line; std::getline(in, line);)
+        lines += line.rfind("softimpact run:", 0) == 0;
+      EXPECT_EQ(lines, 1u) << where;
+      EXPECT_EQ(after, with_scene) << where;
+    }
+    // The box back to its first state for the next case.
+    for (const std::string& f : after)
+      if (!before.count(f) && fs::exists(box + "/" + f)) {
+        std::error_code ec;
+        fs::remove_all(box + "/" + f, ec);
+      }
+    fs::remove(box + "/" + name);
+  }
+  std::ostringstream summary;
+  for (const auto& [k, n] : tally)
+    summary << "  " << k << ": " << n;
+  std::cout << cases << " mutated scenes (seed " << seed << "):" << summary.str() << "\n";
+  EXPECT_GT(tally["0: ran"], cases / 20) << "the mutations refuse nearly everything";
+}
