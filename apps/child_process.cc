@@ -1,8 +1,10 @@
 #include "apps/child_process.h"
+#include "apps/stop_request.h"
 
 #include "coupling/job_ranks.h"
 
 #include <cerrno>
+#include <csignal>
 #include <cstdlib>
 #include <fcntl.h>
 #include <spawn.h>
@@ -53,9 +55,16 @@ int run_program(const std::vector<std::string>& argv, const std::string& working
   if (started != 0)
     return -1;
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
+  bool passed_on = false;
+  while (waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR)
       return -1;
+    if (stop_signal() && !passed_on) { // the child stops too, and cleans up after itself
+      ::kill(pid, stop_signal());
+      passed_on = true;
+    }
+  }
+  stop_if_asked();
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 

@@ -10,6 +10,7 @@
 #include "apps/resources.h"
 #include "apps/result_folder.h"
 #include "apps/statements.h"
+#include "apps/stop_request.h"
 #include "apps/study.h"
 #include "coupling/job_ranks.h"
 #include "coupling/model_ladder.h"
@@ -293,20 +294,25 @@ void run_children(const std::vector<std::string>& base, const std::vector<SeedRu
   ProgressLine line(ranks > 1 ? "coupled (rank 0's share)" : "coupled");
   std::mutex progress;
   std::size_t done = 0;
-  run_side_by_side(jobs, mine.size(), [&](std::size_t k) {
-    const std::size_t task = mine[k];
-    std::vector<std::string> argv = base;
-    argv.insert(argv.end(), {"--target", rungs[task / seeds.size()], "--out", dir_of(task)});
-    if (pass_seed)
-      argv.insert(argv.end(), {"--seed", std::to_string(seeds[task % seeds.size()].seed)});
-    status[k] = run_program(argv, "", false, dir_of(task) + ".log");
-    const std::lock_guard<std::mutex> lock(progress);
-    ++done;
-    if (rank == 0)
-      line.update(double(done) / mine.size(),
-                  std::to_string(done) + " of " + std::to_string(mine.size()) + " runs");
-  });
+  const std::vector<std::exception_ptr> errors =
+      run_side_by_side(jobs, mine.size(), [&](std::size_t k) {
+        const std::size_t task = mine[k];
+        std::vector<std::string> argv = base;
+        argv.insert(argv.end(), {"--target", rungs[task / seeds.size()], "--out", dir_of(task)});
+        if (pass_seed)
+          argv.insert(argv.end(), {"--seed", std::to_string(seeds[task % seeds.size()].seed)});
+        status[k] = run_program(argv, "", false, dir_of(task) + ".log");
+        const std::lock_guard<std::mutex> lock(progress);
+        ++done;
+        if (rank == 0)
+          line.update(double(done) / mine.size(),
+                      std::to_string(done) + " of " + std::to_string(mine.size()) + " runs");
+      });
   line.finish();
+  stop_if_asked(); // the children were stopped too, and removed their stages
+  for (const std::exception_ptr& e : errors)
+    if (e)
+      std::rethrow_exception(e);
   for (std::size_t k = 0; k < mine.size(); ++k)
     if (status[k] != 0) {
       const std::string m = "coupled: the " + rungs[mine[k] / seeds.size()] + " run (" +

@@ -66,8 +66,9 @@ void declare(ParameterHandler& prm) {
                     "mean overlap per contact at which the growth stops, in r_moy");
   prm.declare_entry("Damping ratio", num(d.compaction.alpha), Patterns::Double(0, 0.99),
                     "contact damping while compacting");
-  prm.declare_entry("Drag", num(d.compaction.drag), Patterns::Double(0, 10),
-                    "global viscous drag rate while compacting, in 1/T_c");
+  prm.declare_entry("Drag", num(d.compaction.drag), Patterns::Double(0, 2),
+                    "global viscous drag rate while compacting, in 1/T_c (above 2 the "
+                    "explicit compaction step diverged)");
   prm.declare_entry("Max steps", std::to_string(d.compaction.max_steps), Patterns::Integer(1),
                     "cap on the compaction steps");
   prm.declare_entry("Cache directory", "", Patterns::Anything(),

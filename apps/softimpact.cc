@@ -2,6 +2,7 @@
 // physics lives in dem/ and coupling/, the plate in fem/.
 #include "apps/commands.h"
 #include "apps/parameters.h"
+#include "apps/stop_request.h"
 #include "apps/study.h"
 #include "coupling/impact_run.h"
 #include "dem/io.h"
@@ -82,6 +83,7 @@ int main(int argc, char** argv) {
 #endif
   }
   const Args args(argv + 2, argv + argc);
+  catch_stop_signals();
   try {
     if (cmd == "paper")
       return paper_command(args);
@@ -104,6 +106,9 @@ int main(int argc, char** argv) {
               << "' (allowed: paper, run, coupled, build, sweep, bench, parameters, plate)\n"
               << usage;
     return 2;
+  } catch (const Stopped& e) {
+    std::cerr << "\nsoftimpact " << cmd << ": " << e.what() << "\n";
+    return 128 + e.signal;
   } catch (const UsageError& e) {
     std::cerr << "softimpact " << cmd << ": " << e.what() << "\n";
     return 2;

@@ -1,4 +1,5 @@
 #include "apps/study.h"
+#include "apps/stop_request.h"
 #include "dem/stability.h"
 
 #include "apps/snapshots.h"
@@ -201,6 +202,7 @@ dem::CompactedCube obtain_cube(const Scene& s, double largest_radius, bool verbo
     try {
       return dem::compact(s.grains, c, [&](long step, double) {
         // The run ends on convergence, typically within a fifth of the step cap.
+        stop_if_asked();
         line.update(std::min(0.99, step / (0.2 * c.max_steps)), "step " + std::to_string(step));
       });
     } catch (const dem::Diverged& e) {
@@ -374,12 +376,14 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
     run.set_load_map(&map);
 
   ProgressLine line(label);
-  if (files.progress)
-    run.set_progress([&](const coupling::Progress& p) {
-      std::ostringstream o;
-      o << "t = " << std::setprecision(5) << p.t << ", F = " << std::setprecision(3) << p.force;
-      line.update(std::min(0.99, p.step / p.expected_steps), o.str());
-    });
+  run.set_progress([&](const coupling::Progress& p) {
+    stop_if_asked(); // SIGINT, SIGTERM: between steps, through the stage's removal
+    if (!files.progress)
+      return;
+    std::ostringstream o;
+    o << "t = " << std::setprecision(5) << p.t << ", F = " << std::setprecision(3) << p.force;
+    line.update(std::min(0.99, p.step / p.expected_steps), o.str());
+  });
   coupling::ImpactResult r = [&] {
     try {
       return run.run();

@@ -184,7 +184,14 @@ int plate_command(int argc, char** argv) {
       return 0;
     }
     // Everything is checked before anything is written.
-    const PlateParameters p = read_plate_parameters(arg);
+    PlateParameters p;
+    try {
+      p = read_plate_parameters(arg);
+    } catch (const std::exception& e) { // bad input: exit 2, as the other commands
+      if (root)
+        std::cerr << "softimpact plate: " << e.what() << "\n";
+      return 2;
+    }
     PlateSolver plate(p, MPI_COMM_WORLD);
     if (root) {
       fs::create_directories(p.output_directory);

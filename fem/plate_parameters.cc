@@ -266,14 +266,17 @@ void refuse_includes(const std::string& text, const std::string& name) {
   }
 }
 
-PlateParameters parse_named(const std::string& prm_text, const std::string& name) {
-  refuse_includes(prm_text, name);
+// file: the name deal.II's messages give the text; where: how ours name it.
+PlateParameters parse_named(const std::string& prm_text, const std::string& file,
+                            const std::string& where) {
+  refuse_includes(prm_text, where);
   ParameterHandler prm;
   declare(prm);
   try {
-    prm.parse_input_from_string(prm_text);
+    std::istringstream in(prm_text);
+    prm.parse_input(in, file);
   } catch (const std::exception& e) {
-    rethrow_clear(e, name);
+    rethrow_clear(e, where);
   }
   return extract(prm);
 }
@@ -281,7 +284,7 @@ PlateParameters parse_named(const std::string& prm_text, const std::string& name
 } // namespace
 
 PlateParameters parse_plate_parameters(const std::string& prm_text) {
-  return parse_named(prm_text, "(text)");
+  return parse_named(prm_text, "text", "(text)");
 }
 
 PlateParameters read_plate_parameters(const std::string& prm_file) {
@@ -297,7 +300,7 @@ PlateParameters read_plate_parameters(const std::string& prm_file) {
     throw std::runtime_error("Cannot open parameter file '" + prm_file + "'");
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_named(text.str(), "'" + prm_file + "'");
+  return parse_named(text.str(), prm_file, "'" + prm_file + "'");
 }
 
 std::string default_plate_parameters_text() {

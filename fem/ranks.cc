@@ -2,6 +2,8 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <signal.h>
+
 namespace softimpact::fem {
 
 void ensure_mpi() {
@@ -13,8 +15,16 @@ void ensure_mpi() {
   static char name[] = "softimpact";
   static char* args[] = {name, nullptr};
   static char** argv = args;
+  // PETSc puts its own handlers on SIGINT and SIGTERM (an abort with a banner); the
+  // process's own (a clean stop, apps/stop_request.h) are put back.
+  struct sigaction interrupt {
+  }, terminate{};
+  sigaction(SIGINT, nullptr, &interrupt);
+  sigaction(SIGTERM, nullptr, &terminate);
   // Finalised at exit, after every plate (local objects) is gone.
   static dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  sigaction(SIGINT, &interrupt, nullptr);
+  sigaction(SIGTERM, &terminate, nullptr);
 }
 
 int process_rank() {

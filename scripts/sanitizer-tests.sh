@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 dir=${1:-build-asan}
 cmake -S . -B "$dir" -DSOFTIMPACT_SANITIZE=ON -DSOFTIMPACT_WITH_FEM=OFF \
-  -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  -DCMAKE_BUILD_TYPE=Release # optimised (the sanitizer option adds -g); deal.II takes Debug or Release only
 cmake --build "$dir" -j2
 # OpenMPI and PETSc keep their allocations to the end of the process: no leak detection.
 ASAN_OPTIONS=detect_leaks=0 ctest --test-dir "$dir" -L "dem|coupling|apps" --output-on-failure -j2

@@ -645,8 +645,9 @@ TEST(Cli, ScenesThatCannotFitThisMachineAreRefusedBeforeAnyOutput) {
 
 // A run writes into a stage beside its folder and takes the folder's place in one exchange
 // (apps/result_folder.h): killed at any instant, the folder is the previous result, whole;
-// the dead run's stage goes with the next run into the same place.
-TEST(Cli, AKilledRunLeavesThePreviousResultsWholeAndItsStageGoesNext) {
+// the dead run's stage goes with the next run into the same place; a stopped run (SIGTERM)
+// removes its own.
+TEST(Cli, AKilledOrStoppedRunLeavesThePreviousResultsWhole) {
   const std::string d = temp_dir("killed");
   const std::string out = d + "/out";
   auto r = softimpact("run " + write(d + "/s.prm", small_scene(d)) + " --out " + out);
@@ -680,6 +681,48 @@ TEST(Cli, AKilledRunLeavesThePreviousResultsWholeAndItsStageGoesNext) {
       << r.output;
   EXPECT_EQ(bytes_of(d + "/mine/thesis.tex"), "mine");
   EXPECT_EQ(std::distance(fs::directory_iterator(d + "/mine"), fs::directory_iterator()), 1);
+  // SIGTERM (and SIGINT) stop the run between steps: it removes its own stage, says so, and
+  // exits with 128 + the signal.
+  r = run_shell(std::string(SOFTIMPACT_BIN) + " run " + slow + " --out " + out + " > " + d +
+                "/term.log 2>&1 & pid=$!; for i in $(seq 200); do ls -d " + out +
+                ".partial-* > /dev/null 2>&1 && break; sleep 0.1; done; sleep 0.3; "
+                "kill -TERM $pid; wait $pid; echo \"exit $?\"; cat " +
+                d + "/term.log");
+  EXPECT_NE(r.output.find("exit 143"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("stopped by SIGTERM"), std::string::npos) << r.output;
+  for (const auto& e : fs::directory_iterator(d))
+    EXPECT_EQ(e.path().filename().string().rfind("out.partial-", 0), std::string::npos)
+        << e.path() << " stayed";
+  EXPECT_EQ(bytes_of(out + "/summary.csv").substr(0, 40), before.substr(0, 40));
+}
+
+// Two commands that find the same cube missing compact it side by side: each writes its own
+// temporary file and renames it, and compaction is deterministic, so both bags and the one
+// cached cube are the same bytes, and no temporary stays.
+TEST(Cli, TwoProcessesFillingOneCacheAtOnceGetTheSameCube) {
+  const std::string d = temp_dir("cache_race");
+  // A 14^3 cube: seconds of compaction, so that both surely find the cache empty.
+  const std::string scene =
+      write(d + "/s.prm", "subsection Impactor\n  set Radius = 4\nend\n"
+                          "subsection Compaction\n  set Grains per side = 14\n"
+                          "  set Cache directory = " +
+                              d + "/cache\nend\n");
+  const std::string build = std::string(SOFTIMPACT_BIN) + " build " + scene + " --out " + d;
+  const auto r = run_shell(build + "/a > " + d + "/a.log 2>&1 & pa=$!; " + build + "/b > " + d +
+                           "/b.log 2>&1 & pb=$!; wait $pa; echo \"a $?\"; wait $pb; echo \"b $?\"");
+  EXPECT_NE(r.output.find("a 0"), std::string::npos) << r.output << bytes_of(d + "/a.log");
+  EXPECT_NE(r.output.find("b 0"), std::string::npos) << r.output << bytes_of(d + "/b.log");
+  EXPECT_NE(bytes_of(d + "/a.log").find("compacting"), std::string::npos) << "a found it cached";
+  EXPECT_NE(bytes_of(d + "/b.log").find("compacting"), std::string::npos) << "b found it cached";
+  EXPECT_EQ(bytes_of(d + "/a/particles.csv"), bytes_of(d + "/b/particles.csv"));
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(d + "/cache"))
+    files.push_back(e.path().filename().string());
+  ASSERT_EQ(files.size(), 1u) << "a temporary stayed beside the cube";
+  const auto again = softimpact("build " + scene + " --out " + d + "/c");
+  ASSERT_EQ(again.code, 0) << again.output;
+  EXPECT_NE(again.output.find("from cache"), std::string::npos) << again.output;
+  EXPECT_EQ(bytes_of(d + "/c/particles.csv"), bytes_of(d + "/a/particles.csv"));
 }
 
 TEST(Cli, ADivergingRunIsAnErrorAndKeepsThePreviousResults) {

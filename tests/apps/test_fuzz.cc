@@ -109,8 +109,13 @@ const std::vector<std::pair<std::string, std::vector<std::pair<std::string, std:
 // ("[Double 0...0.99 (inclusive)]"), so that half the values fall inside its range and reach
 // the run, not just the parser.
 struct Entry {
-  std::string section, key, pattern;
+  std::string section, key, pattern, value;
 };
+
+std::string trimmed(const std::string& t) {
+  const std::size_t a = t.find_first_not_of(' '), b = t.find_last_not_of(' ');
+  return a == std::string::npos ? "" : t.substr(a, b - a + 1);
+}
 
 std::vector<Entry> listed_entries(const std::string& listing) {
   std::vector<Entry> out;
@@ -124,11 +129,13 @@ std::vector<Entry> listed_entries(const std::string& listing) {
       section = line.substr(a + 11);
     else if (line.compare(a, 11, "# allowed: ") == 0)
       pattern = line.substr(a + 11);
-    else if (line.compare(a, 4, "set ") == 0)
-      out.push_back({section, line.substr(a + 4, line.find(" = ") - a - 4), pattern});
+    else if (line.compare(a, 4, "set ") == 0 && line.find(" = ") != std::string::npos) {
+      const std::size_t eq = line.find(" = ");
+      out.push_back({section, trimmed(line.substr(a + 4, eq - a - 4)), pattern,
+                     trimmed(line.substr(eq + 3))});
+      pattern.clear();
+    }
   }
-  out.push_back({"Nowhere", "Radius", ""}); // no such section
-  out.push_back({"Run", "Tme step", ""});   // no such entry
   return out;
 }
 
@@ -191,6 +198,28 @@ const std::vector<std::string> values = {
     "1 # comment",
 };
 
+// A scene or plate file as sections of entries.
+using Sections = std::map<std::string, std::map<std::string, std::string>>;
+
+Sections tiny_scene() {
+  Sections s;
+  for (const auto& [section, set] : base_scene)
+    for (const auto& [k, v] : set)
+      s[section][k] = v;
+  return s;
+}
+
+std::string prm_text(const Sections& scene) {
+  std::ostringstream o;
+  for (const auto& [section, set] : scene) {
+    o << "subsection " << section << "\n";
+    for (const auto& [k, v] : set)
+      o << "  set " << k << " = " << v << "\n";
+    o << "end\n";
+  }
+  return o.str();
+}
+
 struct Fuzzer {
   std::mt19937_64 rng;
   explicit Fuzzer(std::uint64_t seed) : rng(seed) {}
@@ -200,8 +229,16 @@ struct Fuzzer {
   const std::string& any(const std::vector<std::string>& v) { return v[below(v.size())]; }
 
   // Half the time a value inside the entry's pattern (log-uniform over its range, capped at
-  // 1e6), else one of the hostile values.
+  // 1e6) or, without a pattern, its default scaled by up to 100 either way; else one of the
+  // hostile values.
   std::string value(const Entry& e) {
+    char* end = nullptr;
+    const double x0 = std::strtod(e.value.c_str(), &end);
+    if (e.pattern.empty() && !e.value.empty() && *end == '\0' && below(2) == 0) {
+      std::ostringstream o;
+      o << x0 * std::pow(10.0, std::uniform_real_distribution<double>(-2, 2)(rng));
+      return o.str();
+    }
     double lo = 0, hi = 0;
     const bool whole = e.pattern.rfind("[Integer range ", 0) == 0;
     const bool real = e.pattern.rfind("[Double ", 0) == 0;
@@ -234,18 +271,7 @@ struct Fuzzer {
     return any(values);
   }
 
-  std::string prm_text(std::map<std::string, std::map<std::string, std::string>>& scene) {
-    std::ostringstream o;
-    for (const auto& [section, set] : scene) {
-      o << "subsection " << section << "\n";
-      for (const auto& [k, v] : set)
-        o << "  set " << k << " = " << v << "\n";
-      o << "end\n";
-    }
-    return o.str();
-  }
-
-  std::string json_text(std::map<std::string, std::map<std::string, std::string>>& scene) {
+  std::string json_text(const Sections& scene) {
     std::ostringstream o;
     o << "{";
     bool first_section = true;
@@ -320,14 +346,7 @@ struct Fuzzer {
 // Data files the scene may name: the tiny bag (built by softimpact itself, which also fills
 // the cube cache), a damaged copy, and a plate, whole and damaged.
 void write_data_files(const std::string& d) {
-  std::ostringstream scene;
-  for (const auto& [section, set] : base_scene) {
-    scene << "subsection " << section << "\n";
-    for (const auto& [k, v] : set)
-      scene << "  set " << k << " = " << v << "\n";
-    scene << "end\n";
-  }
-  std::ofstream(d + "/tiny.prm") << scene.str();
+  std::ofstream(d + "/tiny.prm") << prm_text(tiny_scene());
   const Outcome built = run_child({SOFTIMPACT_BIN, "build", "tiny.prm", "--out", "bag"}, d, 120);
   ASSERT_EQ(built.code, 0) << built.output;
   fs::remove(d + "/tiny.prm");
@@ -357,33 +376,57 @@ TEST(Fuzz, MutatedScenesEndInAResultOrACleanRefusal) {
   write_data_files(box);
   const Outcome listed = run_child({SOFTIMPACT_BIN, "parameters"}, box, 60);
   ASSERT_EQ(listed.code, 0) << listed.output;
-  const std::vector<Entry> entries = listed_entries(listed.output);
+  std::vector<Entry> entries = listed_entries(listed.output);
   ASSERT_GT(entries.size(), 30u) << listed.output;
+  entries.push_back({"Nowhere", "Radius", "", ""}); // no such section
+  entries.push_back({"Run", "Tme step", "", ""});   // no such entry
+  // The plate's entries (none in a build without the plate).
+  const Outcome plate_listed = run_child({SOFTIMPACT_BIN, "plate", "--print-parameters"}, box, 60);
+  const std::vector<Entry> plate_entries =
+      plate_listed.code == 0 ? listed_entries(plate_listed.output) : std::vector<Entry>{};
   Fuzzer fz(seed);
   std::map<std::string, int> tally;
   for (int c = 0; c < cases; ++c) {
-    std::map<std::string, std::map<std::string, std::string>> scene;
-    for (const auto& [section, set] : base_scene)
-      for (const auto& [k, v] : set)
-        scene[section][k] = v;
+    Sections scene = tiny_scene();
     const std::size_t changes = 1 + fz.below(2);
     for (std::size_t k = 0; k < changes; ++k) {
       const Entry& e = entries[fz.below(entries.size())];
       scene[e.section][e.key] = fz.value(e);
     }
+    // One scene in five on a plate whose own file is mutated: a coarse aluminium coupon.
+    std::string plate_text;
+    if (!plate_entries.empty() && fz.below(5) == 0) {
+      scene["Units"] = {
+          {"Length", "0.001"}, {"Mass", "1.0471975511966e-05"}, {"Stiffness", "10471975.511966"}};
+      scene["Target"]["Type"] = fz.any({"spring mass", "modal plate", "plate", "auto"});
+      scene["Target"]["Plate file"] = "fuzzplate.prm";
+      Sections plate = {{"Material", {{"Type", "isotropic"}}},
+                        {"Mesh", {{"Cells x", "2"}, {"Cells y", "2"}}}};
+      const std::size_t plate_changes = 1 + fz.below(2);
+      for (std::size_t k = 0; k < plate_changes; ++k) {
+        const Entry& e = plate_entries[fz.below(plate_entries.size())];
+        plate[e.section][e.key] = fz.value(e);
+      }
+      plate_text = prm_text(plate);
+      if (fz.below(4) == 0)
+        fz.damage(plate_text, false);
+    }
     const bool json = fz.below(5) == 0;
-    std::string text = json ? fz.json_text(scene) : fz.prm_text(scene);
+    std::string text = json ? fz.json_text(scene) : prm_text(scene);
     if (fz.below(3) == 0)
       fz.damage(text, json);
     const std::string name = json ? "scene.json" : "scene.prm";
     const std::set<std::string> before = listing(box);
     std::ofstream(box + "/" + name, std::ios::binary) << text;
+    if (!plate_text.empty())
+      std::ofstream(box + "/fuzzplate.prm", std::ios::binary) << plate_text;
     const std::set<std::string> with_scene = listing(box);
     const auto t0 = std::chrono::steady_clock::now();
     const Outcome o = run_child({SOFTIMPACT_BIN, "run", name, "--max-hours", "0.003"}, box, 120);
-    const std::string where = "case " + std::to_string(c) +
-                              " (SOFTIMPACT_FUZZ_SEED=" + std::to_string(seed) + "), " + name +
-                              ":\n" + text + "\n--- output:\n" + o.output;
+    const std::string where =
+        "case " + std::to_string(c) + " (SOFTIMPACT_FUZZ_SEED=" + std::to_string(seed) + "), " +
+        name + ":\n" + text + (plate_text.empty() ? "" : "\n--- fuzzplate.prm:\n" + plate_text) +
+        "\n--- output:\n" + o.output;
     ASSERT_FALSE(o.hung) << "ran past 120 s: " << where;
     ASSERT_EQ(o.signal, 0) << "ended by signal " << o.signal << ": " << where;
     ASSERT_TRUE(o.code == 0 || o.code == 2 || o.code == 3) << "exit " << o.code << ": " << where;
@@ -423,6 +466,7 @@ TEST(Fuzz, MutatedScenesEndInAResultOrACleanRefusal) {
         fs::remove_all(box + "/" + f, ec);
       }
     fs::remove(box + "/" + name);
+    fs::remove(box + "/fuzzplate.prm");
   }
   std::ostringstream summary;
   for (const auto& [k, n] : tally)

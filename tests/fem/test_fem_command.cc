@@ -95,7 +95,7 @@ TEST(Command, BadParameterFailsBeforeWritingAnything) {
   const auto prm = write_prm("bad", std::string(small_ss_plate) +
                                         "subsection Transient\n set Pulse width = -1\nend\n");
   testing::internal::CaptureStderr();
-  EXPECT_EQ(run_plate(prm), 1);
+  EXPECT_EQ(run_plate(prm), 2);
   const std::string err = testing::internal::GetCapturedStderr();
   if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0) {
     EXPECT_NE(err.find("Pulse width"), std::string::npos) << err;

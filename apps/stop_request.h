@@ -1,0 +1,22 @@
+#pragma once
+// SIGINT and SIGTERM ask a command to stop. The handler only records the signal; the runs look
+// at it between steps (and a waiting parent passes it on to its child), then stop by throwing
+// Stopped, so that every result folder's stage is removed on the way out and the previous
+// result stays as it was.
+#include <stdexcept>
+
+namespace softimpact::app {
+
+struct Stopped : std::runtime_error {
+  explicit Stopped(int signal);
+  int signal;
+};
+
+// Installs the handlers (once, at the start of main).
+void catch_stop_signals();
+// The signal that asked to stop, or 0.
+int stop_signal();
+// Throws Stopped once a stop was asked for.
+void stop_if_asked();
+
+} // namespace softimpact::app
