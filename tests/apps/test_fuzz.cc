@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <mutex>
 #include <random>
 #include <set>
 #include <sstream>
@@ -38,7 +39,7 @@ struct Outcome {
 
 // argv run in `cwd`, output to a file, killed after `limit` seconds.
 Outcome run_child(const std::vector<std::string>& args, const std::string& cwd, double limit) {
-  const std::string log = cwd + "/../child.log";
+  const std::string log = cwd + ".child.log"; // beside the box: one per box
   const pid_t pid = ::fork();
   if (pid == 0) {
     if (::chdir(cwd.c_str()) != 0)
@@ -362,30 +363,17 @@ void write_data_files(const std::string& d) {
   std::ofstream(d + "/other.prm") << "include scene.prm\n";
 }
 
-} // namespace
+// One mutated scene (and plate file, if any), drawn before any runs so that a seed gives the
+// same scenes however many run at once.
+struct Case {
+  int index;
+  std::string name, text, plate_text;
+};
 
-TEST(Fuzz, MutatedScenesEndInAResultOrACleanRefusal) {
-  const char* seed_env = std::getenv("SOFTIMPACT_FUZZ_SEED");
-  const char* cases_env = std::getenv("SOFTIMPACT_FUZZ_CASES");
-  const std::uint64_t seed = seed_env ? std::strtoull(seed_env, nullptr, 10) : 20261216;
-  const int cases = cases_env ? std::atoi(cases_env) : 300;
-  const fs::path root = fs::path(::testing::TempDir()) / "softimpact_fuzz";
-  fs::remove_all(root);
-  const std::string box = (root / "box").string();
-  fs::create_directories(box);
-  write_data_files(box);
-  const Outcome listed = run_child({SOFTIMPACT_BIN, "parameters"}, box, 60);
-  ASSERT_EQ(listed.code, 0) << listed.output;
-  std::vector<Entry> entries = listed_entries(listed.output);
-  ASSERT_GT(entries.size(), 30u) << listed.output;
-  entries.push_back({"Nowhere", "Radius", "", ""}); // no such section
-  entries.push_back({"Run", "Tme step", "", ""});   // no such entry
-  // The plate's entries (none in a build without the plate).
-  const Outcome plate_listed = run_child({SOFTIMPACT_BIN, "plate", "--print-parameters"}, box, 60);
-  const std::vector<Entry> plate_entries =
-      plate_listed.code == 0 ? listed_entries(plate_listed.output) : std::vector<Entry>{};
+std::vector<Case> draw_cases(std::uint64_t seed, int cases, const std::vector<Entry>& entries,
+                             const std::vector<Entry>& plate_entries) {
   Fuzzer fz(seed);
-  std::map<std::string, int> tally;
+  std::vector<Case> out;
   for (int c = 0; c < cases; ++c) {
     Sections scene = tiny_scene();
     const std::size_t changes = 1 + fz.below(2);
@@ -415,59 +403,115 @@ TEST(Fuzz, MutatedScenesEndInAResultOrACleanRefusal) {
     std::string text = json ? fz.json_text(scene) : prm_text(scene);
     if (fz.below(3) == 0)
       fz.damage(text, json);
-    const std::string name = json ? "scene.json" : "scene.prm";
-    const std::set<std::string> before = listing(box);
-    std::ofstream(box + "/" + name, std::ios::binary) << text;
-    if (!plate_text.empty())
-      std::ofstream(box + "/fuzzplate.prm", std::ios::binary) << plate_text;
-    const std::set<std::string> with_scene = listing(box);
-    const auto t0 = std::chrono::steady_clock::now();
-    const Outcome o = run_child({SOFTIMPACT_BIN, "run", name, "--max-hours", "0.003"}, box, 120);
-    const std::string where =
-        "case " + std::to_string(c) + " (SOFTIMPACT_FUZZ_SEED=" + std::to_string(seed) + "), " +
-        name + ":\n" + text + (plate_text.empty() ? "" : "\n--- fuzzplate.prm:\n" + plate_text) +
-        "\n--- output:\n" + o.output;
-    ASSERT_FALSE(o.hung) << "ran past 120 s: " << where;
-    ASSERT_EQ(o.signal, 0) << "ended by signal " << o.signal << ": " << where;
-    ASSERT_TRUE(o.code == 0 || o.code == 2 || o.code == 3) << "exit " << o.code << ": " << where;
-    EXPECT_FALSE(fs::exists(box + "/pwned")) << where;
-    EXPECT_EQ(o.output.find("Stacktrace"), std::string::npos) << where;
-    EXPECT_EQ(o.output.find("-------------"), std::string::npos) << where;
-    EXPECT_EQ(o.output.find("terminate called"), std::string::npos) << where;
-    if (std::getenv("SOFTIMPACT_FUZZ_VERBOSE"))
-      std::cout << c << " exit " << o.code << " after "
-                << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
-                << " s: " << o.output.substr(0, 300) << "\n";
-    const std::set<std::string> after = listing(box);
-    if (o.code == 0) {
-      ++tally["0: ran"];
-      // Whatever folder it wrote holds a summary with finite numbers; then it goes.
-      for (const std::string& f : after)
-        if (!with_scene.count(f) && fs::path(f).filename() == "summary.csv") {
-          std::ifstream in(box + "/" + f);
-          const std::string s((std::istreambuf_iterator<char>(in)), {});
-          EXPECT_EQ(s.find("nan"), std::string::npos) << where;
-          EXPECT_EQ(s.find("inf"), std::string::npos) << where;
-        }
-    } else {
-      ++tally[std::to_string(o.code) + (o.code == 2 ? ": refused" : ": diverged")];
-      // One line from softimpact, and nothing left behind.
-      std::size_t lines = 0;
-      std::istringstream in(o.output);
-      for (std::string line; std::getline(in, line);)
-        lines += line.rfind("softimpact run:", 0) == 0;
-      EXPECT_EQ(lines, 1u) << where;
-      EXPECT_EQ(after, with_scene) << where;
-    }
-    // The box back to its first state for the next case.
-    for (const std::string& f : after)
-      if (!before.count(f) && fs::exists(box + "/" + f)) {
-        std::error_code ec;
-        fs::remove_all(box + "/" + f, ec);
-      }
-    fs::remove(box + "/" + name);
-    fs::remove(box + "/fuzzplate.prm");
+    out.push_back({c, json ? "scene.json" : "scene.prm", text, plate_text});
   }
+  return out;
+}
+
+// Runs one case in `box`, then puts the box back as it was. Returns what went wrong (empty
+// if nothing) and sets `kind` to the outcome.
+std::string try_case(const Case& k, const std::string& box, std::uint64_t seed, std::string& kind) {
+  const std::set<std::string> before = listing(box);
+  std::ofstream(box + "/" + k.name, std::ios::binary) << k.text;
+  if (!k.plate_text.empty())
+    std::ofstream(box + "/fuzzplate.prm", std::ios::binary) << k.plate_text;
+  const std::set<std::string> with_scene = listing(box);
+  const auto t0 = std::chrono::steady_clock::now();
+  const Outcome o = run_child({SOFTIMPACT_BIN, "run", k.name, "--max-hours", "0.003"}, box, 120);
+  const std::string where = "case " + std::to_string(k.index) +
+                            " (SOFTIMPACT_FUZZ_SEED=" + std::to_string(seed) + "), " + k.name +
+                            ":\n" + k.text +
+                            (k.plate_text.empty() ? "" : "\n--- fuzzplate.prm:\n" + k.plate_text) +
+                            "\n--- output:\n" + o.output;
+  if (std::getenv("SOFTIMPACT_FUZZ_VERBOSE"))
+    std::cout << k.index << " exit " << o.code << " after "
+              << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+              << " s: " << o.output.substr(0, 300) << "\n";
+  std::string wrong;
+  auto expect = [&](bool ok, const std::string& what) {
+    if (!ok && wrong.empty())
+      wrong = what + ": " + where;
+  };
+  expect(!o.hung, "ran past 120 s");
+  expect(o.signal == 0, "ended by signal " + std::to_string(o.signal));
+  expect(o.code == 0 || o.code == 2 || o.code == 3, "exit " + std::to_string(o.code));
+  expect(!fs::exists(box + "/pwned"), "a value ran a command");
+  for (const char* banner : {"Stacktrace", "-------------", "terminate called"})
+    expect(o.output.find(banner) == std::string::npos, std::string("printed '") + banner + "'");
+  const std::set<std::string> after = listing(box);
+  if (o.code == 0) {
+    kind = "0: ran";
+    // Whatever folder it wrote holds a summary with finite numbers; then it goes.
+    for (const std::string& f : after)
+      if (!with_scene.count(f) && fs::path(f).filename() == "summary.csv") {
+        std::ifstream in(box + "/" + f);
+        const std::string s((std::istreambuf_iterator<char>(in)), {});
+        expect(s.find("nan") == std::string::npos && s.find("inf") == std::string::npos,
+               "a result that is not finite");
+      }
+  } else {
+    kind = std::to_string(o.code) + (o.code == 2 ? ": refused" : ": diverged");
+    // One line from softimpact, and nothing left behind.
+    std::size_t lines = 0;
+    std::istringstream in(o.output);
+    for (std::string line; std::getline(in, line);)
+      lines += line.rfind("softimpact run:", 0) == 0;
+    expect(lines == 1, "not one line of message");
+    expect(after == with_scene, "a failed run left files behind");
+  }
+  for (const std::string& f : after)
+    if (!before.count(f) && fs::exists(box + "/" + f)) {
+      std::error_code ec;
+      fs::remove_all(box + "/" + f, ec);
+    }
+  return wrong;
+}
+
+} // namespace
+
+TEST(Fuzz, MutatedScenesEndInAResultOrACleanRefusal) {
+  const char* seed_env = std::getenv("SOFTIMPACT_FUZZ_SEED");
+  const char* cases_env = std::getenv("SOFTIMPACT_FUZZ_CASES");
+  const std::uint64_t seed = seed_env ? std::strtoull(seed_env, nullptr, 10) : 20261216;
+  const int cases = cases_env ? std::atoi(cases_env) : 300;
+  const fs::path root = fs::path(::testing::TempDir()) / "softimpact_fuzz";
+  fs::remove_all(root);
+  const std::string box = (root / "box0").string();
+  fs::create_directories(box);
+  write_data_files(box);
+  const Outcome listed = run_child({SOFTIMPACT_BIN, "parameters"}, box, 60);
+  ASSERT_EQ(listed.code, 0) << listed.output;
+  std::vector<Entry> entries = listed_entries(listed.output);
+  ASSERT_GT(entries.size(), 30u) << listed.output;
+  entries.push_back({"Nowhere", "Radius", "", ""}); // no such section
+  entries.push_back({"Run", "Tme step", "", ""});   // no such entry
+  // The plate's entries (none in a build without the plate).
+  const Outcome plate_listed = run_child({SOFTIMPACT_BIN, "plate", "--print-parameters"}, box, 60);
+  const std::vector<Entry> plate_entries =
+      plate_listed.code == 0 ? listed_entries(plate_listed.output) : std::vector<Entry>{};
+  const std::vector<Case> drawn = draw_cases(seed, cases, entries, plate_entries);
+  // Two at a time, each in a box of its own (a copy, cache and bag included): the time is
+  // mostly process start, which two cores halve.
+  const std::string box1 = (root / "box1").string();
+  fs::copy(box, box1, fs::copy_options::recursive);
+  std::map<std::string, int> tally;
+  std::vector<std::string> wrong;
+  std::mutex m;
+  auto work = [&](std::size_t first, const std::string& where) {
+    for (std::size_t k = first; k < drawn.size(); k += 2) {
+      std::string kind;
+      const std::string w = try_case(drawn[k], where, seed, kind);
+      const std::lock_guard<std::mutex> lock(m);
+      ++tally[kind];
+      if (!w.empty())
+        wrong.push_back(w);
+    }
+  };
+  std::thread second(work, 1, box1);
+  work(0, box);
+  second.join();
+  for (std::size_t k = 0; k < wrong.size() && k < 5; ++k)
+    ADD_FAILURE() << wrong[k];
   std::ostringstream summary;
   for (const auto& [k, n] : tally)
     summary << "  " << k << ": " << n;
