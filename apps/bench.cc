@@ -4,6 +4,7 @@
 #include "apps/child_process.h"
 #include "apps/commands.h"
 #include "apps/parameters.h"
+#include "apps/result_folder.h"
 #include "apps/study.h"
 #include "dem/contact_law.h"
 #include "dem/io.h"
@@ -254,6 +255,7 @@ int bench_command(const Args& args) {
   // Cubes compact with every thread asked for (their bits do not depend on it).
   base.threads = *std::max_element(threads.begin(), threads.end());
   make_directory(dir);
+  mark_as_result(dir); // written in place (its report names the LAMMPS logs by path)
   std::ostringstream md;
   md << std::setprecision(4);
   const double round_trip_start = line_round_trip_ns();

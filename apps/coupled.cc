@@ -510,8 +510,6 @@ void report_to_terminal(const std::vector<SeedRun>& seeds, bool ensemble, const 
                 "one run folder per target\n");
 }
 
-// The folder beside `out` where everything is made, with the scene's copy (the children read
-// it) and a folder per seed in an ensemble; made by rank 0, named to every rank.
 // Every (seed, rung) run and every cube to compact: what the command asks of the machine.
 std::vector<RunDemand> demand(const Scene& s, const std::vector<int>& seeds) {
   std::vector<RunDemand> d;
@@ -528,8 +526,9 @@ std::vector<RunDemand> demand(const Scene& s, const std::vector<int>& seeds) {
   return d;
 }
 
-// Rank 0 makes the result folder's stage (apps/result_folder.h), with the scene and the
-// seeds' folders; every rank gets its path.
+// Rank 0 makes the result folder's stage (apps/result_folder.h) beside `out`, with the
+// scene's copy (the children read it) and a folder per seed in an ensemble; every rank gets
+// its path.
 std::string make_stage(std::optional<ResultFolder>& folder, const std::string& out,
                        const std::string& scene_path, const std::vector<SeedRun>& seeds,
                        bool ensemble) {

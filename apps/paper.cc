@@ -411,8 +411,7 @@ int run_ensemble(const Scene& base, const std::vector<int>& tests, const std::ve
     if (rank != 0)
       return;
     make_directory(dir); // each seed's study a result folder of its own inside
-    dem::write_atomically(dir + "/" + result_marker,
-                          [](std::ostream& o) { o << "written by softimpact\n"; });
+    mark_as_result(dir);
     std::filesystem::remove(dir + "/ensemble.md");
     std::filesystem::remove(dir + "/ensemble.csv");
   };

@@ -1,5 +1,6 @@
 #include "apps/result_folder.h"
 #include "apps/parameters.h"
+#include "dem/io.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -50,19 +51,44 @@ bool replaceable(const fs::path& out) {
 
 } // namespace
 
-ResultFolder::ResultFolder(const std::string& out) : out_(out) {
+void check_output_directory(const std::string& dir, const std::string& named_by) {
+  auto refuse = [&](const std::string& why) {
+    throw UsageError(named_by + " = '" + dir.substr(0, 80) + (dir.size() > 80 ? "..." : "") + "' " +
+                     why);
+  };
+  if (dir.empty())
+    refuse("is empty (allowed: a directory path)");
+  if (dir.size() > 4000)
+    refuse("has " + std::to_string(dir.size()) + " bytes (allowed: a path of at most 4000)");
+  for (const fs::path& part : fs::path(dir))
+    if (part.string().size() > 255)
+      refuse("has a name of " + std::to_string(part.string().size()) +
+             " bytes (allowed: at most 255 per name)");
+  std::error_code ec;
+  fs::path p = fs::absolute(dir, ec);
+  if (fs::exists(p, ec) && !fs::is_directory(p, ec))
+    refuse("exists and is not a directory (allowed: a directory, or a path to make one)");
+  while (!fs::exists(p, ec) && p.has_parent_path() && p != p.parent_path())
+    p = p.parent_path();
+  if (!fs::is_directory(p, ec))
+    refuse("lies under " + p.string() + ", which is not a directory");
+  if (fs::is_directory(dir, ec) && !replaceable(dir))
+    refuse("holds files that softimpact did not write (allowed: a new or empty directory, or "
+           "an earlier result, which the new one replaces)");
+}
+
+void mark_as_result(const std::string& dir) {
+  dem::write_atomically(dir + "/" + result_marker,
+                        [](std::ostream& o) { o << "written by softimpact\n"; });
+}
+
+ResultFolder::ResultFolder(const std::string& out) {
   fs::path o = fs::path(out).lexically_normal();
   if (o.filename().empty())
     o = o.parent_path(); // "results/" names "results"
   out_ = o.string();
+  check_output_directory(out_, "the output directory");
   std::error_code ec;
-  if (fs::exists(o, ec) && !fs::is_directory(o, ec))
-    throw UsageError("the output '" + out_ + "' is a file (allowed: a directory)");
-  if (fs::is_directory(o, ec) && !replaceable(o))
-    throw UsageError("the output directory '" + out_ +
-                     "' holds files that softimpact did not "
-                     "write (allowed: a new or empty directory, or an earlier result, which "
-                     "the new one replaces)");
   if (o.has_parent_path())
     fs::create_directories(o.parent_path(), ec);
   remove_dead_stages(o);
@@ -70,7 +96,7 @@ ResultFolder::ResultFolder(const std::string& out) : out_(out) {
   fs::remove_all(stage_, ec);
   if (!fs::create_directory(stage_, ec))
     throw UsageError("cannot create the output directory '" + stage_ + "': " + ec.message());
-  std::ofstream(stage_ + "/" + result_marker) << "written by softimpact\n";
+  mark_as_result(stage_);
 }
 
 ResultFolder::~ResultFolder() {

@@ -29,5 +29,11 @@ private:
 
 // The file that marks a folder as a softimpact result (and so one a new result may replace).
 constexpr const char* result_marker = ".softimpact-result";
+void mark_as_result(const std::string& dir);
+
+// Refuses, before any work, an output path that cannot be made (empty, a name over 255
+// bytes, a file in its way) or that holds files softimpact did not write; named_by: "--out"
+// or "Run/Output directory".
+void check_output_directory(const std::string& dir, const std::string& named_by);
 
 } // namespace softimpact::app

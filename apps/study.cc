@@ -70,29 +70,6 @@ int cube_grains_per_side(const Scene& s, double largest_radius) {
   return dem::grains_per_side_for(std::max(largest_radius, 23.0), s.carve.shell_half_width);
 }
 
-void check_output_directory(const std::string& dir, const std::string& named_by) {
-  auto refuse = [&](const std::string& why) {
-    throw UsageError(named_by + " = '" + dir.substr(0, 80) + (dir.size() > 80 ? "..." : "") + "' " +
-                     why);
-  };
-  if (dir.empty())
-    refuse("is empty (allowed: a directory path)");
-  if (dir.size() > 4000)
-    refuse("has " + std::to_string(dir.size()) + " bytes (allowed: a path of at most 4000)");
-  for (const fs::path& part : fs::path(dir))
-    if (part.string().size() > 255)
-      refuse("has a name of " + std::to_string(part.string().size()) +
-             " bytes (allowed: at most 255 per name)");
-  std::error_code ec;
-  fs::path p = fs::absolute(dir, ec);
-  if (fs::exists(p, ec) && !fs::is_directory(p, ec))
-    refuse("exists and is not a directory (allowed: a directory, or a path to make one)");
-  while (!fs::exists(p, ec) && p.has_parent_path() && p != p.parent_path())
-    p = p.parent_path();
-  if (!fs::is_directory(p, ec))
-    refuse("lies under " + p.string() + ", which is not a directory");
-}
-
 void make_directory(const std::string& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -347,8 +324,7 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
       throw UsageError(e.what()); // a scene the run refuses: before any output
     }
   }();
-  // A run that fails leaves no folder it made (and no frames: Snapshots).
-  const bool fresh = (files.force || files.loads) && !std::filesystem::exists(dir);
+  // The folder is a result folder's stage (apps/result_folder.h), which a failure removes.
   if (files.force || files.loads)
     make_directory(dir);
   // The deflection under the impact point, at the target's steps (every 10 DEM steps at most).
@@ -388,10 +364,7 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
     try {
       return run.run();
     } catch (...) {
-      series.reset();
-      std::error_code ec;
-      if (fresh)
-        std::filesystem::remove(dir, ec); // only if empty: nothing else was written yet
+      series.reset(); // its frames go with it
       throw;
     }
   }();

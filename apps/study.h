@@ -89,9 +89,6 @@ void steps_per_window_or_throw(double window, double dt);
 std::string executable_dir();
 
 // Makes dir (and parents); throws UsageError naming it if impossible.
-// Refuses, before any work, an output path that cannot be made (empty, a name over 255
-// bytes, a file in its way); named_by: "--out" or "Run/Output directory".
-void check_output_directory(const std::string& dir, const std::string& named_by);
 void make_directory(const std::string& dir);
 
 // Runs the plotting script `name` (in share/softimpact next to the binary) with args; returns
