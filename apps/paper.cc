@@ -1,5 +1,6 @@
 // `softimpact paper`: the seven rigid-target runs of Table 1, their figures and a report that
 // checks the paper's seven statements (spec/model.md section 7) against our numbers.
+#include "apps/checkpoint.h"
 #include "apps/commands.h"
 #include "apps/parameters.h"
 #include "apps/resources.h"
@@ -124,8 +125,8 @@ struct Study {
   std::map<int, Shape> shapes;
 };
 
-Study run_study(const Scene& base, const std::vector<int>& tests, int jobs,
-                const std::string& out) {
+Study run_study(const Scene& base, const std::vector<int>& tests, int jobs, const std::string& out,
+                const Checkpoints& saves, const std::string& name) {
   ResultFolder folder(out); // the study replaces `out` once whole
   const std::string& dir = folder.path();
   const double t0 = wall_clock();
@@ -167,10 +168,18 @@ Study run_study(const Scene& base, const std::vector<int>& tests, int jobs,
       run_side_by_side(jobs, order.size(), [&](std::size_t k) {
         Job& j = work[order[k]];
         const std::string label = "test " + std::to_string(j.id);
-        j.row.result = run_impact(
-            j.scene, j.bag, dir,
-            RunFiles{true, true, "test" + std::to_string(j.id) + "_", /*progress=*/jobs == 1},
-            label);
+        const std::string prefix = "test" + std::to_string(j.id) + "_";
+        const std::string saved = name + "test" + std::to_string(j.id); // its checkpoints
+        if (saves.has(saved + ".done")) { // finished before the command was stopped
+          j.row.result = finished_run(saves, saved, dir);
+          return;
+        }
+        RunFiles files{true, true, prefix, /*progress=*/jobs == 1};
+        files.checkpoints = &saves;
+        files.checkpoint_name = saved;
+        j.row.result = run_impact(j.scene, j.bag, dir, files, label);
+        if (saves.on())
+          keep_finished_run(saves, saved, dir, prefix, j.row.result);
         if (jobs > 1) {
           std::lock_guard<std::mutex> lock(log);
           std::cerr << label << ": " << j.row.result.steps << " steps, "
@@ -404,7 +413,7 @@ int jobs_per_rank(int jobs, bool given) {
 // The studies of several bags, each rank's share of the seeds (every ranks-th from its rank),
 // then the ensemble from rank 0.
 int run_ensemble(const Scene& base, const std::vector<int>& tests, const std::vector<int>& seeds,
-                 int rank_jobs, const std::string& dir) {
+                 int rank_jobs, const std::string& dir, const Checkpoints& saves) {
   const int ranks = coupling::job_size(), rank = coupling::job_rank();
   // An ensemble of an earlier call must not outlive a failure of this one.
   auto clear_ensemble = [&] {
@@ -423,7 +432,8 @@ int run_ensemble(const Scene& base, const std::vector<int>& tests, const std::ve
       Scene s = base;
       s.grains.seed = static_cast<std::uint64_t>(seeds[k]);
       std::cerr << "seed " << seeds[k] << " (" << k + 1 << " of " << seeds.size() << ")\n";
-      const Study st = run_study(s, tests, rank_jobs, dir + "/seed" + std::to_string(seeds[k]));
+      const std::string seed = "seed" + std::to_string(seeds[k]);
+      const Study st = run_study(s, tests, rank_jobs, dir + "/" + seed, saves, seed + "_");
       mine += as_text(seed_measures(seeds[k], st));
     }
   };
@@ -447,15 +457,21 @@ int run_ensemble(const Scene& base, const std::vector<int>& tests, const std::ve
 
 } // namespace
 
-int paper_command(const Args& args) {
-  const Options o(args,
+int paper_command(const Args& given) {
+  // --resume OUT: the arguments it was started with (apps/checkpoint.h).
+  const CommandLine line =
+      command_line("paper", given, {"--threads", "--jobs", "--checkpoint-every", "--max-hours"},
+                   {"--no-limits"});
+  const Options o(line.args,
                   {"--out", "--tests", "--cache-dir", "--dt", "--threads", "--jobs", "--max-steps",
-                   "--target-overlap", "--stop-fraction", "--seeds", "--max-hours"},
+                   "--target-overlap", "--stop-fraction", "--seeds", "--max-hours",
+                   "--checkpoint-every"},
                   {"--repulsive-only", "--no-limits"}, 0);
   if (!o.has("--out"))
     throw UsageError("--out DIR is required (softimpact paper --out DIR)");
   const std::string dir = o.get("--out");
   check_output_directory(dir, "--out");
+  const Checkpoints saves(checkpoint_policy(o), "paper", dir, line, "", "");
   std::vector<int> tests = o.get_int_list("--tests", {1, 2, 3, 4, 5, 6, 7}, 1, 7);
   std::sort(tests.begin(), tests.end());
   tests.erase(std::unique(tests.begin(), tests.end()), tests.end());
@@ -495,13 +511,21 @@ int paper_command(const Args& args) {
                                        }),
                                        "paper");
   const int rank_jobs = jobs_per_rank(jobs, o.has("--jobs")); // collective: every rank asks
-  if (seeds.size() == 1) {
-    base.grains.seed = static_cast<std::uint64_t>(seeds.front());
-    if (coupling::job_rank() == 0) // one bag: one rank
-      run_study(base, tests, rank_jobs, dir);
-    return 0;
+  try {
+    if (seeds.size() == 1) {
+      base.grains.seed = static_cast<std::uint64_t>(seeds.front());
+      if (coupling::job_rank() == 0) // one bag: one rank
+        run_study(base, tests, rank_jobs, dir, saves, "");
+    } else {
+      run_ensemble(base, tests, seeds, rank_jobs, dir, saves);
+    }
+  } catch (const dem::Diverged&) {
+    saves.remove(); // it would diverge again
+    throw;
   }
-  return run_ensemble(base, tests, seeds, rank_jobs, dir);
+  if (coupling::job_rank() == 0)
+    saves.remove();
+  return 0;
 }
 
 } // namespace softimpact::app

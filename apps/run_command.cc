@@ -1,8 +1,10 @@
 // `softimpact run` and `softimpact build`: one scene from a parameter file.
+#include "apps/checkpoint.h"
 #include "apps/commands.h"
 #include "apps/parameters.h"
 #include "apps/resources.h"
 #include "apps/result_folder.h"
+#include "apps/scene_file.h"
 #include "apps/study.h"
 #include "coupling/job_ranks.h"
 #include "dem/io.h"
@@ -72,13 +74,18 @@ int build_command(const Args& args) {
   return 0;
 }
 
-int run_command(const Args& args) {
-  const Options o(
-      args, {"--out", "--cache-dir", "--threads", "--target", "--rate", "--seed", "--max-hours"},
-      {"--no-limits"}, 1);
+int run_command(const Args& given) {
+  // --resume OUT: the arguments it was started with (apps/checkpoint.h).
+  const CommandLine line = command_line(
+      "run", given, {"--threads", "--checkpoint-every", "--max-hours"}, {"--no-limits"});
+  const Options o(line.args,
+                  {"--out", "--cache-dir", "--threads", "--target", "--rate", "--seed",
+                   "--max-hours", "--checkpoint-every"},
+                  {"--no-limits"}, 1);
   if (o.positional().empty())
-    throw UsageError("run needs a parameter file (softimpact run FILE.prm)");
-  Scene s = read_scene(o.positional()[0]);
+    throw UsageError("run needs a parameter file (softimpact run FILE.prm), or --resume OUT");
+  const std::string scene_file = o.positional()[0];
+  Scene s = read_scene(scene_file);
   if (o.has("--cache-dir"))
     s.cache_directory = o.get("--cache-dir");
   s.threads = static_cast<int>(o.get_whole("--threads", s.threads, 1, 256));
@@ -97,6 +104,11 @@ int run_command(const Args& args) {
   const std::string dir = o.get("--out", s.output_directory);
   check_output_directory(dir, o.has("--out") ? "--out" : "Run/Output directory");
   check_scene_files(s);
+  const Checkpoints saves(checkpoint_policy(o), "run", dir, line, scene_file,
+                          line.resumed ? "" : scene_text(scene_file).text);
+  if (saves.on() && (s.target.type == "plate" || s.target.type == "auto"))
+    throw UsageError("--checkpoint-every: the plate's state cannot be saved yet (Target/Type = " +
+                     s.target.type + "; the rigid plane, spring mass and modal plate can)");
   std::vector<RunDemand> demand = cube_demand(s, s.carve.radius);
   demand.push_back(run_demand(s, true));
   check_fits_here(o, demand, 1, dir);
@@ -128,11 +140,19 @@ int run_command(const Args& args) {
                  bag.envelope_count,
                  bag.joints.size(),
                  {}};
-  row.result = run_impact(s, bag, stage, RunFiles{true, true, "", true, s.snapshots}, "impact");
+  RunFiles files{true, true, "", true, s.snapshots};
+  files.checkpoints = &saves;
+  try {
+    row.result = run_impact(s, bag, stage, files, "impact");
+  } catch (const dem::Diverged&) {
+    saves.remove(); // it would diverge again
+    throw;
+  }
   write_summary_csv(stage + "/summary.csv", {row});
   write_energy_csv(stage + "/energy.csv", row.result);
   run_plot("plot_loads.py", {stage + "/rings.csv", stage + "/loads.png", "scene"});
   folder->commit();
+  saves.remove();
   print_summary(row, s.units);
   std::cout << "wrote " << dir << "/summary.csv, force.csv, energy.csv, rings.csv, grid.csv, "
             << (s.target.type == "rigid plane" ? "" : "deflection.csv, target.csv, ") << "loads.png"

@@ -21,9 +21,9 @@ std::string numbered(const std::string& stem, std::size_t k) {
 } // namespace
 
 Snapshots::Snapshots(const std::string& dir, const Scene& s, coupling::ElasticTarget* target,
-                     bool writer)
-    : dir_(dir), frames_(dir + "/vtk.partial"), target_(target), writer_(writer), time_unit_(1),
-      window_(s.impact.window) {
+                     bool writer, const std::string& frames)
+    : dir_(dir), frames_(frames.empty() ? dir + "/vtk.partial" : frames), target_(target),
+      writer_(writer), time_unit_(1), window_(s.impact.window), owns_frames_(frames.empty()) {
   if (s.units.active()) {
     frame_.length = s.units.length;
     frame_.velocity = s.units.velocity();
@@ -37,15 +37,35 @@ Snapshots::Snapshots(const std::string& dir, const Scene& s, coupling::ElasticTa
   }
   if (writer_) {
     std::error_code ec;
-    std::filesystem::remove_all(frames_, ec); // a killed run's
+    if (owns_frames_)
+      std::filesystem::remove_all(frames_, ec); // a killed run's
     make_directory(frames_);
   }
 }
 
 Snapshots::~Snapshots() {
   std::error_code ec;
-  if (writer_ && !finished_)
+  if (writer_ && !finished_ && owns_frames_)
     std::filesystem::remove_all(frames_, ec);
+}
+
+void Snapshots::save_state(dem::StateWriter& w) const {
+  w.section("snapshots");
+  w.put(times_);
+  w.put<std::uint64_t>(target_files_.size());
+  for (const std::string& f : target_files_)
+    w.put(f);
+}
+
+void Snapshots::restore_state(dem::StateReader& r) {
+  r.section("snapshots");
+  r.get(times_);
+  const auto n = r.get<std::uint64_t>();
+  if (n != times_.size())
+    throw dem::StateError("the state's snapshots do not hold together");
+  target_files_.assign(n, "");
+  for (std::string& f : target_files_)
+    r.get(f);
 }
 
 void Snapshots::take(std::size_t k, double t, const dem::DemSystem& sys) {
@@ -68,7 +88,11 @@ void Snapshots::finish(const coupling::LoadMap& map) {
   namespace fs = std::filesystem;
   fs::remove(dir_ + "/impact.pvd");
   fs::remove_all(dir_ + "/vtk");
-  fs::rename(frames_, dir_ + "/vtk");
+  if (owns_frames_)
+    fs::rename(frames_, dir_ + "/vtk");
+  else // a checkpoint's frames stay there until the command has its result
+    fs::copy(frames_, dir_ + "/vtk",
+             fs::copy_options::recursive | fs::copy_options::create_hard_links);
   finished_ = true;
   dem::write_atomically(dir_ + "/impact.pvd", [&](std::ostream& o) {
     o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"

@@ -18,7 +18,13 @@ class Snapshots {
 public:
   // dir: the run's folder (impact.pvd, vtk/); plate: the deformable target, or null; writer:
   // whether this process writes files (rank 0; every rank takes part in the plate's).
-  Snapshots(const std::string& dir, const Scene& s, coupling::ElasticTarget* target, bool writer);
+  // frames: where the frames wait for finish() (empty: dir/vtk.partial, which a failure
+  // removes; a checkpoint's folder keeps them instead, for the run it resumes).
+  Snapshots(const std::string& dir, const Scene& s, coupling::ElasticTarget* target, bool writer,
+            const std::string& frames = "");
+  // The frames taken so far, for checkpoints (their files stay where they were written).
+  void save_state(dem::StateWriter& w) const;
+  void restore_state(dem::StateReader& r);
   // At the end of window k, with the DEM's state of now (t: the window's end, in T_c).
   void take(std::size_t k, double t, const dem::DemSystem& sys);
   // After the run: each window's load grid, then the frames replace the folder's vtk/ and
@@ -37,7 +43,7 @@ private:
   double time_unit_, window_;
   std::vector<double> times_;             // window ends, in the files' time unit
   std::vector<std::string> target_files_; // the body's file per window (empty: none)
-  bool finished_ = false;
+  bool finished_ = false, owns_frames_ = true;
 };
 
 } // namespace softimpact::app

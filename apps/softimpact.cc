@@ -8,13 +8,23 @@
 #include "dem/io.h"
 
 #ifdef SOFTIMPACT_HAVE_FEM
+#include "fem/library_messages.h"
 #include "fem/plate_command.h"
 #endif
 
 #include <cstring>
 #include <iostream>
+#include <string>
 
 namespace {
+
+std::string plain(const char* what) {
+#ifdef SOFTIMPACT_HAVE_FEM
+  return softimpact::fem::one_line(what);
+#else
+  return what;
+#endif
+}
 
 const char* usage =
     "usage: softimpact COMMAND [options]\n"
@@ -61,7 +71,10 @@ const char* usage =
     "Every DEM command also takes --threads N (default 1; use 2 on a quiet 2-core machine);\n"
     "the results are the same bits for any N. paper, run, coupled and build refuse before\n"
     "any work what surely exceeds this machine's memory or disk, or --max-hours H (default\n"
-    "48), naming the entry; --no-limits runs anyway.\n";
+    "48), naming the entry; --no-limits runs anyway. run (any target but the plate) and paper\n"
+    "take --checkpoint-every N (steps) or Ns (wall seconds): the state is saved in\n"
+    "DIR.checkpoint; after a kill or a stop (SIGINT, SIGTERM save it too), `softimpact run\n"
+    "--resume DIR` (or paper --resume DIR) continues to the same results, bit for bit.\n";
 
 } // namespace
 
@@ -122,7 +135,8 @@ int main(int argc, char** argv) {
     std::cerr << "softimpact " << cmd << ": " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "softimpact " << cmd << ": error: " << e.what() << "\n";
+    // The last resort: a library's exception (deal.II's banner and stack trace) on one line.
+    std::cerr << "softimpact " << cmd << ": error: " << plain(e.what()) << "\n";
     return 1;
   }
 }

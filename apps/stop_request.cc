@@ -16,9 +16,9 @@ extern "C" void record_stop(int signal) {
 
 } // namespace
 
-Stopped::Stopped(int s)
+Stopped::Stopped(int s, const std::string& note)
     : std::runtime_error(std::string("stopped by ") + (s == SIGINT ? "SIGINT" : "SIGTERM") +
-                         "; the output directory keeps its previous result"),
+                         "; the output directory keeps its previous result" + note),
       signal(s) {}
 
 void catch_stop_signals() {

@@ -4,11 +4,13 @@
 // Stopped, so that every result folder's stage is removed on the way out and the previous
 // result stays as it was.
 #include <stdexcept>
+#include <string>
 
 namespace softimpact::app {
 
 struct Stopped : std::runtime_error {
-  explicit Stopped(int signal);
+  // note: what else was kept (a checkpoint), for the message.
+  explicit Stopped(int signal, const std::string& note = "");
   int signal;
 };
 

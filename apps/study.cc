@@ -10,9 +10,11 @@
 #include "dem/io.h"
 #include "dem/system.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -300,6 +302,73 @@ void print_summary(const SummaryRow& w, const PhysicalScales& u) {
   std::cout << o.str();
 }
 
+namespace {
+
+// A run's checkpoints: its state (the run's and its frames') saved when due and when asked to
+// stop, and restored when the command resumes; stops between steps.
+class RunSaver {
+public:
+  // deflection: the samples of the deflection under the impact point so far.
+  RunSaver(const Checkpoints* saves, const std::string& name, coupling::ImpactRun& run,
+           Snapshots* series, std::vector<std::array<double, 2>>& deflection)
+      : saves_(saves), file_(name + ".state"), run_(run), series_(series), deflection_(deflection),
+        clock_(saves ? saves->policy() : CheckpointPolicy{}) {
+    if (const char* k = std::getenv("SOFTIMPACT_TEST_KILL_AT_STEP"))
+      kill_at_ = std::atol(k);
+    if (saves_ && saves_->has(file_))
+      restore();
+  }
+
+  void between_steps(long n) {
+    const int stop = stop_signal(); // SIGINT, SIGTERM: through the stage's removal
+    if (saves_ && (stop || clock_.due(n)))
+      save();
+    if (stop)
+      throw Stopped(stop,
+                    saves_ ? "; its state is saved: continue with `" + saves_->resume_hint() + "`"
+                           : "");
+    if (n == kill_at_) // a test's SIGKILL at a known step
+      std::raise(SIGKILL);
+  }
+
+private:
+  void save() const {
+    dem::StateWriter w;
+    run_.save_state(w);
+    w.put(deflection_);
+    w.put<std::uint8_t>(series_ != nullptr);
+    if (series_)
+      series_->save_state(w);
+    saves_->save(file_, w.bytes());
+  }
+  void restore() {
+    const std::string bytes = saves_->load(file_);
+    try {
+      dem::StateReader r(bytes);
+      run_.restore_state(r);
+      r.get(deflection_);
+      if ((r.get<std::uint8_t>() != 0) != (series_ != nullptr))
+        throw dem::StateError("it was saved with Run/Snapshots set otherwise");
+      if (series_)
+        series_->restore_state(r);
+      if (!r.at_end())
+        throw dem::StateError("it runs on past its end");
+    } catch (const dem::StateError& e) {
+      throw UsageError("the checkpoint file '" + saves_->path(file_) +
+                       "' does not continue this run: " + e.what());
+    }
+  }
+  const Checkpoints* saves_;
+  std::string file_;
+  coupling::ImpactRun& run_;
+  Snapshots* series_;
+  std::vector<std::array<double, 2>>& deflection_;
+  SaveClock clock_;
+  long kill_at_ = -1;
+};
+
+} // namespace
+
 coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, const std::string& dir,
                                   const RunFiles& files, const std::string& label) {
   dem::DemSystem sys;
@@ -329,9 +398,17 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
     make_directory(dir);
   // The deflection under the impact point, at the target's steps (every 10 DEM steps at most).
   std::vector<std::array<double, 2>> deflection;
+  const Checkpoints* saves =
+      files.checkpoints && files.checkpoints->on() ? files.checkpoints : nullptr;
+  if (saves && !run.can_checkpoint())
+    throw UsageError("--checkpoint-every: the target '" + target->target().name() +
+                     "' cannot save its state yet (the rigid plane, the spring mass and the "
+                     "modal plate can)");
   std::unique_ptr<Snapshots> series;
   if (files.snapshots)
-    series = std::make_unique<Snapshots>(dir, s, target->elastic(), files.writer);
+    series = std::make_unique<Snapshots>(dir, s, target->elastic(), files.writer,
+                                         saves ? saves->path(files.checkpoint_name + ".vtk")
+                                               : std::string());
   if (files.progress && s.target.type != "rigid plane")
     std::cout << "target: " << target->describe() << "\n";
   coupling::ElasticTarget* e = target->elastic();
@@ -351,9 +428,11 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
   if (files.loads)
     run.set_load_map(&map);
 
+  RunSaver saver(saves, files.checkpoint_name, run, series.get(), deflection);
+  run.set_between_steps([&](long n) { saver.between_steps(n); });
+
   ProgressLine line(label);
   run.set_progress([&](const coupling::Progress& p) {
-    stop_if_asked(); // SIGINT, SIGTERM: between steps, through the stage's removal
     if (!files.progress)
       return;
     std::ostringstream o;
@@ -396,6 +475,47 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
                           [&](std::ostream& o) { map.write_grid_csv(o); });
   }
   return r;
+}
+
+void keep_finished_run(const Checkpoints& saves, const std::string& name, const std::string& dir,
+                       const std::string& prefix, const coupling::ImpactResult& r) {
+  dem::StateWriter w;
+  coupling::save_result(w, r);
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_regular_file() && e.path().filename().string().rfind(prefix, 0) == 0)
+      files.push_back(e.path().filename().string());
+  std::sort(files.begin(), files.end());
+  w.put<std::uint64_t>(files.size());
+  for (const std::string& f : files) {
+    std::ifstream in(dir + "/" + f, std::ios::binary);
+    w.put(f);
+    w.put(std::string{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()});
+  }
+  saves.save(name + ".done", w.bytes());
+  saves.drop(name + ".state");
+}
+
+coupling::ImpactResult finished_run(const Checkpoints& saves, const std::string& name,
+                                    const std::string& dir) {
+  const std::string bytes = saves.load(name + ".done");
+  try {
+    dem::StateReader r(bytes);
+    coupling::ImpactResult result = coupling::restore_result(r);
+    const auto files = r.get<std::uint64_t>();
+    for (std::uint64_t k = 0; k < files; ++k) {
+      std::string file, text;
+      r.get(file);
+      r.get(text);
+      if (file.empty() || file.find('/') != std::string::npos || file[0] == '.')
+        throw dem::StateError("it names a file '" + file + "' outside its folder");
+      dem::write_atomically(dir + "/" + file, [&](std::ostream& o) { o << text; });
+    }
+    return result;
+  } catch (const dem::StateError& e) {
+    throw UsageError("the checkpoint file '" + saves.path(name + ".done") +
+                     "' does not read: " + e.what());
+  }
 }
 
 std::string executable_dir() {

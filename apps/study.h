@@ -1,6 +1,7 @@
 #pragma once
 // What the commands share: the compacted cube (cached on disk), bags, one impact run with its
 // files, and a progress line for terminals.
+#include "apps/checkpoint.h"
 #include "apps/parameters.h"
 #include "coupling/impact_run.h"
 #include "dem/impactor_builder.h"
@@ -48,12 +49,23 @@ struct RunFiles {
   // The ParaView time series (apps/snapshots.h), when the scene asks for it (Run/Snapshots);
   // writer false: this process only takes part in the plate's (MPI ranks other than 0).
   bool snapshots = false, writer = true;
+  // Checkpoints (apps/checkpoint.h), null or off: none; the run's state is saved as
+  // checkpoint_name.state (and restored from it when the command resumes).
+  const Checkpoints* checkpoints = nullptr;
+  std::string checkpoint_name = "run";
 };
 
 // Runs the scene's impact with its bag; writes <prefix>force.csv, <prefix>rings.csv,
 // <prefix>grid.csv into dir (each written whole or not at all).
 coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, const std::string& dir,
                                   const RunFiles& files, const std::string& label);
+
+// A study's finished run in its checkpoints: its result and the files run_impact wrote with
+// `prefix` in dir, kept as `name`.done; and back, the files written into dir again.
+void keep_finished_run(const Checkpoints& saves, const std::string& name, const std::string& dir,
+                       const std::string& prefix, const coupling::ImpactResult& r);
+coupling::ImpactResult finished_run(const Checkpoints& saves, const std::string& name,
+                                    const std::string& dir);
 
 void write_force_csv(const std::string& path, const coupling::ImpactResult& r);
 // energy.csv: the ledger samples.

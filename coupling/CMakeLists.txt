@@ -1,6 +1,6 @@
 # The coupling layer: the target interface, the rigid plane, the impact run and the load map.
 # Plain C++ like dem/; the deal.II plate adapter joins when fem/ offers it.
-add_library(softimpact_coupling STATIC rigid_plane.cc load_map.cc impact_run.cc physical_scales.cc
+add_library(softimpact_coupling STATIC rigid_plane.cc load_map.cc impact_run.cc run_state.cc physical_scales.cc
             interface_mesh.cc spring_mass.cc modal_plate.cc elastic_target.cc model_ladder.cc)
 target_link_libraries(softimpact_coupling PUBLIC softimpact_dem)
 target_compile_options(softimpact_coupling PRIVATE ${SOFTIMPACT_WARNINGS})

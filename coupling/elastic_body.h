@@ -4,6 +4,7 @@
 // face's nodes. SI units; the face's coordinates are measured from the impact point (the bag
 // falls on x = y = 0). The plate (fem/) and the spring-mass plane implement it.
 #include "coupling/interface_mesh.h"
+#include "dem/state_stream.h"
 
 #include <array>
 #include <string>
@@ -36,6 +37,11 @@ public:
                                 const std::vector<double>& /*face_pressure*/) const {
     return "";
   }
+  // Checkpoints (coupling/run_state.cc): whether the body can save its state between its
+  // steps, and that state, as bits.
+  virtual bool can_checkpoint() const { return false; }
+  virtual void save_state(dem::StateWriter& /*w*/) const {}
+  virtual void restore_state(dem::StateReader& /*r*/) {}
 };
 
 } // namespace softimpact::coupling

@@ -34,6 +34,11 @@ public:
   TargetEnergy energy() const override;
   double impulse_taken() const override { return impulse_taken_; }
   long exchange_period() const override { return rate_; }
+  // The exchange's state (the body's last motion and the predictor, the impulses gathered
+  // since its last step) with the body's own.
+  bool can_checkpoint() const override { return body_.can_checkpoint(); }
+  void save_state(dem::StateWriter& w) const override;
+  void restore_state(dem::StateReader& r) override;
 
   // Downward deflection of the face at the impact point at the body's last step, in r_moy.
   double centre_deflection() const;

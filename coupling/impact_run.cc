@@ -209,37 +209,51 @@ void ImpactRun::finish(ImpactResult& r, const WindowAverage& windows, double vz_
   r.memory_bytes = sys_.memory_bytes();
 }
 
-ImpactResult ImpactRun::run() {
+double ImpactRun::wall_seconds() const {
   using clock = std::chrono::steady_clock;
-  const auto start = clock::now();
-  ImpactResult r;
+  const double now = std::chrono::duration<double>(clock::now().time_since_epoch()).count();
+  return loop_.wall_before + (now - started_at_);
+}
+
+// Places and launches the bag, and takes the forces and the ledger's first sample at t = 0.
+void ImpactRun::start() {
+  Loop& l = loop_;
+  ImpactResult& r = l.r;
   r.stability = stability_;
   dem::ParticleSet& q = sys_.particles;
   place_and_launch();
   r.total_mass = dem::total_mass(q);
   r.incident_energy = 0.5 * r.total_mass * p_.speed * p_.speed;
-  const double vz_before = dem::momentum(q).z / r.total_mass;
-
-  WindowAverage windows(p_.window, p_.dt);
-  const double dt = p_.dt;
+  l.vz_before = dem::momentum(q).z / r.total_mass;
+  l.windows.emplace(p_.window, p_.dt);
   sys_.initialise_forces();
   target_.add_contact_forces(q, sys_.dashpot_velocities(), sys_.model, target_step_);
-  DissipationIntegral dissipated(sys_.last_contacts().dissipated_power +
-                                 target_step_.tally.dissipated_power);
+  l.dissipated = DissipationIntegral(sys_.last_contacts().dissipated_power +
+                                     target_step_.tally.dissipated_power);
   const LedgerSample first = sample(0, 0);
-  const double e0 = first.total();
+  l.e0 = first.total();
   r.ledger.push_back(first);
   r.step_force.push_back(target_step_.normal_force);
+  l.expected = expected_steps(p_, bag_radius_);
+  l.stop.emplace(p_, l.windows->per_window(), l.windows->window());
+  l.started = true;
+}
 
-  double expected = expected_steps(p_, bag_radius_);
-
-  StopRule stop(p_, windows.per_window(), windows.window());
-  long n = 0;
-  for (n = 1; n <= p_.max_steps; ++n) {
+ImpactResult ImpactRun::run() {
+  using clock = std::chrono::steady_clock;
+  started_at_ = std::chrono::duration<double>(clock::now().time_since_epoch()).count();
+  if (!loop_.started)
+    start();
+  Loop& l = loop_;
+  ImpactResult& r = l.r;
+  WindowAverage& windows = *l.windows;
+  const double dt = p_.dt;
+  for (long n = l.n + 1; n <= p_.max_steps; ++n) {
     const double f = step(n);
     const double t = n * dt;
-    dissipated.add(dt, sys_.last_contacts().dissipated_power + target_step_.tally.dissipated_power,
-                   sys_.events().dissipated_energy);
+    l.dissipated.add(dt,
+                     sys_.last_contacts().dissipated_power + target_step_.tally.dissipated_power,
+                     sys_.events().dissipated_energy);
     windows.add(n, f);
     r.step_force.push_back(f);
     r.impulse += dt * f;
@@ -253,22 +267,25 @@ ImpactResult ImpactRun::run() {
       r.last_contact = t;
     }
     if (n % check_every_ == 0) {
-      record(r, sample(t, dissipated.value()));
-      check(n, t, e0, r);
+      record(r, sample(t, l.dissipated.value()));
+      check(n, t, l.e0, r);
       if (progress_)
         progress_({n, t, f, r.first_contact >= 0 && t - r.last_contact < p_.stop_after_release,
-                   expected});
+                   l.expected});
     }
     if (r.first_contact >= 0 && target_step_.contacts.empty() && t - r.last_contact < dt * 1.5)
-      expected = std::min<double>(p_.max_steps, n + p_.stop_after_release / dt);
-    if (stop.done(n, t, windows, r.first_contact, r.last_contact, r.stop))
+      l.expected = std::min<double>(p_.max_steps, n + p_.stop_after_release / dt);
+    l.n = n;
+    if (l.stop->done(n, t, windows, r.first_contact, r.last_contact, r.stop))
       break;
+    if (between_steps_)
+      between_steps_(n);
   }
-  r.steps = std::min(n, p_.max_steps);
-  finish(r, windows, vz_before, dissipated.value());
-  r.wall_seconds = std::chrono::duration<double>(clock::now() - start).count();
+  r.steps = l.n;
+  finish(r, windows, l.vz_before, l.dissipated.value());
+  r.wall_seconds = wall_seconds();
   r.particle_steps_per_second =
-      r.wall_seconds > 0 ? q.size() * double(r.steps) / r.wall_seconds : 0;
+      r.wall_seconds > 0 ? sys_.particles.size() * double(r.steps) / r.wall_seconds : 0;
   return r;
 }
 

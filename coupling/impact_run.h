@@ -55,6 +55,8 @@ public:
     power_ = next_power;
   }
   double value() const { return value_; }
+  void save_state(dem::StateWriter& w) const;
+  void restore_state(dem::StateReader& r);
 
 private:
   double power_, value_ = 0;
@@ -71,6 +73,8 @@ public:
   // After step n (time t): true once the run may stop, with the reason in `why`.
   bool done(long n, double t, const WindowAverage& windows, double first_contact,
             double last_contact, StopReason& why);
+  void save_state(dem::StateWriter& w) const;
+  void restore_state(dem::StateReader& r);
 
 private:
   double stop_after_, fraction_;
@@ -127,11 +131,25 @@ public:
   void set_step_observer(std::function<void(long, const TargetStep&)> f) {
     observer_ = std::move(f);
   }
+  // Called after every step that does not end the run, with the step: the place to save a
+  // checkpoint (or stop), where the run's state is whole.
+  void set_between_steps(std::function<void(long)> f) { between_steps_ = std::move(f); }
 
   ImpactResult run();
 
+  // Checkpoints (coupling/run_state.cc): between steps, everything the next step reads: the
+  // grains and their lists, the target's state, the windows, ledger and stop rule so far, and
+  // the load map's impulses if the run has one. A run restored from it (constructed as the
+  // saved one was, with the same target and map, before run()) continues from the step after
+  // and gives the saved run's results bit for bit. Throws std::invalid_argument if the
+  // target cannot save its state; dem::StateError if the state is not this run's.
+  bool can_checkpoint() const { return target_.can_checkpoint(); }
+  void save_state(dem::StateWriter& w) const;
+  void restore_state(dem::StateReader& r);
+
 private:
   void place_and_launch();
+  void start();
   void check_exchange_rate() const;
   // One step of the impactor against the target; returns the step's target force (with the
   // event impulses spread over the step).
@@ -142,6 +160,7 @@ private:
   void check(long n, double t, double e0, ImpactResult& r) const;
   void finish(ImpactResult& r, const WindowAverage& windows, double vz_before,
               double dissipated) const;
+  double wall_seconds() const;
   [[noreturn]] void blow_up(long step, double t, const std::string& what) const;
 
   dem::DemSystem& sys_;
@@ -152,9 +171,27 @@ private:
   TargetStep target_step_;
   std::function<void(const Progress&)> progress_;
   std::function<void(long, const TargetStep&)> observer_;
+  std::function<void(long)> between_steps_;
   LoadMap* load_map_ = nullptr;
   dem::StabilityEstimate stability_;
+  // What the loop carries from step to step: the result so far, the windows, the ledger's
+  // dissipation and reference, the stop rule and the last step done (a checkpoint's content).
+  struct Loop {
+    ImpactResult r;
+    std::optional<WindowAverage> windows;
+    DissipationIntegral dissipated{0};
+    std::optional<StopRule> stop;
+    double e0 = 0, vz_before = 0, expected = 0;
+    double wall_before = 0; // seconds of the run before this process took it up
+    long n = 0;
+    bool started = false;
+  } loop_;
+  double started_at_ = 0;
 };
+
+// An ImpactResult as bits (studies keep their finished runs' results in their checkpoints).
+void save_result(dem::StateWriter& w, const ImpactResult& r);
+ImpactResult restore_result(dem::StateReader& r);
 
 const char* to_string(StopReason r);
 

@@ -38,6 +38,9 @@ public:
     return grid_impulse_[k][iy * p_.cells_per_side + ix] / window_;
   }
   double window_force(std::size_t k) const; // sum over the rings
+  // The impulses so far, for checkpoints (coupling/run_state.cc).
+  void save_state(dem::StateWriter& w) const;
+  void restore_state(dem::StateReader& r);
 
   // rings.csv: t,ring,r_inner,r_outer,force,pressure (pressure = force / ring area).
   void write_rings_csv(std::ostream& out) const;

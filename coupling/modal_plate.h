@@ -33,6 +33,9 @@ public:
   double mass() const override { return mass_; }
   std::size_t modes() const { return omega_.size(); }
   double highest_frequency() const { return omega_.empty() ? 0.0 : omega_.back(); } // [rad/s]
+  bool can_checkpoint() const override { return true; }
+  void save_state(dem::StateWriter& w) const override;
+  void restore_state(dem::StateReader& r) override;
 
 private:
   InterfaceMesh mesh_;

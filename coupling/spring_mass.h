@@ -19,6 +19,9 @@ public:
   double stable_step() const override;
   double mass() const override { return mass_; }
   double stiffness() const { return k_; }
+  bool can_checkpoint() const override { return true; }
+  void save_state(dem::StateWriter& w) const override;
+  void restore_state(dem::StateReader& r) override;
 
 private:
   InterfaceMesh mesh_;

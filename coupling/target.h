@@ -14,6 +14,7 @@
 //     take_impulses(events, particles, dt);   the target's share of the step
 #include "dem/forces.h"
 #include "dem/particles.h"
+#include "dem/state_stream.h"
 
 #include <cstdint>
 #include <limits>
@@ -66,6 +67,11 @@ public:
   virtual long exchange_period() const { return 1; }
   // Stiffest contact the target offers (for the time-step estimate): true if it has one.
   virtual bool has_contact_stiffness() const { return true; }
+  // Checkpoints: whether the target can save its state between steps, and the state (a target
+  // that keeps none, like the rigid plane, saves nothing).
+  virtual bool can_checkpoint() const { return false; }
+  virtual void save_state(dem::StateWriter& /*w*/) const {}
+  virtual void restore_state(dem::StateReader& /*r*/) {}
 };
 
 } // namespace softimpact::coupling

@@ -4,6 +4,8 @@
 // of the run. Step n (time n dt) contributes the impulse dt F_n; summed this way the windows
 // add up exactly to the momentum the target gave the impactor (velocity Verlet's trapezoid,
 // with no force at the first and last step).
+#include "dem/state_stream.h"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -44,6 +46,9 @@ public:
   double impulse(std::size_t k) const { return impulse_[k]; }
   double window() const { return window_; }
   long per_window() const { return per_window_; }
+  // The impulses so far, for checkpoints (coupling/run_state.cc).
+  void save_state(dem::StateWriter& w) const;
+  void restore_state(dem::StateReader& r);
 
 private:
   double window_, dt_;

@@ -19,6 +19,10 @@ namespace {
 std::atomic<std::size_t> next_generation{1};
 }
 
+std::size_t NeighborList::next_generation_number() {
+  return next_generation++;
+}
+
 NeighborList::NeighborList(const NeighborList& o)
     : skin_(o.skin_), growth_(o.growth_), rebuilds_(o.rebuilds_),
       generation_(o.generation_ == 0 ? 0 : next_generation++), offsets_(o.offsets_),

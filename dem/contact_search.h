@@ -3,6 +3,7 @@
 // Verlet skin. The list stays valid until some particle has moved (or grown) by half the skin,
 // so it is rebuilt every few tens of steps instead of every step.
 #include "dem/particles.h"
+#include "dem/state_stream.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -75,7 +76,13 @@ public:
   // Bytes held, for the memory report.
   std::size_t memory_bytes() const;
 
+  // The list as the next step reads it (pairs in their order, positions at the last build,
+  // growth and builds so far), for checkpoints; a restored list gets a generation of its own.
+  void save_state(StateWriter& w) const;
+  void restore_state(StateReader& r);
+
 private:
+  static std::size_t next_generation_number();
   void build(const ParticleSet& p);
   void fit_capacity();
   bool skin_used_up(const ParticleSet& p, double max_displacement) const;

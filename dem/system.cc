@@ -457,6 +457,19 @@ bool joints_in_order(const JointSet& joints) {
 
 } // namespace
 
+void DemSystem::set_blocks() {
+  const std::size_t n = particles.size();
+  const int nb = force_blocks_for(n);
+  const auto& off = neighbors.offsets();
+  block_start_.assign(nb + 1, n);
+  block_start_[0] = 0;
+  for (int b = 1; b < nb; ++b)
+    block_start_[b] = static_cast<std::size_t>(
+        std::lower_bound(off.begin(), off.end(), off[n] / nb * b) - off.begin());
+  if (blocks_.size() != std::size_t(nb))
+    blocks_.assign(nb, {});
+}
+
 ForceTally DemSystem::compute_internal_forces() {
   ParticleSet& p = particles;
   const std::size_t n = p.size();
@@ -470,15 +483,8 @@ ForceTally DemSystem::compute_internal_forces() {
   // arrays in that order; those on grains of a later thread's blocks are recorded as halo
   // forces, which that thread adds after all blocks, again from the nearest block down. One
   // thread records nothing. The sums never depend on which thread ran which block.
-  const int nb = force_blocks_for(n);
-  const auto& off = neighbors.offsets();
-  block_start_.assign(nb + 1, n);
-  block_start_[0] = 0;
-  for (int b = 1; b < nb; ++b)
-    block_start_[b] = static_cast<std::size_t>(
-        std::lower_bound(off.begin(), off.end(), off[n] / nb * b) - off.begin());
-  if (blocks_.size() != std::size_t(nb))
-    blocks_.assign(nb, {});
+  set_blocks();
+  const int nb = static_cast<int>(blocks_.size());
   VelocityView v = dashpot_velocities();
   if (filter_.size() == n) {
     v.filter = filter_.data();

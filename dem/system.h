@@ -63,6 +63,13 @@ public:
 
   std::size_t memory_bytes() const;
 
+  // Everything the next step reads (grains, joints, the neighbour list with its build
+  // schedule, the filter's origin and frame), for checkpoints: a system restored from it
+  // continues bit for bit, with begin_step (no initialise_forces). The model, threads and
+  // switches are the caller's settings and are not part of it.
+  void save_state(StateWriter& w) const;
+  void restore_state(StateReader& r);
+
   // Threads for the force and integration loops: a team of the system's own (thread_team.h;
   // 1 in a build without OpenMP, whose nesting rules it follows). The forces are always
   // summed in the same order, set by fixed blocks of grains (their number depends on the
@@ -96,6 +103,7 @@ private:
   ThreadTeam* team();
   Range thread_range(int t, int threads, std::size_t n) const;
   void share_blocks(int threads);
+  void set_blocks();
   void order_joints();
   void set_frame(double sx, double sy, double sz, std::size_t n);
   std::array<double, 4> velocity_sum(std::size_t begin, std::size_t end) const;

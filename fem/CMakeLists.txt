@@ -2,6 +2,7 @@
 add_library(softimpact_fem
   laminate.cc
   plate_parameters.cc
+  library_messages.cc
   material_tensors.cc
   plate_solver_setup.cc
   plate_solver_points.cc

@@ -13,6 +13,7 @@
 #include <memory>
 #include <sstream>
 
+#include "library_messages.h"
 #include "plate_solver.h"
 
 namespace softimpact::fem {
@@ -189,7 +190,7 @@ int plate_command(int argc, char** argv) {
       p = read_plate_parameters(arg);
     } catch (const std::exception& e) { // bad input: exit 2, as the other commands
       if (root)
-        std::cerr << "softimpact plate: " << e.what() << "\n";
+        std::cerr << "softimpact plate: " << one_line(e.what()) << "\n";
       return 2;
     }
     PlateSolver plate(p, MPI_COMM_WORLD);
@@ -217,7 +218,7 @@ int plate_command(int argc, char** argv) {
     return 0;
   } catch (const std::exception& e) {
     if (root)
-      std::cerr << "softimpact plate: error: " << e.what() << "\n";
+      std::cerr << "softimpact plate: error: " << one_line(e.what()) << "\n";
     return 1;
   }
 }

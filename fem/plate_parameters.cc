@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "laminate.h"
+#include "library_messages.h"
 
 namespace softimpact::fem {
 namespace {
@@ -196,27 +197,10 @@ PlateParameters extract(ParameterHandler& prm) {
   return p;
 }
 
-// ParameterHandler's own exceptions print a long banner; keep the part that names the entry.
+// ParameterHandler's own exceptions print a long banner; keep the part that names the entry
+// ("... entry value 0 for the entry named Cells x ... [range]").
 [[noreturn]] void rethrow_clear(const std::exception& e, const std::string& where) {
-  std::string text = e.what();
-  const auto info = text.find("Additional information:");
-  if (info != std::string::npos)
-    text = text.substr(info + 23);
-  const auto trace = text.find("Stacktrace:");
-  if (trace != std::string::npos)
-    text = text.substr(0, trace);
-  std::string line; // one line: "... entry value 0 for the entry named Cells x ... [range]"
-  for (char c : text) {
-    if (c == '\n' || c == '\t')
-      c = ' ';
-    if (c == '-' && !line.empty() && line.back() == '-')
-      continue;
-    if (!(c == ' ' && (line.empty() || line.back() == ' ')))
-      line += c;
-  }
-  while (!line.empty() && (line.back() == ' ' || line.back() == '-'))
-    line.pop_back();
-  throw std::runtime_error("Invalid parameter file " + where + ": " + line);
+  throw std::runtime_error("Invalid parameter file " + where + ": " + one_line(e.what()));
 }
 
 } // namespace

@@ -56,6 +56,27 @@ std::string write(const std::string& path, const std::string& text) {
   return path;
 }
 
+// The lines of a csv file without the columns named in drop (wall times).
+std::vector<std::string> lines_without(const std::string& path,
+                                       const std::vector<std::string>& drop) {
+  std::ifstream in(path);
+  std::vector<std::string> out;
+  std::vector<bool> keep;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream cells(line);
+    std::string kept;
+    std::size_t c = 0;
+    for (std::string cell; std::getline(cells, cell, ','); ++c) {
+      if (keep.size() <= c) // the header decides
+        keep.push_back(std::find(drop.begin(), drop.end(), cell) == drop.end());
+      if (keep[c])
+        kept += cell + ',';
+    }
+    out.push_back(kept);
+  }
+  return out;
+}
+
 // A small, fast scene: a 9^3 cube and a bag of radius 4, cache and output in dir.
 std::string small_scene(const std::string& dir, const std::string& extra_run = "") {
   return "subsection Impactor\n  set Radius = 4\nend\n"
@@ -753,31 +774,145 @@ TEST(Cli, ADivergingRunIsAnErrorAndKeepsThePreviousResults) {
   EXPECT_FALSE(fs::exists(d + "/out/vtk.partial"));
 }
 
-#if defined(SOFTIMPACT_MPIEXEC)
 namespace {
-// A CSV file's lines without their columns named in `drop` (wall times differ run to run).
-std::vector<std::string> lines_without(const std::string& path,
-                                       const std::vector<std::string>& drop) {
-  std::ifstream in(path);
-  std::vector<std::string> out;
-  std::vector<bool> keep;
-  for (std::string line; std::getline(in, line);) {
-    std::istringstream cells(line);
-    std::string kept;
-    std::size_t c = 0;
-    for (std::string cell; std::getline(cells, cell, ','); ++c) {
-      if (keep.size() <= c) // the header decides
-        keep.push_back(std::find(drop.begin(), drop.end(), cell) == drop.end());
-      if (keep[c])
-        kept += cell + ',';
-    }
-    out.push_back(kept);
+
+// Every file under a and b, and whether each is the same bytes in both ("" when all are),
+// but the listed csv columns.
+std::string differences(const std::string& a, const std::string& b,
+                        const std::vector<std::string>& drop) {
+  std::string diff;
+  std::size_t files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(a)) {
+    if (!e.is_regular_file())
+      continue;
+    ++files;
+    const std::string rel = fs::relative(e.path(), a).string();
+    const bool csv = e.path().extension() == ".csv";
+    const bool same =
+        csv ? lines_without(e.path().string(), drop) == lines_without(b + "/" + rel, drop)
+            : bytes_of(e.path().string()) == bytes_of(b + "/" + rel);
+    if (!same || !fs::exists(b + "/" + rel))
+      diff += rel + " differs; ";
   }
-  return out;
+  for (const auto& e : fs::recursive_directory_iterator(b))
+    files -= e.is_regular_file() ? 1 : 0;
+  if (files != 0)
+    diff += "not the same files in both";
+  return diff;
 }
 
 } // namespace
 
+TEST(Cli, AKilledRunResumesToTheBitsOfTheUninterruptedRun) {
+  // --checkpoint-every saves the run's whole state beside its output; killed (SIGKILL, at a
+  // step the test hook names) and resumed, the run writes every file of the run that was
+  // never stopped, the ParaView series among them, byte for byte (wall times apart).
+  const std::string d = temp_dir("resume");
+  const std::string scene = write(d + "/s.prm", small_scene(d));
+  auto r = softimpact("run " + scene + " --out " + d + "/whole");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string out = d + "/out";
+  r = run_shell("SOFTIMPACT_TEST_KILL_AT_STEP=2500 " + std::string(SOFTIMPACT_BIN) + " run " +
+                scene + " --out " + out + " --checkpoint-every 1000");
+  ASSERT_NE(r.code, 0) << r.output;
+  ASSERT_TRUE(fs::exists(out + ".checkpoint/run.state")) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  // A fresh start over an unfinished checkpoint is refused, and says how to go on.
+  r = softimpact("run " + scene + " --out " + out + " --checkpoint-every 1000");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("softimpact run --resume " + out), std::string::npos) << r.output;
+  // Resumed elsewhere and on two threads: the arguments and the folder are the checkpoint's.
+  r = run_shell("cd / && " + std::string(SOFTIMPACT_BIN) + " run --resume " + out + " --threads 2");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(differences(d + "/whole", out, {"wall_seconds"}), "");
+  EXPECT_FALSE(fs::exists(out + ".checkpoint")) << "a finished run keeps no checkpoint";
+  for (const auto& e : fs::directory_iterator(d))
+    EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
+
+  // SIGTERM saves a last state and keeps it, and says how to resume; the run resumed by
+  // steps of wall time ends as the uninterrupted one too.
+  const std::string slow =
+      write(d + "/slow.prm", small_scene(d, "  set Impact speed = 0.00001\n"
+                                            "  set Max steps = 400000\n"
+                                            "  set Stop time after release = 1000000\n"
+                                            "  set Snapshots = false\n"));
+  r = softimpact("run " + slow + " --out " + d + "/slow_whole");
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = run_shell(std::string(SOFTIMPACT_BIN) + " run " + slow + " --out " + out +
+                " --checkpoint-every 1000 > " + d +
+                "/term.log 2>&1 & pid=$!; for i in "
+                "$(seq 400); do test -f " +
+                out +
+                ".checkpoint/run.state && break; sleep "
+                "0.05; done; kill -TERM $pid; wait $pid; echo \"exit $?\"; cat " +
+                d + "/term.log");
+  EXPECT_NE(r.output.find("exit 143"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("continue with `softimpact run --resume " + out + "`"), std::string::npos)
+      << r.output;
+  ASSERT_TRUE(fs::exists(out + ".checkpoint/run.state"));
+  r = softimpact("run --resume " + out + " --checkpoint-every 1s");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(differences(d + "/slow_whole", out, {"wall_seconds"}), "");
+
+  // On a plane on a spring, exchanged every 3 steps (a kill between two of its steps): its
+  // deflection history too.
+  const std::string spring =
+      write(d + "/spring.prm", target_scene(d, "  set Type = spring mass\n  set Spring "
+                                               "stiffness = 2e5\n  set Spring mass = 0.002\n"
+                                               "  set Coupling rate = 3\n"));
+  r = softimpact("run " + spring + " --out " + d + "/spring_whole");
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = run_shell("SOFTIMPACT_TEST_KILL_AT_STEP=2501 " + std::string(SOFTIMPACT_BIN) + " run " +
+                spring + " --out " + out + " --checkpoint-every 1000");
+  ASSERT_NE(r.code, 0) << r.output;
+  r = softimpact("run --resume " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out + "/deflection.csv"));
+  EXPECT_EQ(differences(d + "/spring_whole", out, {"wall_seconds"}), "");
+}
+
+TEST(Cli, ResumesThatCannotContinueAreRefusedByName) {
+  const std::string d = temp_dir("resume_refused");
+  const std::string scene = write(d + "/s.prm", small_scene(d));
+  const std::string out = d + "/out";
+  auto r = run_shell("SOFTIMPACT_TEST_KILL_AT_STEP=1500 " + std::string(SOFTIMPACT_BIN) + " run " +
+                     scene + " --out " + out + " --checkpoint-every 1000");
+  ASSERT_TRUE(fs::exists(out + ".checkpoint/run.state")) << r.output;
+  const struct {
+    std::string args, says;
+  } cases[] = {
+      {"run --resume " + out + " --seed 3", "'--seed' cannot be given with it"},
+      {"run --resume " + d + "/nowhere", "there is no checkpoint to continue"},
+      {"run --resume", "--resume needs the output folder"},
+      {"paper --resume " + out, "is of `softimpact run`, not of `softimpact paper`"},
+      {"run " + scene + " --out " + d + "/x --checkpoint-every 1.5", "--checkpoint-every '1.5'"},
+      {"run " + scene + " --out " + d + "/x --checkpoint-every 0s", "--checkpoint-every '0s'"},
+  };
+  for (const auto& c : cases) {
+    r = softimpact(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << ": " << r.output;
+    EXPECT_NE(r.output.find(c.says), std::string::npos) << c.args << ": " << r.output;
+  }
+  // A state cut short or edited fails its checksum: refused, and kept for the user to see.
+  const std::string state = bytes_of(out + ".checkpoint/run.state");
+  write(out + ".checkpoint/run.state", state.substr(0, state.size() - 1));
+  r = softimpact("run --resume " + out);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("does not match its checksum"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_TRUE(fs::exists(out + ".checkpoint/run.state"));
+#ifdef SOFTIMPACT_HAVE_PLATE
+  // The plate, whose state cannot be saved yet: refused before any work.
+  r = softimpact("run " + write(d + "/plate.prm", target_scene(d, "")) + " --out " + d +
+                 "/plate --target plate --checkpoint-every 100");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("the plate's state cannot be saved yet"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/plate.checkpoint"));
+  EXPECT_FALSE(fs::exists(d + "/plate"));
+#endif
+}
+
+#if defined(SOFTIMPACT_MPIEXEC)
 TEST(Cli, CoupledOnTwoRanksGivesEachBagTheBitsOfTheSerialRun) {
   // mpirun -np 2 spreads the (seed, target) runs over the ranks; every number of the ensemble
   // and of each bag's folder is the serial call's, but the wall times, and rank 0 alone
@@ -829,9 +964,29 @@ TEST(Cli, PaperOnTwoRanksGivesEachBagTheBitsOfTheSerialRun) {
                      args + d + "/ranks");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("ensemble of 2 bags on 2 ranks"), std::string::npos) << r.output;
-  r = softimpact(args + d + "/serial");
-  ASSERT_EQ(r.code, 0) << r.output;
+  // The serial call with checkpoints, killed (SIGKILL) whenever one of its runs reaches step
+  // 6000 and resumed until it ends: a run that saved at 6000 resumes past it, so each of the
+  // four is killed there at most once. The same bytes still.
+  const std::string serial = d + "/serial";
+  const std::string killed = "SOFTIMPACT_TEST_KILL_AT_STEP=6000 " + std::string(SOFTIMPACT_BIN);
+  r = run_shell(killed + args + serial + " --checkpoint-every 2000");
+  ASSERT_NE(r.code, 0) << r.output;
   EXPECT_EQ(r.output.find("compacting"), std::string::npos) << r.output; // the ranks' cubes
+  int kills = 1;
+  for (; kills < 6; ++kills) {
+    ASSERT_TRUE(fs::exists(serial + ".checkpoint/command"));
+    r = run_shell(killed + " paper --resume " + serial);
+    if (r.code == 0)
+      break;
+  }
+  ASSERT_EQ(r.code, 0) << r.output;
+  // Seed 6's runs start once seed 5's study is whole, so at least one kill falls in each.
+  EXPECT_GE(kills, 2) << "the runs were killed fewer than twice in all";
+  EXPECT_FALSE(fs::exists(serial + ".checkpoint"));
+  for (const char* f : {"seed5/summary.csv", "seed6/summary.csv"})
+    EXPECT_EQ(lines_without(d + "/ranks/" + f, {"wall_seconds"}),
+              lines_without(serial + "/" + f, {"wall_seconds"}))
+        << f;
   for (const char* f : {"ensemble.csv", "ensemble.md", "seed5/test4_force.csv",
                         "seed6/test7_force.csv", "seed6/test4_rings.csv"}) {
     EXPECT_FALSE(bytes_of(d + "/ranks/" + f).empty()) << f;

@@ -417,7 +417,11 @@ std::string try_case(const Case& k, const std::string& box, std::uint64_t seed, 
     std::ofstream(box + "/fuzzplate.prm", std::ios::binary) << k.plate_text;
   const std::set<std::string> with_scene = listing(box);
   const auto t0 = std::chrono::steady_clock::now();
-  const Outcome o = run_child({SOFTIMPACT_BIN, "run", k.name, "--max-hours", "0.003"}, box, 120);
+  // One case in three saves checkpoints (every 200 steps): a run that ends keeps none.
+  std::vector<std::string> argv = {SOFTIMPACT_BIN, "run", k.name, "--max-hours", "0.003"};
+  if (k.index % 3 == 0)
+    argv.insert(argv.end(), {"--checkpoint-every", "200"});
+  const Outcome o = run_child(argv, box, 120);
   const std::string where = "case " + std::to_string(k.index) +
                             " (SOFTIMPACT_FUZZ_SEED=" + std::to_string(seed) + "), " + k.name +
                             ":\n" + k.text +
@@ -441,6 +445,8 @@ std::string try_case(const Case& k, const std::string& box, std::uint64_t seed, 
   const std::set<std::string> after = listing(box);
   if (o.code == 0) {
     kind = "0: ran";
+    for (const std::string& f : after)
+      expect(f.find(".checkpoint") == std::string::npos, "a finished run kept its checkpoint");
     // Whatever folder it wrote holds a summary with finite numbers; then it goes.
     for (const std::string& f : after)
       if (!with_scene.count(f) && fs::path(f).filename() == "summary.csv") {

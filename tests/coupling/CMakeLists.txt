@@ -1,4 +1,4 @@
-add_executable(test_coupling test_impact.cc test_interface_mesh.cc test_elastic_target.cc
+add_executable(test_coupling test_impact.cc test_run_state.cc test_interface_mesh.cc test_elastic_target.cc
                test_modal_plate.cc test_model_ladder.cc)
 target_link_libraries(test_coupling PRIVATE softimpact_coupling GTest::gtest_main)
 include(GoogleTest)

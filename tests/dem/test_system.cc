@@ -582,3 +582,51 @@ TEST(NeighborList, ACopyKeepsItsScan) {
   EXPECT_FALSE(assigned.vector_scan());
   EXPECT_TRUE(NeighborList(0.5).vector_scan()); // the default, for contrast
 }
+
+TEST(DemSystem, ARestoredStateContinuesBitForBit) {
+  // A dense damped gas, so that contacts open and close (event corrections) and the list is
+  // rebuilt along the way: saved after 300 steps and restored into a system that has never
+  // stepped, the next 300 steps give the uninterrupted run's bits, and the list the same
+  // schedule of builds.
+  DemSystem a = random_gas(150, 12, 0.5, 11);
+  a.model.alpha = 0.3;
+  DemSystem b = a;
+  const double dt = 0.05;
+  auto step = [&](DemSystem& s) {
+    s.begin_step(dt);
+    s.compute_internal_forces();
+    s.end_step(dt);
+  };
+  a.initialise_forces();
+  for (int n = 0; n < 300; ++n)
+    step(a);
+  StateWriter w;
+  a.save_state(w);
+  StateReader r(w.bytes());
+  b.restore_state(r);
+  EXPECT_TRUE(r.at_end());
+  const std::size_t builds = a.neighbors.rebuild_count();
+  for (int n = 0; n < 300; ++n) {
+    step(a);
+    step(b);
+    ASSERT_EQ(a.neighbors.rebuild_count(), b.neighbors.rebuild_count()) << "step " << n;
+  }
+  EXPECT_GT(a.neighbors.rebuild_count(), builds);
+  EXPECT_EQ(a.particles.x, b.particles.x);
+  EXPECT_EQ(a.particles.vz, b.particles.vz);
+  EXPECT_EQ(a.particles.fy, b.particles.fy);
+  // A state cut short, or one that is not a DEM system's, is refused by name.
+  const std::string cut = w.bytes().substr(0, w.bytes().size() / 2);
+  StateReader short_state(cut);
+  DemSystem c;
+  EXPECT_THROW(c.restore_state(short_state), StateError);
+  StateWriter other;
+  other.section("impact result");
+  StateReader wrong(other.bytes());
+  try {
+    c.restore_state(wrong);
+    FAIL() << "a state of another kind was read";
+  } catch (const StateError& e) {
+    EXPECT_NE(std::string(e.what()).find("dem system"), std::string::npos) << e.what();
+  }
+}

@@ -26,7 +26,7 @@ function(softimpact_fem_test name filter ranks)
                                           TIMEOUT 600)
 endfunction()
 
-softimpact_fem_test(fem_units "Laminate.*:Material.*:Parameters.*" 1)
+softimpact_fem_test(fem_units "Laminate.*:Material.*:Parameters.*:Messages.*" 1)
 softimpact_fem_test(fem_static "StaticPlate.*:PlateMesh.*" 1)
 softimpact_fem_test(fem_modes "Modes.*:Modes/*" 1)
 softimpact_fem_test(fem_mapping_np1 "Mapping.*" 1)

@@ -1,12 +1,15 @@
 // Layup strings, ply stiffness and parameter-file checks.
 #include <gtest/gtest.h>
 
+#include <deal.II/base/exceptions.h>
+
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
 #include <string>
 
 #include "fem/laminate.h"
+#include "fem/library_messages.h"
 #include "fem/material_tensors.h"
 #include "fem/plate_parameters.h"
 
@@ -132,4 +135,31 @@ TEST(Parameters, IncludesAndFilesThatAreNotFilesAreRefused) {
       EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
     }
   }
+}
+
+TEST(Messages, ADealIIBannerBecomesItsOneLine) {
+  // A real deal.II exception, thrown the way its library code throws: what reaches a user is
+  // the message alone, on one line, with no file, function or stack trace.
+  std::string what;
+  try {
+    AssertThrow(1 + 1 == 3, dealii::ExcMessage("the mesh has no cell\nnear the load"));
+  } catch (const std::exception& e) {
+    what = e.what();
+  }
+  ASSERT_NE(what.find("An error occurred in line"), std::string::npos) << what;
+  EXPECT_EQ(one_line(what), "the mesh has no cell near the load");
+  // One of the library's own: its explanation, with no place in the code.
+  try {
+    AssertThrow(2 < 1, dealii::ExcInternalError());
+  } catch (const std::exception& e) {
+    what = e.what();
+  }
+  const std::string line = one_line(what);
+  EXPECT_EQ(line.find('\n'), std::string::npos) << line;
+  EXPECT_EQ(line.find("Stacktrace"), std::string::npos) << line;
+  EXPECT_EQ(line.find("An error occurred in line"), std::string::npos) << line;
+  EXPECT_NE(line.find("not fulfilled"), std::string::npos) << line;
+  // Any other message keeps its words.
+  EXPECT_EQ(one_line("Parameter 'Mesh/Cells x' = 0\n  is out of range"),
+            "Parameter 'Mesh/Cells x' = 0 is out of range");
 }
