@@ -106,9 +106,12 @@ int run_command(const Args& given) {
   check_scene_files(s);
   const Checkpoints saves(checkpoint_policy(o), "run", dir, line, scene_file,
                           line.resumed ? "" : scene_text(scene_file).text);
-  if (saves.on() && (s.target.type == "plate" || s.target.type == "auto"))
-    throw UsageError("--checkpoint-every: the plate's state cannot be saved yet (Target/Type = " +
-                     s.target.type + "; the rigid plane, spring mass and modal plate can)");
+  if (saves.on() && (s.target.type == "plate" || s.target.type == "auto") &&
+      coupling::job_size() > 1)
+    throw UsageError("--checkpoint-every: the plate's state can be saved on one rank only, not "
+                     "under mpirun on " +
+                     std::to_string(coupling::job_size()) + " (Target/Type = " + s.target.type +
+                     ")");
   std::vector<RunDemand> demand = cube_demand(s, s.carve.radius);
   demand.push_back(run_demand(s, true));
   check_fits_here(o, demand, 1, dir);

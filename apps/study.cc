@@ -402,8 +402,7 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
       files.checkpoints && files.checkpoints->on() ? files.checkpoints : nullptr;
   if (saves && !run.can_checkpoint())
     throw UsageError("--checkpoint-every: the target '" + target->target().name() +
-                     "' cannot save its state yet (the rigid plane, the spring mass and the "
-                     "modal plate can)");
+                     "' cannot save its state here (the plate's can be saved on one rank only)");
   std::unique_ptr<Snapshots> series;
   if (files.snapshots)
     series = std::make_unique<Snapshots>(dir, s, target->elastic(), files.writer,

@@ -1,6 +1,7 @@
 #include "coupling/plate_body.h"
 
 #include "fem/plate_model.h"
+#include "fem/ranks.h"
 
 namespace softimpact::coupling {
 
@@ -47,6 +48,35 @@ std::array<double, 2> PlateBody::face_origin() const {
 std::string PlateBody::write_vtu(const std::string& dir, unsigned int counter,
                                  const std::vector<double>& face_pressure) const {
   return plate_.write_vtu(dir, counter, face_pressure);
+}
+
+bool PlateBody::can_checkpoint() const {
+  return fem::process_count() == 1;
+}
+
+void PlateBody::save_state(dem::StateWriter& w) const {
+  const fem::PlateState s = plate_.dynamic_state();
+  w.section("plate");
+  for (const std::vector<double>* v : {&s.u, &s.v, &s.q, &s.q_dot})
+    w.put(*v);
+  for (double x : {s.time, s.work, s.dt})
+    w.put(x);
+  w.put<std::uint64_t>(s.step);
+}
+
+void PlateBody::restore_state(dem::StateReader& r) {
+  r.section("plate");
+  fem::PlateState s;
+  for (std::vector<double>* v : {&s.u, &s.v, &s.q, &s.q_dot})
+    r.get(*v);
+  for (double* x : {&s.time, &s.work, &s.dt})
+    r.get(*x);
+  s.step = r.get<std::uint64_t>();
+  try {
+    plate_.restore_dynamic_state(s);
+  } catch (const std::exception& e) {
+    throw dem::StateError(e.what());
+  }
 }
 
 } // namespace softimpact::coupling

@@ -33,6 +33,11 @@ public:
   std::array<double, 2> face_origin() const override;
   std::string write_vtu(const std::string& dir, unsigned int counter,
                         const std::vector<double>& face_pressure) const override;
+  // The plate's dynamics (every dof's displacement and velocity, the modal coordinates, time,
+  // steps, work), on one rank: on more, its dofs are spread over them.
+  bool can_checkpoint() const override;
+  void save_state(dem::StateWriter& w) const override;
+  void restore_state(dem::StateReader& r) override;
 
 private:
   fem::PlateModel& plate_;

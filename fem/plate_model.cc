@@ -61,6 +61,14 @@ void PlateModel::set_point_forces(const std::vector<Vec3>& points,
   solver_->set_point_forces(to_points(points, true), to_tensors(forces));
 }
 
+PlateState PlateModel::dynamic_state() const {
+  return solver_->dynamic_state();
+}
+
+void PlateModel::restore_dynamic_state(const PlateState& s) {
+  solver_->restore_dynamic_state(s);
+}
+
 void PlateModel::advance(double dt) {
   if (solver_->time_step() != dt)
     start(dt);

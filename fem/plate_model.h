@@ -41,6 +41,14 @@ struct TopFaceModes {
   std::vector<double> flexibility;        // G(i, j) at [j * nodes + i] [m/N], symmetric
 };
 
+// The dynamics between two steps, for checkpoints: every dof's displacement and velocity
+// [m, m/s], the modal coordinates (modal method), the time [s], the steps and the work [J].
+struct PlateState {
+  std::vector<double> u, v, q, q_dot;
+  double time = 0, work = 0, dt = 0;
+  unsigned long step = 0;
+};
+
 class PlateModel {
 public:
   using Vec3 = std::array<double, 3>;
@@ -90,6 +98,11 @@ public:
   std::string method_used() const; // and why
   double mass() const;
   unsigned long degrees_of_freedom() const; // of the whole mesh, over every rank
+  // The state of the dynamics started by start(dt), and back into a model started with the
+  // same dt: it then steps on bit for bit. One rank only (throws std::logic_error on more:
+  // the dofs are spread over them).
+  PlateState dynamic_state() const;
+  void restore_dynamic_state(const PlateState& s);
 
   PlateSolver& solver() { return *solver_; }
 

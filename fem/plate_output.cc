@@ -1,4 +1,8 @@
 // VTU/PVTU output: displacement, velocity, applied nodal load and the stress tensor.
+#include <filesystem>
+#include <fstream>
+#include <string>
+
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/data_postprocessor.h>
 
@@ -8,6 +12,19 @@ namespace softimpact::fem {
 using namespace dealii;
 
 namespace {
+
+void drop_date_line(const std::string& path) {
+  std::ifstream in(path);
+  std::string text, line;
+  while (std::getline(in, line))
+    if (line.rfind("#This file was generated", 0) != 0)
+      text += line + "\n";
+  in.close();
+  const std::string tmp = path + ".tmp";
+  std::ofstream(tmp) << text;
+  std::filesystem::rename(tmp, path);
+}
+
 // sigma = C : eps(u) with the ply stiffness of the cell.
 class StressPostprocessor : public DataPostprocessorTensor<dim> {
 public:
@@ -71,7 +88,16 @@ std::string PlateSolver::write_vtu(const std::string& dir, unsigned int counter,
       ply(cell->active_cell_index()) = cell->material_id();
   out.add_data_vector(ply, "material_id"); // ply group, or element layer (Element layers > 0)
   out.build_patches(mapping_, 2);
-  return out.write_vtu_with_pvtu_record(dir + "/", "plate", counter, comm_, 4);
+  // No date in the files: a run's frames are then the same bytes each time (a resumed run's
+  // among them). The pieces take the flag; the record (deal.II 9.4) does not, so its date
+  // line goes afterwards.
+  DataOutBase::VtkFlags flags;
+  flags.print_date_and_time = false;
+  out.set_flags(flags);
+  const std::string record = out.write_vtu_with_pvtu_record(dir + "/", "plate", counter, comm_, 4);
+  if (Utilities::MPI::this_mpi_process(comm_) == 0)
+    drop_date_line(dir + "/" + record);
+  return record;
 }
 
 } // namespace softimpact::fem

@@ -112,6 +112,9 @@ public:
   double kinetic_energy() const;                 // 1/2 v.M v (lumped M for explicit)
   double strain_energy() const;                  // 1/2 u.K u
   double work_received() const { return work_; } // sum of load . (u_{n+1} - u_n)
+  // Checkpoints (plate_model.h): the state of the started dynamics, and back (one rank).
+  PlateState dynamic_state() const;
+  void restore_dynamic_state(const PlateState& s);
 
   // ---- modes ------------------------------------------------------------------------------
   // Lowest n natural frequencies [Hz] (SLEPc Krylov-Schur, shift-invert with MUMPS); keeps

@@ -102,6 +102,64 @@ void PlateSolver::advance() {
   ++step_;
 }
 
+namespace {
+
+void one_rank_only(const MPI_Comm& comm) {
+  if (Utilities::MPI::n_mpi_processes(comm) != 1)
+    throw std::logic_error("the plate's state can be saved on one rank only");
+}
+
+std::vector<double> values_of(const Vector& x, const IndexSet& owned) {
+  std::vector<double> out;
+  out.reserve(owned.n_elements());
+  for (const types::global_dof_index i : owned)
+    out.push_back(x(i));
+  return out;
+}
+
+void set_values(Vector& x, const IndexSet& owned, const std::vector<double>& values) {
+  if (values.size() != owned.n_elements())
+    throw std::invalid_argument("the plate's saved state has " + std::to_string(values.size()) +
+                                " degrees of freedom, this plate " +
+                                std::to_string(owned.n_elements()));
+  std::size_t k = 0;
+  for (const types::global_dof_index i : owned)
+    x(i) = values[k++];
+  x.compress(VectorOperation::insert);
+}
+
+} // namespace
+
+PlateState PlateSolver::dynamic_state() const {
+  one_rank_only(comm_);
+  PlateState s;
+  s.u = values_of(u_, owned_);
+  s.v = values_of(v_, owned_);
+  s.q = q_;
+  s.q_dot = qdot_;
+  s.time = time_;
+  s.work = work_;
+  s.dt = dt_;
+  s.step = step_;
+  return s;
+}
+
+void PlateSolver::restore_dynamic_state(const PlateState& s) {
+  one_rank_only(comm_);
+  if (s.dt != dt_ || s.q.size() != q_.size() || s.q_dot.size() != qdot_.size())
+    throw std::invalid_argument("the plate's saved state is of another step or method");
+  set_values(u_, owned_, s.u);
+  set_values(v_, owned_, s.v);
+  q_ = s.q;
+  qdot_ = s.q_dot;
+  time_ = s.time;
+  work_ = s.work;
+  step_ = static_cast<unsigned int>(s.step);
+  // What the explicit step carries from the last one: K u, the same product it made there.
+  if (method_ == TimeMethod::explicit_central_difference)
+    stiffness_.vmult(internal_force_, u_);
+}
+
 void PlateSolver::step_explicit(const Vector& f) {
   // Velocity Verlet (= central difference) with the diagonal Lobatto mass:
   // v+ = v + dt/2 M^-1 (f - K u); u += dt v+; v = v+ + dt/2 M^-1 (f - K u_new).

@@ -901,18 +901,56 @@ TEST(Cli, ResumesThatCannotContinueAreRefusedByName) {
   EXPECT_NE(r.output.find("does not match its checksum"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
   EXPECT_TRUE(fs::exists(out + ".checkpoint/run.state"));
-#ifdef SOFTIMPACT_HAVE_PLATE
-  // The plate, whose state cannot be saved yet: refused before any work.
-  r = softimpact("run " + write(d + "/plate.prm", target_scene(d, "")) + " --out " + d +
-                 "/plate --target plate --checkpoint-every 100");
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("the plate's state cannot be saved yet"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(d + "/plate.checkpoint"));
-  EXPECT_FALSE(fs::exists(d + "/plate"));
-#endif
+}
+
+TEST(Cli, APlateRunResumesToTheBitsOfTheUninterruptedRun) {
+  // The plate's dynamics go with the run's state: every dof's displacement and velocity (and
+  // the modal coordinates), explicit on every DEM step and Newmark every 3 (killed between two
+  // of its steps). Its ParaView frames too, which carry no date.
+  NEEDS_THE_PLATE();
+  const std::string d = temp_dir("resume_plate");
+  for (const std::string method : {"explicit", "newmark"}) {
+    SCOPED_TRACE(method);
+    const std::string plate =
+        write(d + "/" + method + ".prm",
+              "subsection Material\n  set Type = isotropic\nend\nsubsection Mesh\n  set Cells x "
+              "= 6\n  set Cells y = 4\nend\nsubsection Transient\n  set Method = " +
+                  method + "\nend\n");
+    const std::string scene = write(
+        d + "/" + method + "_s.prm",
+        target_scene(d, "  set Type = plate\n  set Plate file = " + plate +
+                            "\n  set Coupling rate = " + (method == "newmark" ? "3" : "1") + "\n"));
+    const std::string whole = d + "/" + method + "_whole", out = d + "/" + method;
+    auto r = softimpact("run " + scene + " --out " + whole);
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("target: plate"), std::string::npos) << r.output;
+    r = run_shell("SOFTIMPACT_TEST_KILL_AT_STEP=2503 " + std::string(SOFTIMPACT_BIN) + " run " +
+                  scene + " --out " + out + " --checkpoint-every 1000");
+    ASSERT_NE(r.code, 0) << r.output;
+    ASSERT_TRUE(fs::exists(out + ".checkpoint/run.state"));
+    r = softimpact("run --resume " + out);
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_TRUE(fs::exists(out + "/vtk/plate_0003.pvtu"));
+    EXPECT_EQ(differences(whole, out, {"wall_seconds"}), "");
+  }
 }
 
 #if defined(SOFTIMPACT_MPIEXEC)
+TEST(Cli, APlateRunOnSeveralRanksRefusesCheckpointsBeforeAnyWork) {
+  // Its dofs are spread over the ranks: not saved yet, and said so.
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 0);
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 0);
+  const std::string d = temp_dir("resume_plate_ranks");
+  const std::string scene = write(d + "/s.prm", target_scene(d, "  set Type = plate\n"));
+  const auto r =
+      run_shell(std::string(SOFTIMPACT_MPIEXEC) + " -np 2 --oversubscribe " + SOFTIMPACT_BIN +
+                " run " + scene + " --out " + d + "/out --checkpoint-every 100");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("can be saved on one rank only"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/out"));
+  EXPECT_FALSE(fs::exists(d + "/out.checkpoint"));
+}
+
 TEST(Cli, CoupledOnTwoRanksGivesEachBagTheBitsOfTheSerialRun) {
   // mpirun -np 2 spreads the (seed, target) runs over the ranks; every number of the ensemble
   // and of each bag's folder is the serial call's, but the wall times, and rank 0 alone
