@@ -54,6 +54,7 @@ public:
               const CommandLine& line, const std::string& scene, const std::string& scene_text);
   bool on() const { return policy_.on(); }
   bool resumed() const { return resumed_; }
+  const std::string& command() const { return command_; }
   const CheckpointPolicy& policy() const { return policy_; }
   const std::string& folder() const { return folder_; }
   std::string path(const std::string& name) const { return folder_ + "/" + name; }
@@ -70,9 +71,11 @@ public:
 
   // How to resume, for messages.
   std::string resume_hint() const;
+  // Makes the folder and its command file now (save() does at its first call); nothing when
+  // off or resumed.
+  void open() const;
 
 private:
-  void open() const;
   CheckpointPolicy policy_;
   std::string command_, out_, folder_, key_, command_file_, scene_text_;
   bool resumed_ = false;

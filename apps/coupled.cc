@@ -4,11 +4,13 @@
 // not shared between threads), then one summary in physical units, the rungs' charts and a
 // report with auto's criteria. Under mpirun the runs are spread over the ranks, each rank's runs
 // those of a serial call, and rank 0 writes the results.
+#include "apps/checkpoint.h"
 #include "apps/child_process.h"
 #include "apps/commands.h"
 #include "apps/parameters.h"
 #include "apps/resources.h"
 #include "apps/result_folder.h"
+#include "apps/scene_file.h"
 #include "apps/statements.h"
 #include "apps/stop_request.h"
 #include "apps/study.h"
@@ -276,11 +278,28 @@ std::vector<SeedRun> prepare_seeds(const Scene& s, const std::vector<int>& list)
   return out;
 }
 
+// A child run with checkpoints: it writes into the checkpoint folder (its own checkpoints
+// beside), so that it outlives a stop or a kill of the command, and is copied into the stage
+// once whole. Resumed, a finished run is taken as it is and a stopped one resumes.
+struct SavedChild {
+  std::string dir; // its output folder, in the command's checkpoint folder
+  bool finished;   // whole, with no checkpoint of its own left
+  bool resumes;    // stopped after a save: `run --resume dir`
+};
+
+SavedChild saved_child(const Checkpoints& saves, const std::string& name) {
+  const std::string dir = saves.path("runs/" + name);
+  const std::string own = checkpoint_folder(dir);
+  const bool resumes = fs::exists(own + "/command");
+  return {dir, !resumes && fs::exists(dir + "/" + result_marker), resumes};
+}
+
 // Every (seed, rung) as a child `softimpact run` into dirs[seed]/<rung>, side by side, the
 // costliest rungs first; under mpirun, this rank's share of them (every ranks-th, from its
 // rank). A failed child is an error with its last line (a refused scene: exit 2, bad input).
 void run_children(const std::vector<std::string>& base, const std::vector<SeedRun>& seeds,
-                  const std::vector<std::string>& dirs, bool pass_seed, int jobs) {
+                  const std::vector<std::string>& dirs, bool pass_seed, int jobs,
+                  const Checkpoints& saves, const std::string& save_every) {
   const std::vector<std::string> rungs = costliest_first();
   const auto rank = static_cast<std::size_t>(coupling::job_rank());
   const auto ranks = static_cast<std::size_t>(coupling::job_size());
@@ -291,17 +310,35 @@ void run_children(const std::vector<std::string>& base, const std::vector<SeedRu
   auto dir_of = [&](std::size_t task) {
     return dirs[task % seeds.size()] + "/" + folder(rungs[task / seeds.size()]);
   };
+  auto name_of = [&](std::size_t task) {
+    return "seed" + std::to_string(seeds[task % seeds.size()].seed) + "_" +
+           folder(rungs[task / seeds.size()]);
+  };
+  std::vector<std::string> logs(mine.size());
   ProgressLine line(ranks > 1 ? "coupled (rank 0's share)" : "coupled");
   std::mutex progress;
   std::size_t done = 0;
   const std::vector<std::exception_ptr> errors =
       run_side_by_side(jobs, mine.size(), [&](std::size_t k) {
         const std::size_t task = mine[k];
+        const SavedChild saved =
+            saves.on() ? saved_child(saves, name_of(task)) : SavedChild{dir_of(task), false, false};
         std::vector<std::string> argv = base;
-        argv.insert(argv.end(), {"--target", rungs[task / seeds.size()], "--out", dir_of(task)});
+        argv.insert(argv.end(), {"--target", rungs[task / seeds.size()], "--out", saved.dir});
         if (pass_seed)
           argv.insert(argv.end(), {"--seed", std::to_string(seeds[task % seeds.size()].seed)});
-        status[k] = run_program(argv, "", false, dir_of(task) + ".log");
+        if (saves.on())
+          argv.insert(argv.end(), {"--checkpoint-every", save_every});
+        if (saved.resumes)
+          argv = {base[0], "run", "--resume", saved.dir};
+        logs[k] = saved.dir + ".log";
+        status[k] = saved.finished ? 0 : run_program(argv, "", false, logs[k]);
+        if (status[k] == 0 && saves.on()) { // kept there until the command has its result
+          fs::copy(saved.dir, dir_of(task),
+                   fs::copy_options::recursive | fs::copy_options::create_hard_links);
+          std::error_code none; // a run finished by hand may have no log
+          fs::copy_file(logs[k], dir_of(task) + ".log", none);
+        }
         const std::lock_guard<std::mutex> lock(progress);
         ++done;
         if (rank == 0)
@@ -309,7 +346,11 @@ void run_children(const std::vector<std::string>& base, const std::vector<SeedRu
                       std::to_string(done) + " of " + std::to_string(mine.size()) + " runs");
       });
   line.finish();
-  stop_if_asked(); // the children were stopped too, and removed their stages
+  // The children were stopped too: they removed their stages, and saved their states.
+  if (const int signal = stop_signal())
+    throw Stopped(signal, saves.on() ? "; the runs' states are saved: continue with `" +
+                                           saves.resume_hint() + "`"
+                                     : "");
   for (const std::exception_ptr& e : errors)
     if (e)
       std::rethrow_exception(e);
@@ -317,9 +358,11 @@ void run_children(const std::vector<std::string>& base, const std::vector<SeedRu
     if (status[k] != 0) {
       const std::string m = "coupled: the " + rungs[mine[k] / seeds.size()] + " run (" +
                             dir_of(mine[k]) + ") failed (exit " + std::to_string(status[k]) +
-                            "): " + last_line(dir_of(mine[k]) + ".log");
+                            "): " + last_line(logs[k]);
       if (status[k] == 2)
         throw UsageError(m);
+      if (status[k] == 3)
+        throw dem::Diverged(m);
       throw std::runtime_error(m);
     }
 }
@@ -550,9 +593,14 @@ std::string make_stage(std::optional<ResultFolder>& folder, const std::string& o
 
 } // namespace
 
-int coupled_command(const Args& args) {
-  const Options o(args, {"--out", "--scene", "--jobs", "--cache-dir", "--seeds", "--max-hours"},
-                  {"--no-limits"}, 0);
+int coupled_command(const Args& arguments) {
+  // --resume OUT: the arguments it was started with (apps/checkpoint.h).
+  const CommandLine line = command_line(
+      "coupled", arguments, {"--jobs", "--checkpoint-every", "--max-hours"}, {"--no-limits"});
+  const Options o(
+      line.args,
+      {"--out", "--scene", "--jobs", "--cache-dir", "--seeds", "--max-hours", "--checkpoint-every"},
+      {"--no-limits"}, 0);
   if (!o.has("--out"))
     throw UsageError("--out DIR is required (softimpact coupled --out DIR [--scene FILE])");
   const std::string out = o.get("--out");
@@ -568,6 +616,10 @@ int coupled_command(const Args& args) {
   const std::string scene_path =
       given.empty() ? executable_dir() + "/../share/softimpact/coupled_plate.prm" : given;
   Scene s = read_scene(scene_path);
+  // Each run saves its own states (run --checkpoint-every); the folder keeps them and the
+  // command (its scene too, when given).
+  const Checkpoints saves(checkpoint_policy(o), "coupled", out, line, given,
+                          given.empty() || line.resumed ? "" : scene_text(given).text);
   if (o.has("--cache-dir"))
     s.cache_directory = o.get("--cache-dir");
   if (!s.units.active())
@@ -602,9 +654,29 @@ int coupled_command(const Args& args) {
   if (!s.cache_directory.empty())
     base.insert(base.end(), {"--cache-dir", s.cache_directory});
   const double t0 = wall_clock();
-  coupling::on_every_job_rank_or_throw(
-      coupling::caught([&] { run_children(base, seeds, dirs, o.has("--seeds"), jobs); }),
-      "coupled");
+  // A run refused (bad input) or diverged would be so again: no checkpoint is kept for it.
+  const auto drop_saves = [&](auto&& run) {
+    try {
+      run();
+    } catch (const UsageError&) {
+      saves.remove();
+      throw;
+    } catch (const dem::Diverged&) {
+      saves.remove();
+      throw;
+    }
+  };
+  drop_saves([&] {
+    coupling::on_every_job_rank_or_throw(coupling::caught([&] {
+                                           if (saves.on()) { // the children's folders go inside
+                                             saves.open();
+                                             make_directory(saves.path("runs"));
+                                           }
+                                           run_children(base, seeds, dirs, o.has("--seeds"), jobs,
+                                                        saves, o.get("--checkpoint-every"));
+                                         }),
+                                         "coupled");
+  });
   if (rank != 0)
     return 0; // rank 0 reads every rank's runs and writes the results once
   for (std::size_t k = 0; k < seeds.size(); ++k) {
@@ -615,6 +687,7 @@ int coupled_command(const Args& args) {
   if (ensemble)
     write_ensemble(stage, seeds, s.target.tolerance);
   result->commit();
+  saves.remove();
   report_to_terminal(seeds, ensemble, out, wall_clock() - t0, ranks);
   return 0;
 }

@@ -71,10 +71,10 @@ const char* usage =
     "Every DEM command also takes --threads N (default 1; use 2 on a quiet 2-core machine);\n"
     "the results are the same bits for any N. paper, run, coupled and build refuse before\n"
     "any work what surely exceeds this machine's memory or disk, or --max-hours H (default\n"
-    "48), naming the entry; --no-limits runs anyway. run (the plate on one rank) and paper\n"
-    "take --checkpoint-every N (steps) or Ns (wall seconds): the state is saved in\n"
+    "48), naming the entry; --no-limits runs anyway. run (the plate on one rank), paper\n"
+    "and coupled take --checkpoint-every N (steps) or Ns (wall seconds): the state is saved in\n"
     "DIR.checkpoint; after a kill or a stop (SIGINT, SIGTERM save it too), `softimpact run\n"
-    "--resume DIR` (or paper --resume DIR) continues to the same results, bit for bit.\n";
+    "--resume DIR` (paper, coupled) continues to the same results, bit for bit.\n";
 
 } // namespace
 

@@ -779,7 +779,8 @@ namespace {
 // Every file under a and b, and whether each is the same bytes in both ("" when all are),
 // but the listed csv columns.
 std::string differences(const std::string& a, const std::string& b,
-                        const std::vector<std::string>& drop) {
+                        const std::vector<std::string>& drop,
+                        const std::vector<std::string>& skip = {}) {
   std::string diff;
   std::size_t files = 0;
   for (const auto& e : fs::recursive_directory_iterator(a)) {
@@ -787,6 +788,9 @@ std::string differences(const std::string& a, const std::string& b,
       continue;
     ++files;
     const std::string rel = fs::relative(e.path(), a).string();
+    if (std::find(skip.begin(), skip.end(), e.path().filename().string()) != skip.end() ||
+        std::find(skip.begin(), skip.end(), e.path().extension().string()) != skip.end())
+      continue;
     const bool csv = e.path().extension() == ".csv";
     const bool same =
         csv ? lines_without(e.path().string(), drop) == lines_without(b + "/" + rel, drop)
@@ -933,6 +937,39 @@ TEST(Cli, APlateRunResumesToTheBitsOfTheUninterruptedRun) {
     EXPECT_TRUE(fs::exists(out + "/vtk/plate_0003.pvtu"));
     EXPECT_EQ(differences(whole, out, {"wall_seconds"}), "");
   }
+}
+
+TEST(Cli, AKilledCoupledRunResumesToTheBitsOfTheUninterruptedOne) {
+  // coupled --checkpoint-every: each rung's run saves its own states in the command's
+  // checkpoint folder. All four killed at step 2500; one of them then finished by hand; the
+  // command resumed takes that one as it is and resumes the three others. Every file the
+  // same bytes but the wall times (the summaries' and report.md's) and the runs' logs.
+  NEEDS_THE_PLATE();
+  const std::string d = temp_dir("resume_coupled");
+  const std::string plate =
+      write(d + "/plate.prm", "subsection Material\n  set Type = isotropic\nend\n"
+                              "subsection Mesh\n  set Cells x = 6\n  set Cells y = 4\nend\n");
+  const std::string scene =
+      write(d + "/s.prm", target_scene(d, "  set Plate file = " + plate + "\n") +
+                              "subsection Run\n  set Snapshots = false\nend\n");
+  auto r = softimpact("coupled --out " + d + "/whole --scene " + scene);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string out = d + "/out";
+  r = run_shell("SOFTIMPACT_TEST_KILL_AT_STEP=2500 " + std::string(SOFTIMPACT_BIN) +
+                " coupled --out " + out + " --scene " + scene + " --checkpoint-every 1000");
+  ASSERT_NE(r.code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  std::vector<std::string> stopped;
+  for (const auto& e : fs::directory_iterator(out + ".checkpoint/runs"))
+    if (e.path().extension() == ".checkpoint")
+      stopped.push_back(e.path().stem().string());
+  ASSERT_EQ(stopped.size(), 4u);
+  r = softimpact("run --resume " + out + ".checkpoint/runs/" + stopped[0]);
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = softimpact("coupled --resume " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(differences(d + "/whole", out, {"wall_seconds"}, {"report.md", ".log"}), "");
+  EXPECT_FALSE(fs::exists(out + ".checkpoint"));
 }
 
 #if defined(SOFTIMPACT_MPIEXEC)
