@@ -6,9 +6,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <iterator>
+#include <sys/file.h>
 #include <unistd.h>
 
 namespace softimpact::app {
@@ -17,14 +21,23 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* magic = "softimpact checkpoint 1";
+// The format's version, and the machine kind whose bits the states hold (the byte order and
+// the sizes of the numbers): a file of another is refused by name.
+std::string magic() {
+  const std::uint16_t one = 1;
+  unsigned char first;
+  std::memcpy(&first, &one, 1);
+  return std::string("softimpact checkpoint 1 ") + (first ? "little-endian" : "big-endian") +
+         " double" + std::to_string(8 * sizeof(double)) + " long" +
+         std::to_string(8 * sizeof(long));
+}
 
 double seconds_now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 std::string checked(const std::string& key, const std::string& body) {
-  return std::string(magic) + "\nkey " + key + "\nsum " + dem::fnv1a_hex(body) + "\n" + body;
+  return magic() + "\nkey " + key + "\nsum " + dem::fnv1a_hex(body) + "\n" + body;
 }
 
 // The body of a file written by checked(), or UsageError naming the file and its fault.
@@ -41,8 +54,9 @@ std::string unchecked(const std::string& path, const std::string& key) {
     throw UsageError("the checkpoint file '" + path + "' " + why +
                      "; remove its folder to start the command again");
   };
-  if (head != magic)
-    refuse("is not a checkpoint of this version of softimpact");
+  if (head != magic())
+    refuse("is not a checkpoint of this version of softimpact and kind of machine ('" + head +
+           "', this one writes '" + magic() + "')");
   if (key_line != "key " + key)
     refuse("belongs to another command than the one this folder resumes");
   if (sum_line != "sum " + dem::fnv1a_hex(body))
@@ -92,7 +106,7 @@ bool listed(const std::vector<std::string>& names, const std::string& a) {
 } // namespace
 
 std::string checkpoint_folder(const std::string& out) {
-  std::string o = out;
+  std::string o = fs::path(out).lexically_normal().string(); // "out/." is "out/"
   while (o.size() > 1 && o.back() == '/')
     o.pop_back();
   return o + ".checkpoint";
@@ -181,14 +195,15 @@ CommandLine command_line(const std::string& command, const Args& given,
 
 Checkpoints::Checkpoints(const CheckpointPolicy& policy, const std::string& command,
                          const std::string& out, const CommandLine& line, const std::string& scene,
-                         const std::string& scene_text)
+                         const std::string& scene_copy, const std::string& scene_text)
     : policy_(policy), command_(command), out_(out), folder_(checkpoint_folder(out)),
-      scene_text_(scene_text), resumed_(line.resumed) {
+      scene_copy_(scene_copy), scene_text_(scene_text), resumed_(line.resumed) {
   if (resumed_) {
     std::error_code ec;
     if (!fs::equivalent(folder_, line.resumed_folder, ec))
       throw UsageError("--resume: the checkpoint in " + line.resumed_folder +
                        " was written for the output folder " + out);
+    lock();
     command_file_ = unchecked(folder_ + "/command", "command");
     key_ = dem::fnv1a_hex(command_file_);
     // A save cut short leaves its temporary file.
@@ -197,8 +212,13 @@ Checkpoints::Checkpoints(const CheckpointPolicy& policy, const std::string& comm
         fs::remove(e.path(), ec);
     return;
   }
-  if (!on())
+  if (!on()) {
+    if (fs::exists(folder_ + "/command"))
+      std::cerr << "warning: " << folder_ << " holds the checkpoint of an unfinished `softimpact "
+                << command << "`: `softimpact " << command << " --resume " << out
+                << "` would replace this command's result with that one's\n";
     return;
+  }
   if (fs::exists(folder_ + "/command"))
     throw UsageError(folder_ + " holds the checkpoint of an unfinished `softimpact " + command +
                      "`: continue it with `softimpact " + command + " --resume " + out +
@@ -206,35 +226,62 @@ Checkpoints::Checkpoints(const CheckpointPolicy& policy, const std::string& comm
   if (fs::exists(folder_) && !fs::is_directory(folder_))
     throw UsageError("the checkpoint folder " + folder_ + " is a file in the way");
   std::error_code ec;
-  fs::remove_all(folder_, ec); // a folder whose first save was cut short
+  if (fs::exists(folder_)) { // a folder whose first save was cut short, unless one is under way
+    lock();
+    fs::remove_all(folder_, ec);
+    ::close(lock_fd_);
+    lock_fd_ = -1;
+  }
   StoredCommand c{command, fs::current_path().string(), line.args};
   if (!scene.empty())
     for (std::string& a : c.args)
       if (a == scene)
-        a = (fs::absolute(folder_) / "scene.prm").lexically_normal().string();
+        a = (fs::absolute(folder_) / scene_copy_).lexically_normal().string();
   command_file_ = command_body(c);
   key_ = dem::fnv1a_hex(command_file_);
 }
 
+Checkpoints::~Checkpoints() {
+  std::error_code ec;
+  if (on() && !resumed_ && fs::is_directory(folder_) && !fs::exists(folder_ + "/command"))
+    fs::remove_all(folder_, ec);
+  if (lock_fd_ >= 0)
+    ::close(lock_fd_);
+}
+
+void Checkpoints::lock() const {
+  std::error_code ec;
+  fs::create_directories(folder_, ec);
+  if (ec)
+    throw UsageError("cannot create the checkpoint folder " + folder_ + ": " + ec.message());
+  if (lock_fd_ < 0)
+    lock_fd_ = ::open((folder_ + "/lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_fd_ < 0 || ::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0)
+    throw UsageError(folder_ + " is in use by another softimpact process (or cannot be locked): "
+                               "wait for it to end, or stop it");
+}
+
 void Checkpoints::open() const {
-  std::call_once(*opened_, [&] {
+  if (!on())
+    return;
+  std::call_once(opened_, [&] {
     if (resumed_)
       return;
-    std::error_code ec;
-    fs::create_directories(folder_, ec);
-    if (ec)
-      throw UsageError("cannot create the checkpoint folder " + folder_ + ": " + ec.message());
+    lock();
     if (!scene_text_.empty())
-      dem::write_atomically(folder_ + "/scene.prm", [&](std::ostream& o) { o << scene_text_; });
+      dem::write_atomically(
+          folder_ + "/" + scene_copy_, [&](std::ostream& o) { o << scene_text_; }, true);
     // Last: a folder with its command file is one that resumes.
-    dem::write_atomically(folder_ + "/command",
-                          [&](std::ostream& o) { o << checked("command", command_file_); });
+    dem::write_atomically(
+        folder_ + "/command", [&](std::ostream& o) { o << checked("command", command_file_); },
+        true);
   });
 }
 
 void Checkpoints::save(const std::string& name, const std::string& bytes) const {
   open();
-  dem::write_atomically(path(name), [&](std::ostream& o) { o << checked(key_, bytes); });
+  dem::write_atomically(
+      path(name), [&](std::ostream& o) { o << checked(key_, bytes); }, true);
 }
 
 bool Checkpoints::has(const std::string& name) const {

@@ -46,12 +46,19 @@ class Checkpoints {
 public:
   // Off: nothing is saved or read.
   Checkpoints() = default;
-  // The checkpoints of `command` writing `out`, run as `line` says (scene: the path of its scene
-  // file in the arguments, which the folder keeps a copy of, scene_text; empty: none). A fresh
-  // command is refused if OUT.checkpoint holds an unfinished one; a resumed one if `out` is
-  // not the folder it resumes.
+  // The checkpoints of `command` writing `out`, run as `line` says. scene: the path of its scene
+  // file in the arguments (empty: none), which the folder keeps as scene_copy (a file name)
+  // with the bytes scene_text. A fresh command is refused if OUT.checkpoint holds an
+  // unfinished one or is in use; a resumed one if `out` is not the folder it resumes, or if
+  // another process holds it.
   Checkpoints(const CheckpointPolicy& policy, const std::string& command, const std::string& out,
-              const CommandLine& line, const std::string& scene, const std::string& scene_text);
+              const CommandLine& line, const std::string& scene, const std::string& scene_copy,
+              const std::string& scene_text);
+  // A folder made (for frames) but never given its command file goes: a command that failed
+  // before its first save leaves none.
+  ~Checkpoints();
+  Checkpoints(const Checkpoints&) = delete;
+  Checkpoints& operator=(const Checkpoints&) = delete;
   bool on() const { return policy_.on(); }
   bool resumed() const { return resumed_; }
   const std::string& command() const { return command_; }
@@ -76,10 +83,13 @@ public:
   void open() const;
 
 private:
+  // The folder's lock, held to the end of the process: one command at a time uses it.
+  void lock() const;
   CheckpointPolicy policy_;
-  std::string command_, out_, folder_, key_, command_file_, scene_text_;
+  std::string command_, out_, folder_, key_, command_file_, scene_copy_, scene_text_;
   bool resumed_ = false;
-  mutable std::shared_ptr<std::once_flag> opened_ = std::make_shared<std::once_flag>();
+  mutable std::once_flag opened_;
+  mutable int lock_fd_ = -1;
 };
 
 // When one run saves: after the policy's number of steps or seconds since its last save.

@@ -9,6 +9,8 @@
 #include <fcntl.h>
 #include <spawn.h>
 #include <sstream>
+#include <string>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -18,13 +20,17 @@ namespace softimpact::app {
 
 namespace {
 // The environment a child starts with: this process's, less what mpirun set for its ranks (a
-// child of a rank is a process of its own: a run that builds a plate starts MPI on itself).
+// child of a rank is a process of its own: a run that builds a plate starts MPI on itself),
+// and this process's id as its parent's (a softimpact child stops when its parent dies).
 std::vector<char*> child_environment() {
+  static const std::string parent = std::string(parent_variable) + "=" + std::to_string(::getpid());
   std::vector<char*> env;
   const bool launched = coupling::launched_ranks() > 0;
+  const std::string own = std::string(parent_variable) + "=";
   for (char** e = environ; *e; ++e)
-    if (!launched || !coupling::is_launcher_entry(*e))
+    if ((!launched || !coupling::is_launcher_entry(*e)) && std::string(*e).rfind(own, 0) != 0)
       env.push_back(*e);
+  env.push_back(const_cast<char*>(parent.c_str()));
   env.push_back(nullptr);
   return env;
 }
@@ -77,6 +83,17 @@ bool on_path(const std::string& name) {
     if (!dir.empty() && ::access((dir + "/" + name).c_str(), X_OK) == 0)
       return true;
   return false;
+}
+
+void stop_with_parent() {
+  const char* parent = std::getenv(parent_variable);
+  if (!parent)
+    return;
+  // SIGTERM when the parent dies (a killed `coupled`): the run saves its state and stops,
+  // instead of running on beside the command that resumes it.
+  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (std::to_string(::getppid()) != parent) // it died before the line above
+    std::raise(SIGTERM);
 }
 
 } // namespace softimpact::app

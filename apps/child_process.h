@@ -17,4 +17,10 @@ int run_program(const std::vector<std::string>& argv, const std::string& working
 // Whether an executable of this name is on the PATH.
 bool on_path(const std::string& name);
 
+// The variable that gives a child its parent's process id.
+constexpr const char* parent_variable = "SOFTIMPACT_PARENT_PID";
+// In a softimpact started by run_program: SIGTERM once its parent has died (call at the start,
+// after the stop signals' handlers are in place).
+void stop_with_parent();
+
 } // namespace softimpact::app

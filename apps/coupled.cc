@@ -25,6 +25,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -363,7 +364,9 @@ void run_children(const std::vector<std::string>& base, const std::vector<SeedRu
         throw UsageError(m);
       if (status[k] == 3)
         throw dem::Diverged(m);
-      throw std::runtime_error(m);
+      throw std::runtime_error(m + (saves.on() ? "; the runs' states are saved: continue with `" +
+                                                     saves.resume_hint() + "`"
+                                               : ""));
     }
 }
 
@@ -618,8 +621,14 @@ int coupled_command(const Args& arguments) {
   Scene s = read_scene(scene_path);
   // Each run saves its own states (run --checkpoint-every); the folder keeps them and the
   // command (its scene too, when given).
+  // The scene's own bytes: the stage gets the same copy on a resume.
+  const auto file_bytes = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  };
   const Checkpoints saves(checkpoint_policy(o), "coupled", out, line, given,
-                          given.empty() || line.resumed ? "" : scene_text(given).text);
+                          "scene" + fs::path(given).extension().string(),
+                          given.empty() || line.resumed ? "" : file_bytes(given));
   if (o.has("--cache-dir"))
     s.cache_directory = o.get("--cache-dir");
   if (!s.units.active())
@@ -654,15 +663,18 @@ int coupled_command(const Args& arguments) {
   if (!s.cache_directory.empty())
     base.insert(base.end(), {"--cache-dir", s.cache_directory});
   const double t0 = wall_clock();
-  // A run refused (bad input) or diverged would be so again: no checkpoint is kept for it.
+  // A run refused (bad input) or diverged would be so again: no checkpoint is kept for it,
+  // unless the command resumes (its saved runs stay, for the user to see to).
   const auto drop_saves = [&](auto&& run) {
     try {
       run();
     } catch (const UsageError&) {
-      saves.remove();
+      if (!line.resumed)
+        saves.remove();
       throw;
     } catch (const dem::Diverged&) {
-      saves.remove();
+      if (!line.resumed)
+        saves.remove();
       throw;
     }
   };

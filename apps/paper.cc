@@ -471,7 +471,7 @@ int paper_command(const Args& given) {
     throw UsageError("--out DIR is required (softimpact paper --out DIR)");
   const std::string dir = o.get("--out");
   check_output_directory(dir, "--out");
-  const Checkpoints saves(checkpoint_policy(o), "paper", dir, line, "", "");
+  const Checkpoints saves(checkpoint_policy(o), "paper", dir, line, "", "", "");
   std::vector<int> tests = o.get_int_list("--tests", {1, 2, 3, 4, 5, 6, 7}, 1, 7);
   std::sort(tests.begin(), tests.end());
   tests.erase(std::unique(tests.begin(), tests.end()), tests.end());

@@ -104,14 +104,15 @@ int run_command(const Args& given) {
   const std::string dir = o.get("--out", s.output_directory);
   check_output_directory(dir, o.has("--out") ? "--out" : "Run/Output directory");
   check_scene_files(s);
-  const Checkpoints saves(checkpoint_policy(o), "run", dir, line, scene_file,
+  const Checkpoints saves(checkpoint_policy(o), "run", dir, line, scene_file, "scene.prm",
                           line.resumed ? "" : scene_text(scene_file).text);
-  if (saves.on() && (s.target.type == "plate" || s.target.type == "auto") &&
-      coupling::job_size() > 1)
-    throw UsageError("--checkpoint-every: the plate's state can be saved on one rank only, not "
-                     "under mpirun on " +
-                     std::to_string(coupling::job_size()) + " (Target/Type = " + s.target.type +
-                     ")");
+  // Under mpirun every rank runs the whole bag, and a plate's dofs are spread over them: the
+  // ranks would have to agree on each save and stop.
+  if (saves.on() && coupling::job_size() > 1)
+    throw UsageError("--checkpoint-every: a run under mpirun on " +
+                     std::to_string(coupling::job_size()) +
+                     " ranks cannot be checkpointed yet (its state is spread over the ranks): "
+                     "run it on one rank");
   std::vector<RunDemand> demand = cube_demand(s, s.carve.radius);
   demand.push_back(run_demand(s, true));
   check_fits_here(o, demand, 1, dir);

@@ -1,5 +1,6 @@
 // softimpact: the command-line front end. Thin: it parses, dispatches and reports; the
 // physics lives in dem/ and coupling/, the plate in fem/.
+#include "apps/child_process.h"
 #include "apps/commands.h"
 #include "apps/parameters.h"
 #include "apps/stop_request.h"
@@ -71,8 +72,8 @@ const char* usage =
     "Every DEM command also takes --threads N (default 1; use 2 on a quiet 2-core machine);\n"
     "the results are the same bits for any N. paper, run, coupled and build refuse before\n"
     "any work what surely exceeds this machine's memory or disk, or --max-hours H (default\n"
-    "48), naming the entry; --no-limits runs anyway. run (the plate on one rank), paper\n"
-    "and coupled take --checkpoint-every N (steps) or Ns (wall seconds): the state is saved in\n"
+    "48), naming the entry; --no-limits runs anyway. run (on one rank), paper and coupled\n"
+    "take --checkpoint-every N (steps) or Ns (wall seconds): the state is saved in\n"
     "DIR.checkpoint; after a kill or a stop (SIGINT, SIGTERM save it too), `softimpact run\n"
     "--resume DIR` (paper, coupled) continues to the same results, bit for bit.\n";
 
@@ -97,6 +98,7 @@ int main(int argc, char** argv) {
   }
   const Args args(argv + 2, argv + argc);
   catch_stop_signals();
+  stop_with_parent();
   try {
     if (cmd == "paper")
       return paper_command(args);

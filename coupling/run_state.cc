@@ -109,6 +109,8 @@ ImpactResult restore_result(dem::StateReader& in) {
   r.stop = static_cast<StopReason>(stop);
   r.neighbor_rebuilds = in.get<std::uint64_t>();
   r.memory_bytes = in.get<std::uint64_t>();
+  if (r.window_time.size() != r.window_force.size())
+    throw dem::StateError("the state's windows have times and forces of different counts");
   return r;
 }
 
@@ -212,13 +214,28 @@ void save_parameters(dem::StateWriter& w, const ImpactParameters& p, std::size_t
 
 void check_parameters(dem::StateReader& r, const ImpactParameters& p, std::size_t grains) {
   r.section("impact parameters");
-  bool same = true;
-  for (double v : {p.speed, p.gap, p.dt, p.window, p.stop_after_release, p.stop_force_fraction})
-    same = r.get<double>() == v && same;
-  same = r.get<std::int64_t>() == p.max_steps && same;
-  same = r.get<std::uint64_t>() == grains && same;
-  if (!same)
-    throw dem::StateError("the state is of a run with another impact, step or bag than this one");
+  const char* names[] = {"Run/Impact speed",
+                         "Run/Gap",
+                         "Run/Time step",
+                         "Run/Force window",
+                         "Run/Stop time after release",
+                         "Run/Stop force fraction"};
+  int k = 0;
+  for (double v : {p.speed, p.gap, p.dt, p.window, p.stop_after_release, p.stop_force_fraction}) {
+    const double saved = r.get<double>();
+    if (saved != v)
+      throw dem::StateError(std::string("the state is of a run with ") + names[k] + " = " +
+                            std::to_string(saved) + ", this one's is " + std::to_string(v));
+    ++k;
+  }
+  const auto steps = r.get<std::int64_t>();
+  if (steps != p.max_steps)
+    throw dem::StateError("the state is of a run with Run/Max steps = " + std::to_string(steps) +
+                          ", this one's is " + std::to_string(p.max_steps));
+  const auto saved = r.get<std::uint64_t>();
+  if (saved != grains)
+    throw dem::StateError("the state is of a bag of " + std::to_string(saved) +
+                          " grains, this run's has " + std::to_string(grains));
 }
 
 } // namespace
@@ -252,17 +269,23 @@ void ImpactRun::restore_state(dem::StateReader& r) {
   check_parameters(r, p_, sys_.particles.size());
   r.section("impact loop");
   l.n = r.get<std::int64_t>();
-  if (l.n < 0 || l.n >= p_.max_steps)
-    throw dem::StateError("the state's step is outside the run");
+  if (l.n < 0 || l.n > p_.max_steps) // a save after the last step is whole too
+    throw dem::StateError("the state's step " + std::to_string(l.n) + " is outside the run (0 to " +
+                          std::to_string(p_.max_steps) + ")");
   for (double* v : {&l.e0, &l.vz_before, &l.expected, &l.wall_before})
     r.get(*v);
   l.r = restore_result(r);
+  if (l.r.ledger.empty() || l.r.step_force.size() != static_cast<std::size_t>(l.n) + 1)
+    throw dem::StateError("the state's ledger or force history does not fit its step");
   l.windows.emplace(p_.window, p_.dt);
   l.windows->restore_state(r);
   l.dissipated.restore_state(r);
   l.stop.emplace(p_, l.windows->per_window(), l.windows->window());
   l.stop->restore_state(r);
+  const std::size_t grains = sys_.particles.size();
   sys_.restore_state(r);
+  if (sys_.particles.size() != grains)
+    throw dem::StateError("the state's grains are not its bag's");
   r.section("target");
   target_.restore_state(r);
   const bool had_map = r.get<std::uint8_t>() != 0;

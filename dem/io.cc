@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -15,7 +16,20 @@
 
 namespace softimpact::dem {
 
-void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
+namespace {
+
+void sync(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+}
+
+} // namespace
+
+void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& write,
+                      bool durable) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -32,10 +46,16 @@ void write_atomically(const std::string& path, const std::function<void(std::ost
       throw;
     }
   }
+  if (durable)
+    sync(tmp);
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const std::string why = std::strerror(errno);
     std::remove(tmp.c_str());
     throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "': " + why);
+  }
+  if (durable) {
+    const std::string folder = std::filesystem::path(path).parent_path().string();
+    sync(folder.empty() ? "." : folder);
   }
 }
 

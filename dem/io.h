@@ -17,8 +17,11 @@ struct InputError : std::runtime_error {
 };
 
 // Writes through a temporary file in the same folder and renames it over path when write()
-// returns; on any failure the temporary is removed and path is untouched.
-void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& write);
+// returns; on any failure the temporary is removed and path is untouched. durable: the file
+// reaches the disk before the rename and the rename before the return (fsync), so that a
+// crash of the machine leaves the old file or the new one (checkpoints).
+void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& write,
+                      bool durable = false);
 
 // particles.csv: id,x,y,z,radius,mass,stiffness,envelope (ids are 0..n-1 in order).
 void write_particles_csv(std::ostream& out, const ParticleSet& p);

@@ -75,8 +75,10 @@ void NeighborList::restore_state(StateReader& r) {
   r.get(y0_);
   r.get(z0_);
   const std::size_t n = x0_.size();
-  if (y0_.size() != n || z0_.size() != n || (built && offsets_.size() != n + 1) ||
-      (!offsets_.empty() && offsets_.back() != neighbors_.size()))
+  const bool whole = built ? offsets_.size() == n + 1 && offsets_.front() == 0 &&
+                                 offsets_.back() == neighbors_.size()
+                           : n == 0 && offsets_.empty() && neighbors_.empty();
+  if (!whole || y0_.size() != n || z0_.size() != n)
     throw StateError("the state's neighbour list does not hold together");
   for (std::size_t i = 0; i + 1 < offsets_.size(); ++i)
     if (offsets_[i] > offsets_[i + 1])

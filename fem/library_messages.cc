@@ -24,16 +24,31 @@ std::string one_line(const std::string& what) {
         text = text.substr(0, at);
     }
   }
-  std::string line; // dashes of the banner's rules go, as do runs of white space
-  for (char c : text) {
+  // The banner's rules (runs of three dashes or more) go, as do runs of white space; an
+  // option's "--" stays.
+  std::string plain;
+  for (std::size_t i = 0; i < text.size();) {
+    std::size_t dashes = 0;
+    while (i + dashes < text.size() && text[i + dashes] == '-')
+      ++dashes;
+    if (dashes >= 3) {
+      plain += ' ';
+      i += dashes;
+    } else if (dashes > 0) {
+      plain.append(dashes, '-');
+      i += dashes;
+    } else {
+      plain += text[i++];
+    }
+  }
+  std::string line;
+  for (char c : plain) {
     if (c == '\n' || c == '\t' || c == '\r')
       c = ' ';
-    if (c == '-' && !line.empty() && line.back() == '-')
-      continue;
     if (!(c == ' ' && (line.empty() || line.back() == ' ')))
       line += c;
   }
-  while (!line.empty() && (line.back() == ' ' || line.back() == '-'))
+  while (!line.empty() && line.back() == ' ')
     line.pop_back();
   return line;
 }

@@ -845,7 +845,7 @@ TEST(Cli, AKilledRunResumesToTheBitsOfTheUninterruptedRun) {
   r = run_shell(std::string(SOFTIMPACT_BIN) + " run " + slow + " --out " + out +
                 " --checkpoint-every 1000 > " + d +
                 "/term.log 2>&1 & pid=$!; for i in "
-                "$(seq 400); do test -f " +
+                "$(seq 2400); do test -f " +
                 out +
                 ".checkpoint/run.state && break; sleep "
                 "0.05; done; kill -TERM $pid; wait $pid; echo \"exit $?\"; cat " +
@@ -983,7 +983,7 @@ TEST(Cli, APlateRunOnSeveralRanksRefusesCheckpointsBeforeAnyWork) {
       run_shell(std::string(SOFTIMPACT_MPIEXEC) + " -np 2 --oversubscribe " + SOFTIMPACT_BIN +
                 " run " + scene + " --out " + d + "/out --checkpoint-every 100");
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("can be saved on one rank only"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("run it on one rank"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d + "/out"));
   EXPECT_FALSE(fs::exists(d + "/out.checkpoint"));
 }

@@ -159,7 +159,9 @@ TEST(Messages, ADealIIBannerBecomesItsOneLine) {
   EXPECT_EQ(line.find("Stacktrace"), std::string::npos) << line;
   EXPECT_EQ(line.find("An error occurred in line"), std::string::npos) << line;
   EXPECT_NE(line.find("not fulfilled"), std::string::npos) << line;
-  // Any other message keeps its words.
+  // Any other message keeps its words, and its options' dashes.
   EXPECT_EQ(one_line("Parameter 'Mesh/Cells x' = 0\n  is out of range"),
             "Parameter 'Mesh/Cells x' = 0 is out of range");
+  EXPECT_EQ(one_line("continue with `softimpact run --resume out-1`"),
+            "continue with `softimpact run --resume out-1`");
 }
