@@ -274,6 +274,16 @@ TEST(Cli, ACubeCacheThatFailsItsChecksIsCompactedAgain) {
 namespace {
 
 // The small scene in physical units (1 mm glass beads, T_c = 1 us) with a Target section.
+// A coarse aluminium coupon (6 x 4 cells) as dir/<name>.prm, so that plate runs take seconds;
+// extra: more of its file (a Transient section).
+std::string coarse_plate(const std::string& dir, const std::string& name = "plate",
+                         const std::string& extra = "") {
+  return write(dir + "/" + name + ".prm", "subsection Material\n  set Type = isotropic\nend\n"
+                                          "subsection Mesh\n  set Cells x = 6\n  set Cells y = "
+                                          "4\nend\n" +
+                                              extra);
+}
+
 std::string target_scene(const std::string& dir, const std::string& target) {
   return small_scene(dir) +
          "subsection Units\n  set Length = 0.001\n  set Mass = 1.0471975511966e-05\n"
@@ -441,9 +451,7 @@ TEST(Cli, CoupledRunsEveryTargetSideBySideAndSummarisesInPhysicalUnits) {
   NEEDS_THE_PLATE();
   // A small bag on a coarse aluminium coupon, so that every rung runs in seconds.
   const std::string d = temp_dir("coupled");
-  const std::string plate =
-      write(d + "/plate.prm", "subsection Material\n  set Type = isotropic\nend\n"
-                              "subsection Mesh\n  set Cells x = 6\n  set Cells y = 4\nend\n");
+  const std::string plate = coarse_plate(d);
   const std::string scene =
       write(d + "/s.prm", target_scene(d, "  set Plate file = " + plate + "\n"));
   auto r =
@@ -543,9 +551,7 @@ TEST(Cli, CoupledOverSeedsKeepsEachBagAndItsSerialRun) {
   // Two bags of the small scene: each seed's outputs in its own folder, one ensemble row per
   // seed and target, and each row the same bits as that bag run alone with `run --seed`.
   const std::string d = temp_dir("coupled_seeds");
-  const std::string plate =
-      write(d + "/plate.prm", "subsection Material\n  set Type = isotropic\nend\n"
-                              "subsection Mesh\n  set Cells x = 6\n  set Cells y = 4\nend\n");
+  const std::string plate = coarse_plate(d);
   const std::string scene =
       write(d + "/s.prm", target_scene(d, "  set Plate file = " + plate + "\n"));
   auto r = softimpact("coupled --out " + d + "/out --scene " + scene + " --seeds 3,4");
@@ -916,10 +922,7 @@ TEST(Cli, APlateRunResumesToTheBitsOfTheUninterruptedRun) {
   for (const std::string method : {"explicit", "newmark"}) {
     SCOPED_TRACE(method);
     const std::string plate =
-        write(d + "/" + method + ".prm",
-              "subsection Material\n  set Type = isotropic\nend\nsubsection Mesh\n  set Cells x "
-              "= 6\n  set Cells y = 4\nend\nsubsection Transient\n  set Method = " +
-                  method + "\nend\n");
+        coarse_plate(d, method, "subsection Transient\n  set Method = " + method + "\nend\n");
     const std::string scene = write(
         d + "/" + method + "_s.prm",
         target_scene(d, "  set Type = plate\n  set Plate file = " + plate +
@@ -946,9 +949,7 @@ TEST(Cli, AKilledCoupledRunResumesToTheBitsOfTheUninterruptedOne) {
   // same bytes but the wall times (the summaries' and report.md's) and the runs' logs.
   NEEDS_THE_PLATE();
   const std::string d = temp_dir("resume_coupled");
-  const std::string plate =
-      write(d + "/plate.prm", "subsection Material\n  set Type = isotropic\nend\n"
-                              "subsection Mesh\n  set Cells x = 6\n  set Cells y = 4\nend\n");
+  const std::string plate = coarse_plate(d);
   const std::string scene =
       write(d + "/s.prm", target_scene(d, "  set Plate file = " + plate + "\n") +
                               "subsection Run\n  set Snapshots = false\nend\n");
@@ -995,9 +996,7 @@ TEST(Cli, CoupledOnTwoRanksGivesEachBagTheBitsOfTheSerialRun) {
   ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 0);
   ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 0);
   const std::string d = temp_dir("coupled_ranks");
-  const std::string plate =
-      write(d + "/plate.prm", "subsection Material\n  set Type = isotropic\nend\n"
-                              "subsection Mesh\n  set Cells x = 6\n  set Cells y = 4\nend\n");
+  const std::string plate = coarse_plate(d);
   const std::string scene =
       write(d + "/s.prm", target_scene(d, "  set Plate file = " + plate + "\n") +
                               "subsection Run\n  set Snapshots = false\nend\n");
@@ -1097,9 +1096,7 @@ TEST(Cli, PlateStepPastTheExplicitLimitNamesTheRateBeforeAnyOutput) {
   // critical step, which the scene's rate and time step make.
   const std::string d = temp_dir("plate_step");
   const std::string plate =
-      write(d + "/plate.prm", "subsection Material\n  set Type = isotropic\nend\n"
-                              "subsection Mesh\n  set Cells x = 6\n  set Cells y = 4\nend\n"
-                              "subsection Transient\n  set Method = explicit\nend\n");
+      coarse_plate(d, "plate", "subsection Transient\n  set Method = explicit\nend\n");
   const auto r =
       softimpact("run " +
                  write(d + "/s.prm", target_scene(d, "  set Type = plate\n  set Coupling rate = 3\n"
