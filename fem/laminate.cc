@@ -1,4 +1,4 @@
-#include "laminate.h"
+#include "fem/laminate.h"
 
 #include <cctype>
 #include <cmath>

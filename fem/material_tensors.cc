@@ -1,4 +1,4 @@
-#include "material_tensors.h"
+#include "fem/material_tensors.h"
 
 #include <deal.II/base/tensor.h>
 #include <deal.II/lac/full_matrix.h>

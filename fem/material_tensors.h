@@ -3,7 +3,7 @@
 
 #include <deal.II/base/symmetric_tensor.h>
 
-#include "plate_parameters.h"
+#include "fem/plate_parameters.h"
 
 namespace softimpact::fem {
 

@@ -1,4 +1,4 @@
-#include "plate_command.h"
+#include "fem/plate_command.h"
 
 #include <deal.II/base/data_out_base.h>
 #include <deal.II/base/mpi.h>
@@ -13,8 +13,8 @@
 #include <memory>
 #include <sstream>
 
-#include "library_messages.h"
-#include "plate_solver.h"
+#include "fem/library_messages.h"
+#include "fem/plate_solver.h"
 
 namespace softimpact::fem {
 namespace {

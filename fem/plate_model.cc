@@ -1,6 +1,6 @@
-#include "plate_model.h"
+#include "fem/plate_model.h"
 
-#include "plate_solver.h"
+#include "fem/plate_solver.h"
 
 #include <cmath>
 #include <limits>

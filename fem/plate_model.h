@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "plate_parameters.h"
-#include "ranks.h"
+#include "fem/plate_parameters.h"
+#include "fem/ranks.h"
 
 namespace softimpact::fem {
 

@@ -6,7 +6,7 @@
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/data_postprocessor.h>
 
-#include "plate_solver.h"
+#include "fem/plate_solver.h"
 
 namespace softimpact::fem {
 using namespace dealii;

@@ -1,4 +1,4 @@
-#include "plate_parameters.h"
+#include "fem/plate_parameters.h"
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -7,8 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "laminate.h"
-#include "library_messages.h"
+#include "fem/laminate.h"
+#include "fem/library_messages.h"
 
 namespace softimpact::fem {
 namespace {

@@ -13,8 +13,8 @@
 #include <iostream>
 #include <random>
 
-#include "plate_model.h"
-#include "plate_solver.h"
+#include "fem/plate_model.h"
+#include "fem/plate_solver.h"
 
 namespace softimpact::fem {
 using namespace dealii;

@@ -20,9 +20,9 @@
 #include <string>
 #include <vector>
 
-#include "material_tensors.h"
-#include "plate_model.h"
-#include "plate_parameters.h"
+#include "fem/material_tensors.h"
+#include "fem/plate_model.h"
+#include "fem/plate_parameters.h"
 
 namespace dealii::Utilities::MPI {
 template <int dim, int spacedim> class RemotePointEvaluation;

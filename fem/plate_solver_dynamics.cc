@@ -11,7 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "plate_solver.h"
+#include "fem/plate_solver.h"
 
 namespace softimpact::fem {
 using namespace dealii;

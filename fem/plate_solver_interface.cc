@@ -9,7 +9,7 @@
 #include <map>
 #include <stdexcept>
 
-#include "plate_solver.h"
+#include "fem/plate_solver.h"
 
 namespace softimpact::fem {
 using namespace dealii;

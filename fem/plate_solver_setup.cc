@@ -17,8 +17,8 @@
 #include <memory>
 #include <stdexcept>
 
-#include "laminate.h"
-#include "plate_solver.h"
+#include "fem/laminate.h"
+#include "fem/plate_solver.h"
 
 namespace softimpact::fem {
 using namespace dealii;

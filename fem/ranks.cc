@@ -1,4 +1,4 @@
-#include "ranks.h"
+#include "fem/ranks.h"
 
 #include <deal.II/base/mpi.h>
 
