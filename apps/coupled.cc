@@ -626,9 +626,10 @@ int coupled_command(const Args& arguments) {
     std::ifstream in(path, std::ios::binary);
     return std::string{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   };
-  const Checkpoints saves(checkpoint_policy(o), "coupled", out, line, given,
+  const CheckpointPolicy policy = checkpoint_policy(o);
+  const Checkpoints saves(policy, "coupled", out, line, given,
                           "scene" + fs::path(given).extension().string(),
-                          given.empty() || line.resumed ? "" : file_bytes(given));
+                          given.empty() || line.resumed || !policy.on() ? "" : file_bytes(given));
   if (o.has("--cache-dir"))
     s.cache_directory = o.get("--cache-dir");
   if (!s.units.active())

@@ -104,8 +104,10 @@ int run_command(const Args& given) {
   const std::string dir = o.get("--out", s.output_directory);
   check_output_directory(dir, o.has("--out") ? "--out" : "Run/Output directory");
   check_scene_files(s);
-  const Checkpoints saves(checkpoint_policy(o), "run", dir, line, scene_file, "scene.prm",
-                          line.resumed ? "" : scene_text(scene_file).text);
+  // The scene is read again (includes expanded) only for a checkpoint folder's copy.
+  const CheckpointPolicy policy = checkpoint_policy(o);
+  const Checkpoints saves(policy, "run", dir, line, scene_file, "scene.prm",
+                          line.resumed || !policy.on() ? "" : scene_text(scene_file).text);
   // Under mpirun every rank runs the whole bag, and a plate's dofs are spread over them: the
   // ranks would have to agree on each save and stop.
   if (saves.on() && coupling::job_size() > 1)
