@@ -93,7 +93,7 @@ void ElasticTarget::collect_samples(const dem::ParticleSet& p, double reach) {
   }
 }
 
-void ElasticTarget::add_contact_forces(dem::ParticleSet& p, dem::VelocityView v,
+void ElasticTarget::add_contact_forces(dem::ParticleSet& p, dem::StepContext v,
                                        const dem::ContactModel& model, TargetStep& out) {
   collect_samples(p, (v.max_speed + speed_max_) * v.dt);
   scratch_.clear();
@@ -125,7 +125,7 @@ void ElasticTarget::take_impulses(const std::vector<dem::ImpulseCorrection>& eve
     taken += j;
   }
   for (const dem::ImpulseCorrection& c : events)
-    if (c.j == dem::wall_index) {
+    if (c.j == dem::boundary_index) {
       mesh_.spread(p.x[c.i], p.y[c.i], -c.jz, impulse_);
       taken -= c.jz;
     }

@@ -27,7 +27,7 @@ public:
   std::string name() const override { return body_.name(); }
   void prepare(double dt) override;
   void move_surface(double t) override;
-  void add_contact_forces(dem::ParticleSet& p, dem::VelocityView v, const dem::ContactModel& model,
+  void add_contact_forces(dem::ParticleSet& p, dem::StepContext v, const dem::ContactModel& model,
                           TargetStep& out) override;
   void take_impulses(const std::vector<dem::ImpulseCorrection>& events, const dem::ParticleSet& p,
                      double dt) override;

@@ -139,7 +139,7 @@ double ImpactRun::step(long n) {
   }
   target_.move_surface(n * dt);
   sys_.compute_internal_forces();
-  target_.add_contact_forces(q, sys_.dashpot_velocities(), sys_.model, target_step_);
+  target_.add_contact_forces(q, sys_.step_context(), sys_.model, target_step_);
   sys_.end_step(dt);
   target_.take_impulses(sys_.events().impulses, q, dt);
   // A step past the stable range (allowed to study it) can put a contact at a non-finite
@@ -151,7 +151,7 @@ double ImpactRun::step(long n) {
   // what the target received, spread as a force over the step.
   double event_impulse = 0;
   for (const dem::ImpulseCorrection& c : sys_.events().impulses)
-    if (c.j == dem::wall_index) {
+    if (c.j == dem::boundary_index) {
       if (!std::isfinite(c.jz) || !std::isfinite(q.x[c.i]) || !std::isfinite(q.y[c.i]))
         blow_up(n, n * dt, "a grain's impulse on the target is non-finite");
       event_impulse += c.jz;
@@ -227,7 +227,7 @@ void ImpactRun::start() {
   l.vz_before = dem::momentum(q).z / r.total_mass;
   l.windows.emplace(p_.window, p_.dt);
   sys_.initialise_forces();
-  target_.add_contact_forces(q, sys_.dashpot_velocities(), sys_.model, target_step_);
+  target_.add_contact_forces(q, sys_.step_context(), sys_.model, target_step_);
   l.dissipated = DissipationIntegral(sys_.last_contacts().dissipated_power +
                                      target_step_.tally.dissipated_power);
   const LedgerSample first = sample(0, 0);

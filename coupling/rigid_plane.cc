@@ -2,7 +2,7 @@
 
 namespace softimpact::coupling {
 
-void RigidPlane::add_contact_forces(dem::ParticleSet& p, dem::VelocityView v,
+void RigidPlane::add_contact_forces(dem::ParticleSet& p, dem::StepContext v,
                                     const dem::ContactModel& model, TargetStep& out) {
   scratch_.clear();
   out.tally = near_.add_forces(p, v, dem::PlaneWall{0, 0, 1, 0}, model, &scratch_);

@@ -7,7 +7,7 @@ namespace softimpact::coupling {
 class RigidPlane final : public Target {
 public:
   std::string name() const override { return "rigid plane z = 0"; }
-  void add_contact_forces(dem::ParticleSet& p, dem::VelocityView v, const dem::ContactModel& model,
+  void add_contact_forces(dem::ParticleSet& p, dem::StepContext v, const dem::ContactModel& model,
                           TargetStep& out) override;
   // Its list of grains near the plane is refreshed at the restored neighbour list's first
   // step, and that list selects the same contacts in the same order: nothing to save.

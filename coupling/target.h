@@ -52,11 +52,11 @@ public:
   virtual void move_surface(double /*t*/) {}
   // Adds the contact forces to the particles' force arrays and fills `out` (cleared first).
   // v: the velocities the dashpots use (relative to the surface's).
-  virtual void add_contact_forces(dem::ParticleSet& p, dem::VelocityView v,
+  virtual void add_contact_forces(dem::ParticleSet& p, dem::StepContext v,
                                   const dem::ContactModel& model, TargetStep& out) = 0;
   // After the step's closing kick: the impactor has received half of the previous forces,
   // half of this step's, and the event impulses of the contacts that opened or closed in the
-  // step (those with j == dem::wall_index); the target takes the opposite.
+  // step (those with j == dem::boundary_index); the target takes the opposite.
   virtual void take_impulses(const std::vector<dem::ImpulseCorrection>& /*events*/,
                              const dem::ParticleSet& /*p*/, double /*dt*/) {}
   virtual TargetEnergy energy() const { return {}; }

@@ -70,6 +70,49 @@ bool NeighborList::update(const ParticleSet& p, bool force) {
   return true;
 }
 
+namespace {
+
+// The grains' bounding box and largest radius; a grain off to infinity is a diverged run.
+struct Extent {
+  double rmax = 0;
+  double lo[3], hi[3];
+};
+
+Extent extent_of(const ParticleSet& p) {
+  Extent e{0, {p.x[0], p.y[0], p.z[0]}, {p.x[0], p.y[0], p.z[0]}};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    e.rmax = std::max(e.rmax, p.radius[i]);
+    const double c[3] = {p.x[i], p.y[i], p.z[i]};
+    for (int a = 0; a < 3; ++a) {
+      if (!std::isfinite(c[a]))
+        throw Diverged("particle " + std::to_string(i) + " has a non-finite position");
+      e.lo[a] = std::min(e.lo[a], c[a]);
+      e.hi[a] = std::max(e.hi[a], c[a]);
+    }
+  }
+  return e;
+}
+
+// A cell at least as wide as the largest cut-off means all partners sit in the 27 cells
+// around a particle. Grains that escape far from the bag would stretch the grid; widen the
+// cells instead so that the grid never holds more than a few cells per particle (in floating
+// point: a diverging run can put grains at 1e200).
+double cell_width(const Extent& e, double skin, std::size_t n) {
+  double cell = 2.0 * e.rmax + skin;
+  const double max_cells = 4.0 * static_cast<double>(n) + 64.0;
+  auto cells_for = [&](double c) {
+    double total = 1;
+    for (int a = 0; a < 3; ++a)
+      total *= std::floor((e.hi[a] - e.lo[a]) / c) + 1;
+    return total;
+  };
+  while (cells_for(cell) > max_cells)
+    cell *= 1.25;
+  return cell;
+}
+
+} // namespace
+
 void NeighborList::build(const ParticleSet& p) {
   const std::size_t n = p.size();
   if (n >= std::numeric_limits<std::uint32_t>::max())
@@ -87,34 +130,14 @@ void NeighborList::build(const ParticleSet& p) {
     neighbors_.clear();
     return;
   }
+  const Extent e = extent_of(p);
+  const Grid grid = sort_into_cells(p, e.lo, e.hi, e.rmax, cell_width(e, skin_, n));
+  list_pairs(p, grid, expected_pairs);
+}
 
-  double rmax = 0;
-  double lo[3] = {p.x[0], p.y[0], p.z[0]}, hi[3] = {p.x[0], p.y[0], p.z[0]};
-  for (std::size_t i = 0; i < n; ++i) {
-    rmax = std::max(rmax, p.radius[i]);
-    const double c[3] = {p.x[i], p.y[i], p.z[i]};
-    for (int a = 0; a < 3; ++a) {
-      if (!std::isfinite(c[a]))
-        throw Diverged("particle " + std::to_string(i) + " has a non-finite position");
-      lo[a] = std::min(lo[a], c[a]);
-      hi[a] = std::max(hi[a], c[a]);
-    }
-  }
-  // A cell at least as wide as the largest cut-off means all partners sit in the 27 cells
-  // around a particle. Grains that escape far from the bag would stretch the grid; widen the
-  // cells instead so that the grid never holds more than a few cells per particle.
-  double cell = 2.0 * rmax + skin_;
-  // Keep the grid within a few cells per particle, whatever the extent (done in floating
-  // point: a diverging run can put grains at 1e200).
-  const double max_cells = 4.0 * static_cast<double>(n) + 64.0;
-  auto cells_for = [&](double c) {
-    double total = 1;
-    for (int a = 0; a < 3; ++a)
-      total *= std::floor((hi[a] - lo[a]) / c) + 1;
-    return total;
-  };
-  while (cells_for(cell) > max_cells)
-    cell *= 1.25;
+NeighborList::Grid NeighborList::sort_into_cells(const ParticleSet& p, const double lo[3],
+                                                 const double hi[3], double rmax, double cell) {
+  const std::size_t n = p.size();
   long dims[3];
   for (int a = 0; a < 3; ++a)
     dims[a] = static_cast<long>((hi[a] - lo[a]) / cell) + 1;
@@ -149,19 +172,21 @@ void NeighborList::build(const ParticleSet& p) {
   sorted_.resize(n);
   for (auto* v : {&px_, &py_, &pz_, &pr_})
     v->resize(n);
-  {
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t slot = fill[cell_of_[i]]++;
-      sorted_[slot] = static_cast<std::uint32_t>(i);
-      const Packed q = grid.packed(p, i);
-      px_[slot] = q.x;
-      py_[slot] = q.y;
-      pz_[slot] = q.z;
-      pr_[slot] = q.r;
-    }
+  std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t slot = fill[cell_of_[i]]++;
+    sorted_[slot] = static_cast<std::uint32_t>(i);
+    const Packed q = grid.packed(p, i);
+    px_[slot] = q.x;
+    py_[slot] = q.y;
+    pz_[slot] = q.z;
+    pr_[slot] = q.r;
   }
+  return grid;
+}
 
+void NeighborList::list_pairs(const ParticleSet& p, const Grid& grid, std::size_t expected_pairs) {
+  const std::size_t n = p.size();
   // Below a few thousand grains a build is too short to share.
   // With a team, one chunk per member; with OpenMP, four per thread, taken dynamically.
   const int chunks =

@@ -104,6 +104,11 @@ private:
               static_cast<float>(p.z[i] - lo[2]), static_cast<float>(p.radius[i]) + 0.5f * margin};
     }
   };
+  // The build's steps: the grains sorted into the cells of a grid (their packed copies in cell
+  // order), then the rows of pairs listed (in chunks over threads when there are many).
+  Grid sort_into_cells(const ParticleSet& p, const double lo[3], const double hi[3], double rmax,
+                       double cell);
+  void list_pairs(const ParticleSet& p, const Grid& grid, std::size_t expected_pairs);
   std::size_t build_rows(const ParticleSet& p, const Grid& g, std::size_t begin, std::size_t end,
                          std::vector<std::uint32_t>& out);
   std::vector<float> px_, py_, pz_, pr_; // positions and radii in cell order, for the scan

@@ -108,7 +108,7 @@ CompactedCube compact(const GrainParameters& g, const CompactionParameters& c,
   const auto walls = box_walls(side0);
 
   auto external_forces = [&](ForceTally& t) {
-    const VelocityView v = sys.dashpot_velocities();
+    const StepContext v = sys.step_context();
     for (const PlaneWall& w : walls)
       t += add_wall_forces(p, v, w, sys.model);
     for (std::size_t i = 0; i < n; ++i) {

@@ -485,7 +485,7 @@ ForceTally DemSystem::compute_internal_forces() {
   // thread records nothing. The sums never depend on which thread ran which block.
   set_blocks();
   const int nb = static_cast<int>(blocks_.size());
-  VelocityView v = dashpot_velocities();
+  StepContext v = step_context();
   if (filter_.size() == n) {
     v.filter = filter_.data();
     v.filter_margin = filter_margin_;
@@ -506,7 +506,7 @@ ForceTally DemSystem::compute_internal_forces() {
     state.halo.clear();
     state.events.clear();
     const ForceArrays out{p.fx.data(), p.fy.data(), p.fz.data(), owned_end, &state.halo};
-    VelocityView vb = v;
+    StepContext vb = v;
     vb.events = v.events ? &state.events : nullptr;
     state.contacts = add_pair_forces(p, vb, neighbors, model, lo, hi, out);
     state.joints = add_joint_forces(p, joints, first_joint(lo), first_joint(hi), out);
@@ -521,14 +521,7 @@ ForceTally DemSystem::compute_internal_forces() {
     // loops, so that the data stays in its core's caches; runs are resized from the measured
     // speed of each thread (unequal cores), which moves work, never changes a sum.
     share_blocks(threads);
-    // The block of every grain, for sorting the halo records (blocks change at rebuilds only).
-    if (block_of_grain_for_ != block_start_) {
-      block_of_grain_.resize(n);
-      for (int b = 0; b < nb; ++b)
-        std::fill(block_of_grain_.begin() + block_start_[b],
-                  block_of_grain_.begin() + block_start_[b + 1], static_cast<std::uint8_t>(b));
-      block_of_grain_for_ = block_start_;
-    }
+    index_grains_by_block();
     // A team smaller than asked for (one, inside an OpenMP parallel region) has each member
     // take the shares of the missing ones, so every block is still done.
     threads_used_ = on_team(threads, [&](int m, int members) {
@@ -543,22 +536,42 @@ ForceTally DemSystem::compute_internal_forces() {
       }
       if (members > 1)
         team_.team->barrier();
-      // A thread adds the halo forces on its own blocks, reading only the records meant for
-      // them, from the nearest earlier block down, as one thread adds them.
       for (int t = m; t < threads; t += members)
-        for (int target = block_of_thread_[t]; target < block_of_thread_[t + 1]; ++target)
-          for (int b = block_of_thread_[t] - 1; b >= 0; --b) {
-            const BlockState& state = blocks_[b];
-            for (std::uint32_t k = state.halo_start[target]; k < state.halo_start[target + 1];
-                 ++k) {
-              const HaloForce& h = state.halo[state.halo_order[k]];
-              p.fx[h.grain] += h.fx;
-              p.fy[h.grain] += h.fy;
-              p.fz[h.grain] += h.fz;
-            }
-          }
+        add_halo_forces(t);
     });
   }
+  return gather_block_tallies();
+}
+
+void DemSystem::index_grains_by_block() {
+  // The block of every grain, for sorting the halo records (blocks change at rebuilds only).
+  if (block_of_grain_for_ == block_start_)
+    return;
+  block_of_grain_.resize(particles.size());
+  for (std::size_t b = 0; b + 1 < block_start_.size(); ++b)
+    std::fill(block_of_grain_.begin() + block_start_[b],
+              block_of_grain_.begin() + block_start_[b + 1], static_cast<std::uint8_t>(b));
+  block_of_grain_for_ = block_start_;
+}
+
+void DemSystem::add_halo_forces(int t) {
+  // Thread t adds the halo forces on its own blocks, reading only the records meant for them,
+  // from the nearest earlier block down, as one thread adds them.
+  ParticleSet& p = particles;
+  for (int target = block_of_thread_[t]; target < block_of_thread_[t + 1]; ++target)
+    for (int b = block_of_thread_[t] - 1; b >= 0; --b) {
+      const BlockState& state = blocks_[b];
+      for (std::uint32_t k = state.halo_start[target]; k < state.halo_start[target + 1]; ++k) {
+        const HaloForce& h = state.halo[state.halo_order[k]];
+        p.fx[h.grain] += h.fx;
+        p.fy[h.grain] += h.fy;
+        p.fz[h.grain] += h.fz;
+      }
+    }
+}
+
+ForceTally DemSystem::gather_block_tallies() {
+  // In block order, whichever thread ran which block.
   last_contacts_ = {};
   last_joints_ = {};
   events_.clear();
@@ -597,7 +610,7 @@ void DemSystem::end_step(double dt) {
     p.vx[c.i] += c.jx * p.inv_mass[c.i];
     p.vy[c.i] += c.jy * p.inv_mass[c.i];
     p.vz[c.i] += c.jz * p.inv_mass[c.i];
-    if (c.j != wall_index) {
+    if (c.j != boundary_index) {
       p.vx[c.j] -= c.jx * p.inv_mass[c.j];
       p.vy[c.j] -= c.jy * p.inv_mass[c.j];
       p.vz[c.j] -= c.jz * p.inv_mass[c.j];

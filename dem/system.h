@@ -40,9 +40,9 @@ public:
   void end_step(double dt);
 
   // What dashpots (here and in walls or targets) need, with the event-correction sink.
-  VelocityView dashpot_velocities() {
-    VelocityView v{vpx_.data(), vpy_.data(), vpz_.data(),
-                   dt_,         max_speed_,  correct_events ? &events_ : nullptr};
+  StepContext step_context() {
+    StepContext v{vpx_.data(), vpy_.data(), vpz_.data(),
+                  dt_,         max_speed_,  correct_events ? &events_ : nullptr};
     v.generation = neighbors.generation();
     v.band = neighbors.skin();
     v.moved = moved_;
@@ -134,6 +134,9 @@ private:
     EventCorrections events;
   };
   void index_halo_by_block(BlockState& state) const;
+  void index_grains_by_block();
+  void add_halo_forces(int thread);
+  ForceTally gather_block_tallies();
   std::vector<std::size_t> block_start_;
   // With threads: the block of each grain, and the block starts it was made for.
   std::vector<std::uint8_t> block_of_grain_;

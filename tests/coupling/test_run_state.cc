@@ -109,7 +109,7 @@ template <class Body> struct Owned final : coupling::Target {
   std::string name() const override { return target.name(); }
   void prepare(double dt) override { target.prepare(dt); }
   void move_surface(double t) override { target.move_surface(t); }
-  void add_contact_forces(dem::ParticleSet& p, dem::VelocityView v, const dem::ContactModel& m,
+  void add_contact_forces(dem::ParticleSet& p, dem::StepContext v, const dem::ContactModel& m,
                           coupling::TargetStep& out) override {
     target.add_contact_forces(p, v, m, out);
   }
@@ -246,7 +246,7 @@ TEST(RunState, AStateOfAnotherRunOrOfAnotherKindIsRefused) {
   // A target that keeps no account of its state refuses to save one.
   struct Unsaved final : coupling::Target {
     std::string name() const override { return "unsaved"; }
-    void add_contact_forces(dem::ParticleSet&, dem::VelocityView, const dem::ContactModel&,
+    void add_contact_forces(dem::ParticleSet&, dem::StepContext, const dem::ContactModel&,
                             coupling::TargetStep& out) override {
       out = {};
     }

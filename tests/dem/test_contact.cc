@@ -34,7 +34,7 @@ BounceResult wall_bounce(double k, double m, double alpha, double dt) {
   for (int n = 0; n < 1000000 && t_out < 0; ++n) {
     s.begin_step(dt);
     s.compute_internal_forces();
-    add_wall_forces(s.particles, s.dashpot_velocities(), plane, s.model);
+    add_wall_forces(s.particles, s.step_context(), plane, s.model);
     s.end_step(dt);
     const double delta = 1.0 - s.particles.z[0];
     if (prev <= 0 && delta > 0)
@@ -133,12 +133,12 @@ TEST(Convergence, VelocityVerletIsSecondOrderWithDamping) {
     s.model.alpha = alpha;
     const PlaneWall plane{0, 0, 1, 0};
     s.initialise_forces();
-    add_wall_forces(s.particles, s.dashpot_velocities(), plane, s.model);
+    add_wall_forces(s.particles, s.step_context(), plane, s.model);
     const int steps = static_cast<int>(std::lround(T / dt));
     for (int n = 0; n < steps; ++n) {
       s.begin_step(dt);
       s.compute_internal_forces();
-      add_wall_forces(s.particles, s.dashpot_velocities(), plane, s.model);
+      add_wall_forces(s.particles, s.step_context(), plane, s.model);
       s.end_step(dt);
     }
     return std::abs((1.0 - s.particles.z[0]) - exact);

@@ -282,7 +282,7 @@ TEST(DemSystem, FilterInTheBagsFrameGivesTheForcesAndEventsOfNoFilter) {
     std::size_t events = 0;
     for (int step = 0; step < 60; ++step) {
       s.begin_step(0.1);
-      VelocityView v = s.dashpot_velocities(); // no filter: reaches from the largest speed
+      StepContext v = s.step_context(); // no filter: reaches from the largest speed
       EventCorrections expected_events;
       v.events = &expected_events;
       std::vector<double> f(3 * n, 0.0);
@@ -331,7 +331,7 @@ TEST(PairFilter, AnyFrameSelectsEveryPairThatCarriesAForceOrAnEvent) {
   const ParticleSet& p = s.particles;
   const std::size_t n = p.size();
   auto forces = [&](const double* frame, EventCorrections& events) {
-    VelocityView v = s.dashpot_velocities();
+    StepContext v = s.step_context();
     v.events = &events;
     std::vector<FilterPoint> q(n);
     if (frame) {
@@ -515,8 +515,8 @@ TEST(WallContacts, SameForcesAsThePassOverAllGrains) {
     a.compute_internal_forces();
     b.compute_internal_forces();
     std::vector<WallContact> ca, cb;
-    add_wall_forces(a.particles, a.dashpot_velocities(), floor, a.model, &ca);
-    near.add_forces(b.particles, b.dashpot_velocities(), floor, b.model, &cb);
+    add_wall_forces(a.particles, a.step_context(), floor, a.model, &ca);
+    near.add_forces(b.particles, b.step_context(), floor, b.model, &cb);
     ASSERT_EQ(ca.size(), cb.size()) << "step " << n;
     for (std::size_t k = 0; k < ca.size(); ++k) {
       ASSERT_EQ(ca[k].particle, cb[k].particle);
@@ -544,7 +544,7 @@ TEST(Conservation, EnergyErrorIsBoundedAndDoesNotDriftWithoutDamping) {
   auto forces = [&] {
     ForceTally t = s.compute_internal_forces();
     for (const auto& w : walls)
-      t += add_wall_forces(s.particles, s.dashpot_velocities(), w, s.model);
+      t += add_wall_forces(s.particles, s.step_context(), w, s.model);
     return t.elastic_energy;
   };
   s.initialise_forces();

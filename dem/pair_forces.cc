@@ -1,6 +1,9 @@
-#include "dem/forces.h"
+// Particle-particle contacts (eqs. 1, 3, 4, 6, 7): the candidate filter, the vectorised
+// contact law and the scatter of the forces.
+#include "dem/pair_forces.h"
 
 #include "dem/contact_law.h"
+#include "dem/event_correction.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,38 +13,6 @@
 #include <vector>
 
 namespace softimpact::dem {
-
-namespace {
-
-// The dashpot part of the force switches on (or off) at the instant the overlap crosses zero,
-// a fraction `inside` of the step before its end (or after its start). The trapezoid counted
-// that jump over half a step; the contact carried it over `inside` of a step. The spring part
-// is continuous there and needs nothing.
-struct EventImpulse {
-  double impulse, work;
-};
-
-inline EventImpulse event_correction(double c, double delta_dot, double min_force, double inside,
-                                     double dt) {
-  const double jump = std::max(c * delta_dot, min_force);
-  const double impulse = dt * (inside - 0.5) * jump;
-  return {impulse, impulse * delta_dot};
-}
-
-// Closed inside the step: the overlap grew from 0 to delta, over delta / delta_dot.
-inline EventImpulse closing_correction(double c, double delta, double delta_dot, double min_force,
-                                       double dt) {
-  return event_correction(c, delta_dot, min_force, delta / (dt * delta_dot), dt);
-}
-
-// Opened inside the step: the overlap fell from delta - dt delta_dot > 0 to zero.
-inline EventImpulse opening_correction(double c, double delta, double delta_dot, double min_force,
-                                       double dt) {
-  return event_correction(c, delta_dot, min_force, (delta - dt * delta_dot) / (-dt * delta_dot),
-                          dt);
-}
-
-} // namespace
 
 namespace {
 
@@ -258,7 +229,7 @@ bool vector_filter_available() {
 #endif
 }
 
-ForceTally add_pair_forces(const ParticleSet& p, VelocityView v, const NeighborList& nl,
+ForceTally add_pair_forces(const ParticleSet& p, StepContext v, const NeighborList& nl,
                            const ContactModel& model, std::size_t begin, std::size_t end,
                            const ForceArrays& out) {
   ForceTally t;
@@ -341,201 +312,10 @@ ForceTally add_pair_forces(const ParticleSet& p, VelocityView v, const NeighborL
   return t;
 }
 
-ForceTally add_pair_forces(ParticleSet& p, VelocityView v, const NeighborList& nl,
+ForceTally add_pair_forces(ParticleSet& p, StepContext v, const NeighborList& nl,
                            const ContactModel& model) {
   return add_pair_forces(p, v, nl, model, 0, p.size(),
                          ForceArrays{p.fx.data(), p.fy.data(), p.fz.data()});
-}
-
-ForceTally add_joint_forces(ParticleSet& p, const JointSet& joints) {
-  return add_joint_forces(p, joints, 0, joints.size(),
-                          ForceArrays{p.fx.data(), p.fy.data(), p.fz.data()});
-}
-
-// As for the contacts: a vectorised pass computes the force of a chunk of joints (zero for a
-// slack joint, which never pushes), then a scalar pass scatters them in joint order.
-namespace {
-
-constexpr std::size_t joint_chunk = 256;
-
-struct JointChunk {
-  double fx[joint_chunk], fy[joint_chunk], fz[joint_chunk], energy[joint_chunk],
-      active[joint_chunk];
-};
-
-// The force of joints [b0, b0 + n) on their first grain (zero for a slack joint, which never
-// pushes), without branches; vectorised (AVX2 where the processor has it: same bits).
-__attribute__((target_clones("avx2", "default"))) void
-evaluate_joints(const ParticleSet& p, const JointSet& joints, std::size_t b0, std::size_t n,
-                JointChunk& out) {
-  const double* __restrict x = p.x.data();
-  const double* __restrict y = p.y.data();
-  const double* __restrict z = p.z.data();
-  const std::uint32_t* __restrict ji = joints.i.data() + b0;
-  const std::uint32_t* __restrict jj = joints.j.data() + b0;
-  const double* __restrict rest = joints.rest_length.data() + b0;
-  const double* __restrict kj = joints.stiffness.data() + b0;
-  double* __restrict jfx = out.fx;
-  double* __restrict jfy = out.fy;
-  double* __restrict jfz = out.fz;
-  double* __restrict energy = out.energy;
-  double* __restrict active = out.active;
-#pragma GCC ivdep
-  for (std::size_t c = 0; c < n; ++c) {
-    const std::uint32_t i = ji[c], j = jj[c];
-    const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i];
-    const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const double stretch = std::max(d - rest[c], 0.0);
-    // Pulls i towards j; a slack joint gives exactly zero, even at d = 0.
-    const double f = stretch > 0 ? kj[c] * stretch / d : 0.0;
-    jfx[c] = f * dx;
-    jfy[c] = f * dy;
-    jfz[c] = f * dz;
-    energy[c] = 0.5 * kj[c] * stretch * stretch;
-    active[c] = stretch > 0 ? 1.0 : 0.0;
-  }
-}
-
-} // namespace
-
-ForceTally add_joint_forces(const ParticleSet& p, const JointSet& joints, std::size_t begin,
-                            std::size_t end, const ForceArrays& out) {
-  ForceTally t;
-  double* fx = out.fx;
-  double* fy = out.fy;
-  double* fz = out.fz;
-  JointChunk c;
-  double active = 0;
-  for (std::size_t b0 = begin; b0 < end; b0 += joint_chunk) {
-    const std::size_t n = std::min(joint_chunk, end - b0);
-    evaluate_joints(p, joints, b0, n, c);
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::uint32_t i = joints.i[b0 + k], j = joints.j[b0 + k];
-      fx[i] += c.fx[k];
-      fy[i] += c.fy[k];
-      fz[i] += c.fz[k];
-      if (j < out.owned_end) {
-        fx[j] -= c.fx[k];
-        fy[j] -= c.fy[k];
-        fz[j] -= c.fz[k];
-      } else {
-        out.halo->push_back({j, -c.fx[k], -c.fy[k], -c.fz[k]});
-      }
-      t.elastic_energy += c.energy[k];
-      active += c.active[k];
-    }
-  }
-  t.active = static_cast<std::size_t>(active);
-  return t;
-}
-
-namespace {
-
-// Signed distance of grain i's centre from the wall (positive on the grains' side).
-inline double plane_gap(const ParticleSet& p, const PlaneWall& w, std::size_t i) {
-  return w.nx * p.x[i] + w.ny * p.y[i] + w.nz * p.z[i] - w.offset;
-}
-
-// Contact of grain i with a surface of normal n (eqs. 2, 5, 8) at overlap delta, growing at
-// delta_dot, with its event correction. reach bounds how far the gap can close in one step.
-inline void surface_contact(ParticleSet& p, const VelocityView& v, double nx, double ny, double nz,
-                            double delta, double delta_dot, const ContactModel& model,
-                            std::size_t i, double reach, ForceTally& t,
-                            std::vector<WallContact>* contacts) {
-  EventCorrections* events = v.events;
-  auto record = [&](const EventImpulse& e) {
-    events->impulses.push_back({static_cast<std::uint32_t>(i), wall_index, e.impulse * nx,
-                                e.impulse * ny, e.impulse * nz});
-    events->dissipated_energy += e.work;
-  };
-  if (delta <= 0) {
-    if (events && delta > -reach) {
-      if (delta_dot < 0 && delta - v.dt * delta_dot > 0) {
-        const double k = p.stiffness[i];
-        const double c = damping_coefficient(model.alpha, k, p.mass[i]);
-        record(opening_correction(c, delta, delta_dot, model.min_force, v.dt));
-      }
-    }
-    return;
-  }
-  const double k = p.stiffness[i];
-  const double c = damping_coefficient(model.alpha, k, p.mass[i]);
-  const double f = contact_force(k, c, delta, delta_dot, model.min_force);
-  if (events && delta_dot > 0 && delta < v.dt * delta_dot)
-    record(closing_correction(c, delta, delta_dot, model.min_force, v.dt));
-  p.fx[i] += f * nx;
-  p.fy[i] += f * ny;
-  p.fz[i] += f * nz;
-  if (contacts)
-    contacts->push_back({static_cast<std::uint32_t>(i), f});
-  t.elastic_energy += 0.5 * k * delta * delta;
-  t.dissipated_power += (f - k * delta) * delta_dot;
-  t.overlap_sum += delta;
-  ++t.active;
-}
-
-inline void wall_contact(ParticleSet& p, const VelocityView& v, const PlaneWall& w,
-                         const ContactModel& model, std::size_t i, double reach, ForceTally& t,
-                         std::vector<WallContact>* contacts) {
-  const double delta = p.radius[i] - plane_gap(p, w, i);
-  const double delta_dot = -(w.nx * v.x[i] + w.ny * v.y[i] + w.nz * v.z[i]);
-  surface_contact(p, v, w.nx, w.ny, w.nz, delta, delta_dot, model, i, reach, t, contacts);
-}
-
-} // namespace
-
-ForceTally add_wall_forces(ParticleSet& p, VelocityView v, const PlaneWall& w,
-                           const ContactModel& model, std::vector<WallContact>* contacts) {
-  ForceTally t;
-  const double reach = v.max_speed * v.dt;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    wall_contact(p, v, w, model, i, reach, t, contacts);
-  return t;
-}
-
-ForceTally WallContacts::add_forces(ParticleSet& p, VelocityView v, const PlaneWall& w,
-                                    const ContactModel& model, std::vector<WallContact>* contacts) {
-  const double reach = v.max_speed * v.dt;
-  // Grains left out of the list were farther than the band from the wall at the last
-  // neighbour build and have moved by at most v.moved since: they stay out of reach while
-  // band - moved exceeds the reach. Otherwise (no list, or a fast step) every grain is looked at.
-  const bool fresh = v.generation != 0 && v.generation == generation_ && p.size() == grains_ &&
-                     w.nx == wall_.nx && w.ny == wall_.ny && w.nz == wall_.nz &&
-                     w.offset == wall_.offset;
-  if (!fresh && v.generation != 0) {
-    generation_ = v.generation;
-    grains_ = p.size();
-    wall_ = w;
-    band_ = v.band;
-    // A list made between builds: grains may have moved by v.moved before it and by up to
-    // v.moved since the build after it, so both count against the band.
-    moved_at_refresh_ = v.moved;
-    near_.clear();
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (plane_gap(p, w, i) - p.radius[i] < band_)
-        near_.push_back(static_cast<std::uint32_t>(i));
-    }
-  }
-  if (v.generation == 0 || band_ - v.moved - moved_at_refresh_ <= reach)
-    return add_wall_forces(p, v, w, model, contacts);
-  ForceTally t;
-  for (std::uint32_t i : near_)
-    wall_contact(p, v, w, model, i, reach, t, contacts);
-  return t;
-}
-
-ForceTally add_surface_forces(ParticleSet& p, VelocityView v,
-                              const std::vector<SurfaceSample>& samples, double surface_speed,
-                              const ContactModel& model, std::vector<WallContact>* contacts) {
-  ForceTally t;
-  const double reach = (v.max_speed + surface_speed) * v.dt;
-  for (const SurfaceSample& s : samples) {
-    const std::size_t i = s.grain;
-    const double delta = p.radius[i] - (p.z[i] - s.height);
-    const double delta_dot = s.velocity - v.z[i];
-    surface_contact(p, v, 0.0, 0.0, 1.0, delta, delta_dot, model, i, reach, t, contacts);
-  }
-  return t;
 }
 
 } // namespace softimpact::dem
