@@ -16,7 +16,7 @@ set(_softimpact_build_type ${CMAKE_BUILD_TYPE})
 deal_ii_initialize_cached_variables()
 set(CMAKE_BUILD_TYPE ${_softimpact_build_type} CACHE STRING "Build type" FORCE)
 
-project(SoftImpact LANGUAGES CXX)
+project(SoftImpact VERSION 0.1.0 LANGUAGES CXX)
 # deal.II's cache seeding empties the Release flags (its targets get theirs from
 # deal_ii_setup_target); our own libraries need them. -fno-math-errno lets sqrt be one
 # instruction; it changes no result.
@@ -60,8 +60,12 @@ if(SOFTIMPACT_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Strict warnings on our own code only.
+# Strict warnings on our own code only (libraries, programs and tests); CI makes them errors.
+option(SOFTIMPACT_WERROR "Treat warnings in our own code as errors" OFF)
 set(SOFTIMPACT_WARNINGS -Wall -Wextra -Wpedantic)
+if(SOFTIMPACT_WERROR)
+  list(APPEND SOFTIMPACT_WARNINGS -Werror)
+endif()
 
 enable_testing()
 # MPI tests (fem/, and the plate behind the coupling) run as root in CI: OpenMPI needs these in
@@ -72,6 +76,7 @@ if(NOT MPIEXEC_EXECUTABLE)
 endif()
 
 if(SOFTIMPACT_FEM_ONLY)
+  add_subdirectory(dem)
   add_subdirectory(fem)
   add_subdirectory(tests/fem)
   return()
@@ -83,3 +88,4 @@ endif()
 add_subdirectory(coupling)
 add_subdirectory(apps)
 add_subdirectory(tests)
+include(cmake/install.cmake)

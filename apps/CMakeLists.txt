@@ -1,6 +1,6 @@
 # The command-line programs. parameters.cc is the only file here that includes deal.II (its
 # ParameterHandler reads the .prm/.json scene files).
-add_library(softimpact_app STATIC parameters.cc scene_file.cc checkpoint.cc study.cc resources.cc result_folder.cc stop_request.cc child_process.cc options.cc run_command.cc snapshots.cc coupled.cc paper.cc statements.cc sweep.cc bench.cc)
+add_library(softimpact_app STATIC parameters.cc scene_file.cc checkpoint.cc study.cc resources.cc result_folder.cc stop_request.cc child_process.cc options.cc run_command.cc snapshots.cc coupled.cc paper.cc statements.cc sweep.cc bench.cc lammps_peer.cc pulse.cc)
 target_link_libraries(softimpact_app softimpact_coupling softimpact_coupling_plate)
 target_compile_options(softimpact_app PRIVATE ${SOFTIMPACT_WARNINGS})
 deal_ii_setup_target(softimpact_app)

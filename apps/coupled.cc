@@ -8,6 +8,7 @@
 #include "apps/child_process.h"
 #include "apps/commands.h"
 #include "apps/parameters.h"
+#include "apps/pulse.h"
 #include "apps/resources.h"
 #include "apps/result_folder.h"
 #include "apps/scene_file.h"
@@ -130,15 +131,8 @@ RungResult read_rung(const std::string& dir, const std::string& rung, const Phys
   // The pulse: the span of the windows above 2 % of the peak (window ends in force.csv).
   r.t = column(dir + "/force.csv", "t");
   r.force = column(dir + "/force.csv", "F");
-  const std::vector<double>&t = r.t, &f = r.force;
-  double first = -1, last = -1;
-  for (std::size_t k = 0; k < f.size(); ++k)
-    if (f[k] >= pulse_fraction * r.peak) {
-      if (first < 0)
-        first = t[k] - (k > 0 ? t[k] - t[k - 1] : t[k]);
-      last = t[k];
-    }
-  r.pulse_ms = (last - first) * u.time() * 1e3;
+  const double window = r.t.size() > 1 ? r.t[1] - r.t[0] : r.t.empty() ? 0.0 : r.t[0];
+  r.pulse_ms = pulse_of(r.t, r.force, r.peak, window).span() * u.time() * 1e3;
   if (fs::exists(dir + "/target.csv"))
     r.dofs = static_cast<unsigned long>(column(dir + "/target.csv", "degrees_of_freedom").front());
   if (fs::exists(dir + "/deflection.csv"))
@@ -594,6 +588,48 @@ std::string make_stage(std::optional<ResultFolder>& folder, const std::string& o
   return coupling::from_first_job_rank(folder ? folder->path() : "");
 }
 
+// What coupled needs of a scene beyond what read_scene checks.
+void check_coupled_scene(const Scene& s, const Options& o) {
+  if (!s.units.active())
+    throw UsageError("coupled: the scene needs its physical units (Units: Length, Mass, "
+                     "Stiffness > 0): the plate is in SI");
+  coupling::check_target(s.target);
+  if (o.has("--seeds") && !s.particles_file.empty())
+    throw UsageError(
+        "--seeds: the scene's bag is read from Impactor/Particles file = " + s.particles_file +
+        ", which no seed changes (allowed: --seeds with a bag "
+        "carved from the cube)");
+}
+
+// The children's command, but for the target and the folder: the stage's copy of the scene.
+// Their resources were checked here, all of them together (--no-limits).
+std::vector<std::string> child_command(const std::string& stage, const std::string& scene_path,
+                                       const Scene& s) {
+  std::vector<std::string> base = {executable_dir() + "/softimpact", "run",
+                                   stage + "/scene" + fs::path(scene_path).extension().string(),
+                                   "--no-limits"};
+  if (!s.cache_directory.empty())
+    base.insert(base.end(), {"--cache-dir", s.cache_directory});
+  return base;
+}
+
+// A run refused (bad input) or diverged would be so again: no checkpoint is kept for it,
+// unless the command resumes (its saved runs stay, for the user to see to).
+template <class Run>
+void keeping_saves_only_on_resume(const Checkpoints& saves, bool resumed, Run&& run) {
+  try {
+    run();
+  } catch (const UsageError&) {
+    if (!resumed)
+      saves.remove();
+    throw;
+  } catch (const dem::Diverged&) {
+    if (!resumed)
+      saves.remove();
+    throw;
+  }
+}
+
 } // namespace
 
 int coupled_command(const Args& arguments) {
@@ -620,29 +656,16 @@ int coupled_command(const Args& arguments) {
       given.empty() ? executable_dir() + "/../share/softimpact/coupled_plate.prm" : given;
   Scene s = read_scene(scene_path);
   // Each run saves its own states (run --checkpoint-every); the folder keeps them and the
-  // command (its scene too, when given).
-  // The scene's own bytes: the stage gets the same copy on a resume.
-  const auto file_bytes = [](const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  };
+  // command (its scene's own bytes too, when given: the stage gets the same copy on a resume).
   const CheckpointPolicy policy = checkpoint_policy(o);
-  const Checkpoints saves(policy, "coupled", out, line, given,
-                          "scene" + fs::path(given).extension().string(),
-                          given.empty() || line.resumed || !policy.on() ? "" : file_bytes(given));
+  const Checkpoints saves(
+      policy, "coupled", out, line, given, "scene" + fs::path(given).extension().string(),
+      given.empty() || line.resumed || !policy.on() ? "" : dem::file_bytes(given));
   if (o.has("--cache-dir"))
     s.cache_directory = o.get("--cache-dir");
-  if (!s.units.active())
-    throw UsageError("coupled: the scene needs its physical units (Units: Length, Mass, "
-                     "Stiffness > 0): the plate is in SI");
-  coupling::check_target(s.target);
+  check_coupled_scene(s, o);
   const std::vector<int> seed_list = distinct_seeds(o, static_cast<int>(s.grains.seed));
   const bool ensemble = o.has("--seeds") && seed_list.size() > 1;
-  if (o.has("--seeds") && !s.particles_file.empty())
-    throw UsageError(
-        "--seeds: the scene's bag is read from Impactor/Particles file = " + s.particles_file +
-        ", which no seed changes (allowed: --seeds with a bag "
-        "carved from the cube)");
   coupling::on_every_job_rank_or_throw(
       coupling::caught([&] { check_fits_here(o, demand(s, seed_list), jobs * ranks, out); }),
       "coupled");
@@ -657,29 +680,9 @@ int coupled_command(const Args& arguments) {
   std::vector<std::string> dirs;
   for (const SeedRun& r : seeds)
     dirs.push_back(ensemble ? stage + "/seed" + std::to_string(r.seed) : stage);
-  // The children's resources were checked here, all of them together.
-  std::vector<std::string> base = {executable_dir() + "/softimpact", "run",
-                                   stage + "/scene" + fs::path(scene_path).extension().string(),
-                                   "--no-limits"};
-  if (!s.cache_directory.empty())
-    base.insert(base.end(), {"--cache-dir", s.cache_directory});
+  const std::vector<std::string> base = child_command(stage, scene_path, s);
   const double t0 = wall_clock();
-  // A run refused (bad input) or diverged would be so again: no checkpoint is kept for it,
-  // unless the command resumes (its saved runs stay, for the user to see to).
-  const auto drop_saves = [&](auto&& run) {
-    try {
-      run();
-    } catch (const UsageError&) {
-      if (!line.resumed)
-        saves.remove();
-      throw;
-    } catch (const dem::Diverged&) {
-      if (!line.resumed)
-        saves.remove();
-      throw;
-    }
-  };
-  drop_saves([&] {
+  keeping_saves_only_on_resume(saves, line.resumed, [&] {
     coupling::on_every_job_rank_or_throw(coupling::caught([&] {
                                            if (saves.on()) { // the children's folders go inside
                                              saves.open();

@@ -3,6 +3,7 @@
 #include "apps/checkpoint.h"
 #include "apps/commands.h"
 #include "apps/parameters.h"
+#include "apps/pulse.h"
 #include "apps/resources.h"
 #include "apps/result_folder.h"
 #include "apps/statements.h"
@@ -34,17 +35,8 @@ struct Shape {
 };
 
 Shape shape_of(const coupling::ImpactResult& r) {
-  Shape s;
-  const auto& F = r.window_force;
-  const double floor = pulse_fraction * r.peak_force;
-  for (std::size_t k = 0; k < F.size(); ++k) {
-    if (F[k] > floor)
-      s.pulse = r.window_time[k] - r.first_contact;
-    const double prev = k > 0 ? F[k - 1] : 0.0, next = k + 1 < F.size() ? F[k + 1] : 0.0;
-    if (F[k] > floor && F[k] > prev && F[k] >= next)
-      ++s.maxima;
-  }
-  return s;
+  const Pulse p = pulse_of(r.window_time, r.window_force, r.peak_force, 0.0);
+  return {p.any ? p.end - r.first_contact : 0.0, p.maxima};
 }
 
 // How a run ended, as the report and the ensemble print it.

@@ -31,15 +31,14 @@ namespace {
 
 constexpr double big = std::numeric_limits<double>::max();
 
-void declare(ParameterHandler& prm) {
-  const Scene d;
-  auto num = [](double v) {
-    std::ostringstream o;
-    o.precision(12);
-    o << v;
-    return o.str();
-  };
-  prm.enter_subsection("Impactor");
+std::string num(double v) {
+  std::ostringstream o;
+  o.precision(12);
+  o << v;
+  return o.str();
+}
+
+void declare_impactor(ParameterHandler& prm, const Scene& d) {
   prm.declare_entry("Radius", num(d.carve.radius), Patterns::Double(0.5, 1000),
                     "R, mean radius of the bag, in r_moy (paper: 9, 17, 23)");
   prm.declare_entry("Shell half width", num(d.carve.shell_half_width), Patterns::Double(0, 100),
@@ -56,9 +55,9 @@ void declare(ParameterHandler& prm) {
                     "particles.csv of a bag to load instead of building one");
   prm.declare_entry("Joints file", "", Patterns::Anything(),
                     "joints.csv that goes with the particles file");
-  prm.leave_subsection();
+}
 
-  prm.enter_subsection("Compaction");
+void declare_compaction(ParameterHandler& prm, const Scene& d) {
   prm.declare_entry("Grains per side", "0", Patterns::Integer(0, 400),
                     "the grid holds n^3 grains; 0: large enough for R (and for R = 23, so that "
                     "every scene up to the paper's size shares the paper's cube)");
@@ -74,9 +73,9 @@ void declare(ParameterHandler& prm) {
   prm.declare_entry("Cache directory", "", Patterns::Anything(),
                     "where compacted cubes are kept (empty: $SOFTIMPACT_CACHE or "
                     "~/.cache/softimpact)");
-  prm.leave_subsection();
+}
 
-  prm.enter_subsection("Contact");
+void declare_contact(ParameterHandler& prm, const Scene& d) {
   prm.declare_entry("Damping ratio", num(d.contact.alpha), Patterns::Double(0, 0.99),
                     "alpha of eq. 6 (paper: 0.01 or 0.9)");
   prm.declare_entry("Stiffness", num(d.grains.stiffness), Patterns::Double(1e-6, 1e6),
@@ -84,9 +83,9 @@ void declare(ParameterHandler& prm) {
   prm.declare_entry("Repulsive only", "false", Patterns::Bool(),
                     "false: the paper's law as written (the dashpot may pull at the end of a "
                     "damped contact); true: a contact force never pulls");
-  prm.leave_subsection();
+}
 
-  prm.enter_subsection("Run");
+void declare_run(ParameterHandler& prm, const Scene& d) {
   prm.declare_entry("Impact speed", num(d.impact.speed), Patterns::Double(0, 10),
                     "|v0|, in r_moy / T_c (paper: 0.005, 0.013, 0.02)");
   prm.declare_entry("Initial gap", num(d.impact.gap), Patterns::Double(0, 1e6),
@@ -110,9 +109,9 @@ void declare(ParameterHandler& prm) {
   prm.declare_entry("Snapshots", d.snapshots ? "true" : "false", Patterns::Bool(),
                     "run: write impact.pvd, the ParaView time series of the grains, the load "
                     "on the target and the plate, one frame per force window (vtk/)");
-  prm.leave_subsection();
+}
 
-  prm.enter_subsection("Target");
+void declare_target(ParameterHandler& prm, const Scene& d) {
   prm.declare_entry("Type", d.target.type, Patterns::Selection(coupling::target_types_joined("|")),
                     "what the bag hits: the paper's rigid plane z = 0, a plane on a spring and "
                     "mass (the plate's first mode), the plate's modes below the plate file's "
@@ -131,9 +130,9 @@ void declare(ParameterHandler& prm) {
   prm.declare_entry("Tolerance", "0.01", Patterns::Double(1e-6, 1),
                     "auto: the relative error of the peak force the scene accepts against the "
                     "full plate");
-  prm.leave_subsection();
+}
 
-  prm.enter_subsection("Load map");
+void declare_load_map(ParameterHandler& prm, const Scene& d) {
   prm.declare_entry("Ring width", num(d.loads.ring_width), Patterns::Double(1e-3, 1e6),
                     "width of the rings around the impact axis, in r_moy");
   prm.declare_entry("Rings", "0", Patterns::Integer(0, 100000),
@@ -142,13 +141,38 @@ void declare(ParameterHandler& prm) {
                     "side of the x-y grid cells, in r_moy");
   prm.declare_entry("Cells per side", "0", Patterns::Integer(0, 10000),
                     "grid cells per side (0: enough to cover 4 (R + e))");
-  prm.leave_subsection();
+}
 
-  prm.enter_subsection("Units");
+void declare_units(ParameterHandler& prm) {
   prm.declare_entry("Length", "0", Patterns::Double(0, big),
                     "r_moy in m; 0 for a non-dimensional run (then all three are 0)");
   prm.declare_entry("Mass", "0", Patterns::Double(0, big), "M_moy in kg");
   prm.declare_entry("Stiffness", "0", Patterns::Double(0, big), "K_moy in N/m");
+}
+
+// One section a function, in the order `softimpact parameters` lists them.
+void declare(ParameterHandler& prm) {
+  const Scene d;
+  prm.enter_subsection("Impactor");
+  declare_impactor(prm, d);
+  prm.leave_subsection();
+  prm.enter_subsection("Compaction");
+  declare_compaction(prm, d);
+  prm.leave_subsection();
+  prm.enter_subsection("Contact");
+  declare_contact(prm, d);
+  prm.leave_subsection();
+  prm.enter_subsection("Run");
+  declare_run(prm, d);
+  prm.leave_subsection();
+  prm.enter_subsection("Target");
+  declare_target(prm, d);
+  prm.leave_subsection();
+  prm.enter_subsection("Load map");
+  declare_load_map(prm, d);
+  prm.leave_subsection();
+  prm.enter_subsection("Units");
+  declare_units(prm);
   prm.leave_subsection();
 }
 

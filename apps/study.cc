@@ -7,6 +7,7 @@
 #include "apps/child_process.h"
 
 #include "coupling/target_choice.h"
+#include "dem/cube_file.h"
 #include "dem/io.h"
 #include "dem/system.h"
 
@@ -102,48 +103,6 @@ std::string cube_key(const Scene& s, int n) {
   return o.str();
 }
 
-// The cube of a cache file, or why not (`why` not empty): another key (a hash collision), a
-// header that does not read, a body whose checksum or grain count is not the header's.
-dem::CompactedCube cached_cube(const std::string& path, const std::string& key, int per_side,
-                               std::string& why) {
-  std::ifstream in(path, std::ios::binary);
-  std::string head;
-  std::getline(in, head);
-  const std::string body{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  const std::size_t bar = head.find(" | "), sum = head.rfind(" | sum ");
-  dem::CompactedCube cube;
-  if (head.rfind("# ", 0) != 0 || bar == std::string::npos || head.substr(2, bar - 2) != key) {
-    why = "has another key or no header";
-    return cube;
-  }
-  if (sum == std::string::npos || sum <= bar || head.substr(sum + 7) != dem::fnv1a_hex(body)) {
-    why = "does not match its checksum (truncated, edited, or of an older version)";
-    return cube;
-  }
-  std::istringstream rep(head.substr(bar + 3, sum - bar - 3));
-  dem::CompactionReport& r = cube.report;
-  int conv = 0;
-  rep >> cube.side >> r.steps >> conv >> r.solid_fraction >> r.core_solid_fraction >>
-      r.mean_overlap >> r.contacts_per_grain >> r.growth;
-  if (!rep) {
-    why = "has a header that does not read";
-    return cube;
-  }
-  r.converged = conv != 0;
-  r.box_side = cube.side;
-  try {
-    cube.grains = dem::read_particles_csv(path);
-  } catch (const dem::InputError& e) {
-    why = std::string("does not read (") + e.what() + ")";
-    return cube;
-  }
-  const std::size_t expected = static_cast<std::size_t>(per_side) * per_side * per_side;
-  if (cube.grains.size() != expected)
-    why =
-        "holds " + std::to_string(cube.grains.size()) + " grains, not " + std::to_string(expected);
-  return cube;
-}
-
 } // namespace
 
 std::string cube_path(const Scene& s, double largest_radius) {
@@ -158,11 +117,11 @@ dem::CompactedCube obtain_cube(const Scene& s, double largest_radius, bool verbo
   const std::string key = cube_key(s, c.grains_per_side);
   const std::string dir = cache_directory(s);
   const std::string path = cube_path(s, largest_radius);
-  // The cube file is particles.csv with a first comment line: the key, the report, and the
-  // checksum of the rest. A file that fails any of them is reported and compacted again.
+  // A cube file that fails its key, report or checksum (dem/cube_file.h) is reported and
+  // compacted again.
   if (fs::exists(path)) {
     std::string why;
-    dem::CompactedCube cube = cached_cube(path, key, c.grains_per_side, why);
+    dem::CompactedCube cube = dem::read_cube_file(path, key, c.grains_per_side, why);
     if (why.empty()) {
       if (verbose)
         std::cerr << "compacted cube: " << cube.grains.size() << " grains, from cache " << path
@@ -206,15 +165,7 @@ dem::CompactedCube obtain_cube(const Scene& s, double largest_radius, bool verbo
   std::error_code ec;
   fs::create_directories(dir, ec);
   try {
-    std::ostringstream body;
-    dem::write_particles_csv(body, cube.grains);
-    dem::write_atomically(path, [&](std::ostream& o) {
-      o << "# " << key << " | " << std::setprecision(17) << cube.side << ' ' << r.steps << ' '
-        << int(r.converged) << ' ' << r.solid_fraction << ' ' << r.core_solid_fraction << ' '
-        << r.mean_overlap << ' ' << r.contacts_per_grain << ' ' << r.growth << " | sum "
-        << dem::fnv1a_hex(body.str()) << "\n"
-        << body.str();
-    });
+    dem::write_cube_file(path, key, cube);
   } catch (const std::exception& e) {
     std::cerr << "warning: could not cache the compacted cube: " << e.what() << "\n";
   }
@@ -367,6 +318,47 @@ private:
   long kill_at_ = -1;
 };
 
+// The scene's target; one it refuses is bad input, before any output.
+std::unique_ptr<coupling::BuiltTarget> scene_target(const Scene& s, const dem::ParticleSet& bag) {
+  try {
+    coupling::TargetChoice choice = s.target;
+    choice.cache_directory = cache_directory(s);
+    return coupling::build_target(choice, s.units, s.impact.dt,
+                                  {dem::total_mass(bag), s.carve.radius, s.impact.speed});
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+}
+
+void report_elastic_target(const coupling::ElasticTarget& e, const coupling::ImpactResult& r,
+                           const std::vector<std::array<double, 2>>& deflection,
+                           const coupling::PhysicalScales& units) {
+  double deepest = 0;
+  for (const auto& d : deflection)
+    deepest = std::max(deepest, d[1]);
+  std::cout << "  target took an impulse of " << r.target_impulse << " (impactor momentum change "
+            << r.momentum_change << "); largest deflection " << deepest
+            << " r_moy = " << deepest * units.length * 1e3 << " mm; " << e.grains_past_edge()
+            << " grain-steps beyond the face's edge (grains that missed it)\n";
+}
+
+// force.csv, and for a deformable target deflection.csv and target.csv.
+void write_run_files(const std::string& dir, const RunFiles& files, const Scene& s,
+                     const coupling::ImpactResult& r,
+                     const std::vector<std::array<double, 2>>& deflection,
+                     coupling::BuiltTarget& target) {
+  if (!files.force)
+    return;
+  write_force_csv(dir + "/" + files.prefix + "force.csv", r);
+  if (!deflection.empty())
+    write_deflection_csv(dir + "/" + files.prefix + "deflection.csv", deflection, s.units);
+  if (s.target.type != "rigid plane")
+    dem::write_atomically(dir + "/" + files.prefix + "target.csv", [&](std::ostream& o) {
+      o << "target,degrees_of_freedom\n"
+        << target.target().name() << ',' << target.degrees_of_freedom() << '\n';
+    });
+}
+
 } // namespace
 
 coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, const std::string& dir,
@@ -376,16 +368,7 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
   sys.joints = bag.joints;
   sys.model = s.contact;
   sys.set_threads(s.threads);
-  std::unique_ptr<coupling::BuiltTarget> target;
-  try {
-    coupling::TargetChoice choice = s.target;
-    choice.cache_directory = cache_directory(s);
-    target =
-        coupling::build_target(choice, s.units, s.impact.dt,
-                               {dem::total_mass(sys.particles), s.carve.radius, s.impact.speed});
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
+  const std::unique_ptr<coupling::BuiltTarget> target = scene_target(s, sys.particles);
   coupling::ImpactRun run = [&] {
     try {
       return coupling::ImpactRun(sys, target->target(), s.impact, s.carve.radius);
@@ -447,24 +430,9 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
     }
   }();
   line.finish();
-  if (const coupling::ElasticTarget* e = target->elastic(); e && files.progress) {
-    double deepest = 0;
-    for (const auto& d : deflection)
-      deepest = std::max(deepest, d[1]);
-    std::cout << "  target took an impulse of " << r.target_impulse << " (impactor momentum change "
-              << r.momentum_change << "); largest deflection " << deepest
-              << " r_moy = " << deepest * s.units.length * 1e3 << " mm; " << e->grains_past_edge()
-              << " grain-steps beyond the face's edge (grains that missed it)\n";
-  }
-  if (files.force)
-    write_force_csv(dir + "/" + files.prefix + "force.csv", r);
-  if (files.force && !deflection.empty())
-    write_deflection_csv(dir + "/" + files.prefix + "deflection.csv", deflection, s.units);
-  if (files.force && s.target.type != "rigid plane")
-    dem::write_atomically(dir + "/" + files.prefix + "target.csv", [&](std::ostream& o) {
-      o << "target,degrees_of_freedom\n"
-        << target->target().name() << ',' << target->degrees_of_freedom() << '\n';
-    });
+  if (const coupling::ElasticTarget* e = target->elastic(); e && files.progress)
+    report_elastic_target(*e, r, deflection, s.units);
+  write_run_files(dir, files, s, r, deflection, *target);
   if (series)
     series->finish(map);
   if (files.loads) {
@@ -487,9 +455,8 @@ void keep_finished_run(const Checkpoints& saves, const std::string& name, const 
   std::sort(files.begin(), files.end());
   w.put<std::uint64_t>(files.size());
   for (const std::string& f : files) {
-    std::ifstream in(dir + "/" + f, std::ios::binary);
     w.put(f);
-    w.put(std::string{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()});
+    w.put(dem::file_bytes(dir + "/" + f));
   }
   saves.save(name + ".done", w.bytes());
   saves.drop(name + ".state");

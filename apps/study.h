@@ -24,10 +24,6 @@ const PaperTest& paper_test(int id);
 // The scene of a paper test: the defaults with its radius, speed and damping.
 Scene paper_scene(const Scene& base, int id);
 
-// A force history's "pulse" spans the windows above this fraction of its peak (paper and
-// bench reports; lingering grains make first-to-last touch long without load).
-constexpr double pulse_fraction = 0.02;
-
 // Grains per side of the cube a scene uses: as set, or sized for max(R, 23) so that every bag
 // up to the paper's size is carved from the paper's cube.
 int cube_grains_per_side(const Scene& s, double largest_radius);

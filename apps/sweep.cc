@@ -40,6 +40,43 @@ struct Point {
   std::string why;
 };
 
+// The bag with every position moved by a random 1e-6 r_moy (the size of the position error
+// of a good step).
+dem::Impactor nudged_bag(dem::Impactor bag) {
+  dem::Random rng(12345);
+  for (std::size_t i = 0; i < bag.particles.size(); ++i) {
+    bag.particles.x[i] += 1e-6 * rng.uniform(-1, 1);
+    bag.particles.y[i] += 1e-6 * rng.uniform(-1, 1);
+    bag.particles.z[i] += 1e-6 * rng.uniform(-1, 1);
+  }
+  return bag;
+}
+
+// sweep.csv: each point's errors against the finest (the first), over the whole history and
+// over its `loading` first windows, beside the chaos floor.
+void write_sweep(const std::string& path, int test, const std::vector<Point>& pts, double floor_all,
+                 double floor_loading, std::size_t loading) {
+  const auto& ref = pts.front().r.window_force;
+  dem::write_atomically(path, [&](std::ostream& f) {
+    f << "test,dt,status,error,loading_error,peak_error,wall_seconds,steps,peak_force,"
+         "contact_time,critical_dt_estimate,chaos_floor,chaos_floor_loading\n"
+      << std::setprecision(8);
+    const double ref_peak = pts.front().r.peak_force;
+    for (const Point& p : pts) {
+      f << test << ',' << p.dt << ',' << p.status << ',';
+      if (p.status == "ok")
+        f << relative_l2(p.r.window_force, ref) << ','
+          << relative_l2(p.r.window_force, ref, loading) << ','
+          << std::abs(p.r.peak_force / ref_peak - 1);
+      else
+        f << "nan,nan,nan";
+      f << ',' << p.r.wall_seconds << ',' << p.r.steps << ',' << p.r.peak_force << ','
+        << p.r.contact_time << ',' << pts.front().r.stability.critical_dt << ',' << floor_all << ','
+        << floor_loading << '\n';
+    }
+  });
+}
+
 } // namespace
 
 int sweep_command(const Args& args) {
@@ -76,15 +113,7 @@ int sweep_command(const Args& args) {
   std::vector<Point> pts;
   for (double dt : dts)
     pts.push_back({dt, "ok", {}, ""});
-  dem::Impactor nudged = bag;
-  {
-    dem::Random rng(12345);
-    for (std::size_t i = 0; i < nudged.particles.size(); ++i) {
-      nudged.particles.x[i] += 1e-6 * rng.uniform(-1, 1);
-      nudged.particles.y[i] += 1e-6 * rng.uniform(-1, 1);
-      nudged.particles.z[i] += 1e-6 * rng.uniform(-1, 1);
-    }
-  }
+  const dem::Impactor nudged = nudged_bag(bag);
   coupling::ImpactResult perturbed;
   // Jobs: the points from the finest (the longest) down, and the perturbed run second, so that
   // the two longest runs start first.
@@ -136,24 +165,7 @@ int sweep_command(const Args& args) {
   const double floor_loading = relative_l2(perturbed.window_force, ref, loading);
   std::cerr << "perturbed reference: history " << floor_all << ", loading " << floor_loading
             << "\n";
-  dem::write_atomically(dir + "/sweep.csv", [&](std::ostream& f) {
-    f << "test,dt,status,error,loading_error,peak_error,wall_seconds,steps,peak_force,"
-         "contact_time,critical_dt_estimate,chaos_floor,chaos_floor_loading\n"
-      << std::setprecision(8);
-    const double ref_peak = pts.front().r.peak_force;
-    for (const Point& p : pts) {
-      f << test << ',' << p.dt << ',' << p.status << ',';
-      if (p.status == "ok")
-        f << relative_l2(p.r.window_force, ref) << ','
-          << relative_l2(p.r.window_force, ref, loading) << ','
-          << std::abs(p.r.peak_force / ref_peak - 1);
-      else
-        f << "nan,nan,nan";
-      f << ',' << p.r.wall_seconds << ',' << p.r.steps << ',' << p.r.peak_force << ','
-        << p.r.contact_time << ',' << pts.front().r.stability.critical_dt << ',' << floor_all << ','
-        << floor_loading << '\n';
-    }
-  });
+  write_sweep(dir + "/sweep.csv", test, pts, floor_all, floor_loading, loading);
   run_plot("plot_sweep.py", {dir + "/sweep.csv", dir + "/speed_accuracy.png"});
   folder.commit();
   std::cout << "wrote " << out << "/sweep.csv and speed_accuracy.png\n";

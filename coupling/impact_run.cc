@@ -133,14 +133,15 @@ double ImpactRun::step(long n) {
   const double dt = p_.dt;
   dem::ParticleSet& q = sys_.particles;
   try {
-    sys_.begin_step(dt);
+    sys_.step(dt, [&](dem::ForceTally&) {
+      target_.move_surface(n * dt);
+      target_.add_contact_forces(q, sys_.step_context(), sys_.model, target_step_);
+    });
+  } catch (const BlowUpError&) {
+    throw;
   } catch (const dem::Diverged& e) { // the contact search met a non-finite position
     blow_up(n, n * dt, e.what());
   }
-  target_.move_surface(n * dt);
-  sys_.compute_internal_forces();
-  target_.add_contact_forces(q, sys_.step_context(), sys_.model, target_step_);
-  sys_.end_step(dt);
   target_.take_impulses(sys_.events().impulses, q, dt);
   // A step past the stable range (allowed to study it) can put a contact at a non-finite
   // place within one step, before the periodic check: nothing non-finite reaches the map.

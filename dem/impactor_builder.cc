@@ -140,10 +140,7 @@ CompactedCube compact(const GrainParameters& g, const CompactionParameters& c,
     for (std::size_t i = 0; i < n; ++i)
       p.radius[i] = r0[i] * scale;
 
-    sys.begin_step(dt);
-    t = sys.compute_internal_forces();
-    external_forces(t);
-    sys.end_step(dt);
+    t = sys.step(dt, external_forces);
 
     if (step % 500 == 499) {
       const double per_contact = t.active ? t.overlap_sum / t.active : 0.0;

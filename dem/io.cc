@@ -10,7 +10,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <iterator>
 #include <sstream>
+#include <stdexcept>
 #include <unistd.h>
 #include <vector>
 
@@ -27,6 +29,16 @@ void sync(const std::string& path) {
 }
 
 } // namespace
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw std::runtime_error("cannot open '" + path + "'");
+  std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad())
+    throw std::runtime_error("cannot read '" + path + "'");
+  return bytes;
+}
 
 void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& write,
                       bool durable) {

@@ -23,6 +23,9 @@ struct InputError : std::runtime_error {
 void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& write,
                       bool durable = false);
 
+// The bytes of a whole file; std::runtime_error naming the path if it cannot be read.
+std::string file_bytes(const std::string& path);
+
 // particles.csv: id,x,y,z,radius,mass,stiffness,envelope (ids are 0..n-1 in order).
 void write_particles_csv(std::ostream& out, const ParticleSet& p);
 // joints.csv: i,j,rest_length (ids as in particles.csv).

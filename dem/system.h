@@ -38,6 +38,16 @@ public:
   void begin_step(double dt);
   ForceTally compute_internal_forces();
   void end_step(double dt);
+  // One velocity-Verlet step: the drift and first half kick, the internal forces, the forces
+  // from outside (walls, a target: external(tally) adds them and their tally), the closing
+  // half kick with the event impulses. The one sequence of every stepping loop.
+  template <class External> ForceTally step(double dt, External&& external) {
+    begin_step(dt);
+    ForceTally t = compute_internal_forces();
+    external(t);
+    end_step(dt);
+    return t;
+  }
 
   // What dashpots (here and in walls or targets) need, with the event-correction sink.
   StepContext step_context() {

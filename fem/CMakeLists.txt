@@ -12,9 +12,10 @@ add_library(softimpact_fem
   ranks.cc
   plate_solver_interface.cc
   plate_command.cc)
-target_include_directories(softimpact_fem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..
-                                                 ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(softimpact_fem PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+                                                 $<INSTALL_INTERFACE:include/softimpact>)
 target_compile_options(softimpact_fem PRIVATE ${SOFTIMPACT_WARNINGS})
+target_link_libraries(softimpact_fem softimpact_dem) # dem/io.h: atomic file writes (deal.II takes the plain signature)
 deal_ii_setup_target(softimpact_fem)
 
 if(SOFTIMPACT_FEM_ONLY)

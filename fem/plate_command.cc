@@ -1,5 +1,7 @@
 #include "fem/plate_command.h"
 
+#include "dem/io.h"
+
 #include <deal.II/base/data_out_base.h>
 #include <deal.II/base/mpi.h>
 
@@ -24,16 +26,10 @@ using dealii::Utilities::MPI::this_mpi_process;
 const char* usage = "usage: softimpact plate FILE.prm      run the analysis the file describes\n"
                     "       softimpact plate --print-parameters   print the documented defaults\n";
 
-// Files are written under a temporary name and renamed when complete (rank 0 only).
+// Files are written under a temporary name and renamed when complete (rank 0 only); a failed
+// write leaves no temporary behind.
 void write_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out)
-      throw std::runtime_error("cannot write " + tmp);
-  }
-  fs::rename(tmp, path);
+  dem::write_atomically(path, [&](std::ostream& out) { out << text; });
 }
 
 Point3 top_centre(const PlateParameters& p) {

@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dir=${1:-build-asan}
-cmake -S . -B "$dir" -DSOFTIMPACT_SANITIZE=ON -DSOFTIMPACT_WITH_FEM=OFF \
+cmake -S . -B "$dir" -DSOFTIMPACT_SANITIZE=ON -DSOFTIMPACT_WITH_FEM=OFF -DSOFTIMPACT_WERROR=ON \
   -DCMAKE_BUILD_TYPE=Release # optimised (the sanitizer option adds -g); deal.II takes Debug or Release only
 cmake --build "$dir" -j2
 # OpenMPI and PETSc keep their allocations to the end of the process: no leak detection.

@@ -598,8 +598,9 @@ TEST(Cli, CoupledOverSeedsKeepsEachBagAndItsSerialRun) {
   for (const std::string& f : frames) {
     ASSERT_TRUE(fs::exists(d + "/alone/" + f)) << f;
     const std::vector<double> grid = vtu_array(d + "/alone/" + f, "force");
-    if (f.find("grains_") != std::string::npos)
+    if (f.find("grains_") != std::string::npos) {
       EXPECT_EQ(grid.size(), 3 * std::stoul(cells[4])) << f; // a force vector per grain
+    }
     if (f.find("load_") == std::string::npos)
       continue;
     const std::size_t k = std::stoul(f.substr(f.find("load_") + 5, 4));

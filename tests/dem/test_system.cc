@@ -55,8 +55,9 @@ TEST(NeighborList, FindsExactlyThePairsWithinTheCutoff) {
       for (std::uint32_t k = nl.offsets()[i]; k < nl.offsets()[i + 1]; ++k) {
         const std::uint32_t j = nl.neighbors()[k];
         EXPECT_LT(i, j); // half list
-        if (k > nl.offsets()[i])
+        if (k > nl.offsets()[i]) {
           EXPECT_LT(nl.neighbors()[k - 1], j); // rows sorted
+        }
         listed.insert({i, j});
       }
     const auto& p = s.particles;
@@ -472,8 +473,9 @@ TEST(DemSystem, JointsGivenOrEditedOutOfOrderPullAsInOnePass) {
       EXPECT_EQ(as_ordered_set(s.joints), as_ordered_set(edited)) << "edit " << edit;
       for (std::size_t b = 0; b < s.joints.size(); ++b) {
         ASSERT_LE(s.joints.i[b], s.joints.j[b]) << "edit " << edit << ", joint " << b;
-        if (b > 0)
+        if (b > 0) {
           ASSERT_LE(s.joints.i[b - 1], s.joints.i[b]) << "edit " << edit << ", joint " << b;
+        }
       }
     }
   }
