@@ -341,12 +341,8 @@ int bench_command(const Args& args) {
     if (b.lammps)
       l = run_lammps(bag, s, ours.first.at(b.threads.front()).steps,
                      b.dir + "/lammps_test" + std::to_string(test));
-    if (l.ran) {
-      std::ostringstream t;
-      t << std::setprecision(3) << " test " << test << ", " << l.joint_tables
-        << " tables, rest lengths rounded by at most " << l.rest_rounding << " r_moy;";
-      tables += t.str();
-    }
+    if (l.ran)
+      tables += " test " + std::to_string(test) + ", " + std::to_string(l.joint_tables) + ";";
     const std::string row = side_by_side_row(b, test, bag, ours, l, s.impact.window);
     md << row;
     std::cerr << row;
@@ -354,10 +350,11 @@ int bench_command(const Args& args) {
       two_at_once += two_runs_at_once(b, s, bag, test, ours);
   }
   if (!tables.empty())
-    md << "\nLAMMPS's joints are `bond_style table` entries, one per bin of rest lengths ("
+    md << "\nLAMMPS's joints are `bond_style table` entries, one table per distinct rest length ("
        << tables.substr(1, tables.size() - 2)
-       << "), each exact at its bin's rest length. The first window comes before the chaos: a "
-          "bag's peak moves by several per cent with a last-bit change (docs/speed_accuracy.md).\n";
+       << "), each exact at its rest length: no rest length is rounded. The first windows come "
+          "before the chaos: a bag's peak moves by several per cent with a last-bit change "
+          "(docs/speed_accuracy.md).\n";
   md << "\nEvery run of ours (round trip of a cache line between two threads just before it):\n"
      << every_run;
   if (!two_at_once.empty())

@@ -25,35 +25,22 @@ namespace fs = std::filesystem;
 constexpr int table_points = 3, rest_node = 1;
 constexpr double table_step = 2.5;
 
-// The joints share tables by rest length, in bins of equal width: each joint's rest length is
-// rounded to its bin's centre. One table per joint slows LAMMPS by a third on test 3's 5817
-// (each bond then reads a table of its own, out of cache); 512 bins round test 3's rest lengths
-// by at most about 1e-3 r_moy.
-constexpr int rest_bins = 512;
-
-// Bond type (from 1) of each joint, and the rest length of each type.
+// One table per distinct rest length, so that no rest length is rounded: with them rounded into
+// 512 bins (by at most 7e-4 r_moy), test 4's first force window, before the chaos, stood 2.8 %
+// off ours; with a table each, 2e-4 (docs/performance.md).
 struct JointTypes {
   std::vector<double> rest;  // per type
-  std::vector<int> of_joint; // per joint
-  double rounding = 0;       // the largest |rest length - its type's|
+  std::vector<int> of_joint; // per joint: its type, from 1
 };
 
 JointTypes joint_types(const dem::JointSet& joints) {
   JointTypes t;
-  if (joints.size() == 0)
-    return t;
-  const auto [lo, hi] = std::minmax_element(joints.rest_length.begin(), joints.rest_length.end());
-  const double rmin = *lo, width = (*hi - *lo) / rest_bins;
-  std::vector<int> type_of_bin(rest_bins, 0);
-  for (double L : joints.rest_length) {
-    const int bin = width > 0 ? std::min(rest_bins - 1, static_cast<int>((L - rmin) / width)) : 0;
-    if (type_of_bin[bin] == 0) {
-      t.rest.push_back(width > 0 ? rmin + (bin + 0.5) * width : rmin);
-      type_of_bin[bin] = static_cast<int>(t.rest.size());
-    }
-    t.of_joint.push_back(type_of_bin[bin]);
-    t.rounding = std::max(t.rounding, std::abs(L - t.rest[type_of_bin[bin] - 1]));
-  }
+  t.rest = joints.rest_length;
+  std::sort(t.rest.begin(), t.rest.end());
+  t.rest.erase(std::unique(t.rest.begin(), t.rest.end()), t.rest.end());
+  for (double L : joints.rest_length)
+    t.of_joint.push_back(
+        static_cast<int>(std::lower_bound(t.rest.begin(), t.rest.end(), L) - t.rest.begin()) + 1);
   return t;
 }
 
@@ -158,7 +145,6 @@ LammpsRun run_lammps(const dem::Impactor& bag, const Scene& s, long steps, const
   fs::create_directories(dir + "/joints");
   const JointTypes types = joint_types(bag.joints);
   out.joint_tables = types.rest.size();
-  out.rest_rounding = types.rounding;
   write_data(bag, s, types, dir + "/bag.data");
   const double k = dem::series_stiffness(bag.particles.stiffness[0], bag.particles.stiffness[0]);
   for (std::size_t b = 0; b < types.rest.size(); ++b)

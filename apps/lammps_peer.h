@@ -1,8 +1,8 @@
 #pragma once
 // LAMMPS as a side-by-side peer of one impact run: our contact law, joints and wall written
 // as LAMMPS settings (environment.md: `pair_style gran/hooke`, `fix wall/gran`, tension-only
-// joints as `bond_style table`, rest lengths in bins), Debian's `lmp` run on them, and the bag's
-// momentum read back from its log as window forces.
+// joints as `bond_style table`, one table per rest length), Debian's `lmp` run on them, and the
+// bag's momentum read back from its log as window forces.
 #include "apps/parameters.h"
 #include "dem/impactor_builder.h"
 
@@ -17,8 +17,7 @@ struct LammpsRun {
   double loop_seconds = 0;
   long steps = 0;
   std::vector<double> t, f;     // window ends and forces, from the bag's momentum change
-  std::size_t joint_tables = 0; // bond types: the joints' rest lengths in bins
-  double rest_rounding = 0;     // the largest rounding of a rest length to its bin's [r_moy]
+  std::size_t joint_tables = 0; // bond types: one per distinct rest length
 };
 
 // Writes bag.data, in.bag and joints/ into dir and runs `lmp` there for `steps` steps of the
