@@ -4,14 +4,13 @@
 // so it is rebuilt every few tens of steps instead of every step.
 #include "dem/particles.h"
 #include "dem/state_stream.h"
+#include "dem/thread_team.h"
 
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
 namespace softimpact::dem {
-
-class ThreadTeam;
 
 // The skin of the impact runs, in r_moy: measured fastest among 0.3 to 0.6 on test 3
 // (docs/performance.md); the LAMMPS side of the benchmark uses the same.
@@ -114,21 +113,8 @@ private:
   std::vector<float> px_, py_, pz_, pr_; // positions and radii in cell order, for the scan
   std::vector<std::vector<std::uint32_t>> chunk_rows_; // per-thread rows (threads > 1)
   int threads_ = 1;
-  // Lent by the owner: neither a copy nor a moved list keeps it (it may outlive the owner).
-  struct LentTeam {
-    ThreadTeam* team = nullptr;
-    LentTeam() = default;
-    LentTeam(const LentTeam&) {}
-    LentTeam(LentTeam&&) noexcept {}
-    LentTeam& operator=(const LentTeam&) {
-      team = nullptr;
-      return *this;
-    }
-    LentTeam& operator=(LentTeam&&) noexcept {
-      team = nullptr;
-      return *this;
-    }
-  } team_;
+  TeamHandle<ThreadTeam*> team_; // lent by the owner
+
   std::size_t parallel_from_ = 4000;
   bool vector_scan_ = true;
 };

@@ -1,6 +1,8 @@
 #pragma once
 // Particle storage, structure-of-arrays: the force and integration loops stream through one
 // array per component, which keeps them contiguous and vectorisable.
+#include "dem/vec3.h"
+
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -21,10 +23,6 @@ struct ParticleSet {
   // Appends a particle at rest; returns its index.
   std::size_t add(double px, double py, double pz, double r, double m, double k);
   void zero_forces();
-};
-
-struct Vec3 {
-  double x = 0, y = 0, z = 0;
 };
 
 Vec3 momentum(const ParticleSet& p);

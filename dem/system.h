@@ -162,17 +162,8 @@ private:
   double moved_ = 0; // largest displacement since the last neighbour build
   EventCorrections events_;
   int threads_ = 1, threads_used_ = 1;
-  // The system's own team: a copy of the system starts without one, since a team serves one
-  // caller at a time.
-  struct TeamSlot {
-    std::unique_ptr<ThreadTeam> team;
-    TeamSlot() = default;
-    TeamSlot(const TeamSlot&) {}
-    TeamSlot& operator=(const TeamSlot&) { return *this; }
-    TeamSlot(TeamSlot&&) noexcept = default;
-    TeamSlot& operator=(TeamSlot&&) noexcept = default;
-  };
-  TeamSlot team_;
+  TeamHandle<std::unique_ptr<ThreadTeam>> team_; // the system's own, lent to neighbors
+
   ForceTally last_contacts_, last_joints_;
 };
 

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -52,6 +53,25 @@ private:
   std::condition_variable wake_;
   std::atomic<bool> stop_{false};
   std::exception_ptr error_;
+};
+
+// A team held by an object whose copies and moves start without one: a team serves one caller
+// at a time, and a borrowed team must not outlive its lender. Handle is the owner's
+// std::unique_ptr<ThreadTeam> or a borrower's ThreadTeam*; an empty handle is made anew when
+// needed.
+template <class Handle> struct TeamHandle {
+  Handle team{};
+  TeamHandle() = default;
+  TeamHandle(const TeamHandle&) {}
+  TeamHandle(TeamHandle&&) noexcept {}
+  TeamHandle& operator=(const TeamHandle&) {
+    team = Handle{};
+    return *this;
+  }
+  TeamHandle& operator=(TeamHandle&&) noexcept {
+    team = Handle{};
+    return *this;
+  }
 };
 
 } // namespace softimpact::dem

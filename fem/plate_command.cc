@@ -90,11 +90,11 @@ void run_transient(PlateSolver& plate, bool root) {
   // Observed at the mid-plane centre: the top-face point under a point force sits on the
   // 3D point-load singularity (Boussinesq), which no mesh converges.
   std::vector<Point3> centre, load_point;
-  std::vector<Vec3> down;
+  std::vector<Tensor1> down;
   if (root) {
     load_point = {top_centre(p)};
     centre = {top_centre(p) + Point3(0, 0, -0.5 * p.thickness)};
-    Vec3 unit_down;
+    Tensor1 unit_down;
     unit_down[2] = -1.0;
     down = {unit_down};
   }

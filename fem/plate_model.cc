@@ -7,25 +7,23 @@
 
 namespace softimpact::fem {
 namespace {
-std::vector<Point3> to_points(const std::vector<PlateModel::Vec3>& p, bool on_top) {
+std::vector<Point3> to_points(const std::vector<dem::Vec3>& p, bool on_top) {
   std::vector<Point3> out;
   out.reserve(p.size());
   for (const auto& x : p)
-    out.emplace_back(x[0], x[1], on_top ? 0.0 : x[2]);
+    out.emplace_back(x.x, x.y, on_top ? 0.0 : x.z);
   return out;
 }
-std::vector<Vec3> to_tensors(const std::vector<PlateModel::Vec3>& f) {
-  std::vector<Vec3> out(f.size());
+std::vector<Tensor1> to_tensors(const std::vector<dem::Vec3>& f) {
+  std::vector<Tensor1> out(f.size());
   for (std::size_t i = 0; i < f.size(); ++i)
-    for (unsigned int c = 0; c < 3; ++c)
-      out[i][c] = f[i][c];
+    out[i] = Tensor1({f[i].x, f[i].y, f[i].z});
   return out;
 }
-void to_arrays(const std::vector<Vec3>& in, std::vector<PlateModel::Vec3>& out) {
+void to_vectors(const std::vector<Tensor1>& in, std::vector<dem::Vec3>& out) {
   out.resize(in.size());
   for (std::size_t i = 0; i < in.size(); ++i)
-    for (unsigned int c = 0; c < 3; ++c)
-      out[i][c] = in[i][c];
+    out[i] = {in[i][0], in[i][1], in[i][2]};
 }
 } // namespace
 
@@ -54,8 +52,8 @@ PlateModel::PlateModel(const PlateParameters& parameters) {
 PlateModel::PlateModel(const std::string& prm_file) : PlateModel(read_plate_parameters(prm_file)) {}
 PlateModel::~PlateModel() = default;
 
-void PlateModel::set_point_forces(const std::vector<Vec3>& points,
-                                  const std::vector<Vec3>& forces) {
+void PlateModel::set_point_forces(const std::vector<dem::Vec3>& points,
+                                  const std::vector<dem::Vec3>& forces) {
   // Contact points lie on the top face up to the contact overlap: they are projected onto
   // z = 0 (a point a hair above the face would otherwise be outside the solid).
   solver_->set_point_forces(to_points(points, true), to_tensors(forces));
@@ -75,12 +73,12 @@ void PlateModel::advance(double dt) {
   solver_->advance();
 }
 
-void PlateModel::evaluate_top_surface(const std::vector<Vec3>& points,
-                                      std::vector<Vec3>& displacement,
-                                      std::vector<Vec3>& velocity) const {
+void PlateModel::evaluate_top_surface(const std::vector<dem::Vec3>& points,
+                                      std::vector<dem::Vec3>& displacement,
+                                      std::vector<dem::Vec3>& velocity) const {
   const auto p = to_points(points, true);
-  to_arrays(solver_->displacement_at(p), displacement);
-  to_arrays(solver_->velocity_at(p), velocity);
+  to_vectors(solver_->displacement_at(p), displacement);
+  to_vectors(solver_->velocity_at(p), velocity);
 }
 
 const std::vector<double>& PlateModel::top_x_vertices() const {

@@ -5,11 +5,11 @@
 // member: they are collective). Units SI. Top face at z = 0.
 #pragma once
 
-#include <array>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "dem/vec3.h"
 #include "fem/plate_parameters.h"
 #include "fem/ranks.h"
 
@@ -51,8 +51,6 @@ struct PlateState {
 
 class PlateModel {
 public:
-  using Vec3 = std::array<double, 3>;
-
   explicit PlateModel(const PlateParameters& parameters); // on MPI_COMM_WORLD
   explicit PlateModel(const std::string& prm_file);
   ~PlateModel();
@@ -62,13 +60,14 @@ public:
   // Forces for the next advance(), replacing the previous ones. Each rank passes its own
   // points (possibly none); every force is counted exactly once, wherever it lies. Points are
   // projected onto the top face (z = 0); x, y outside the plate is an error.
-  void set_point_forces(const std::vector<Vec3>& points, const std::vector<Vec3>& forces);
+  void set_point_forces(const std::vector<dem::Vec3>& points, const std::vector<dem::Vec3>& forces);
   // One step of dt with the forces held constant. The method is the file's, or for 'auto'
   // explicit if dt <= critical_time_step() and Newmark otherwise; a change of dt restarts it.
   void advance(double dt);
   // Displacement and velocity of the top face at this rank's points (z is set to 0).
-  void evaluate_top_surface(const std::vector<Vec3>& points, std::vector<Vec3>& displacement,
-                            std::vector<Vec3>& velocity) const;
+  void evaluate_top_surface(const std::vector<dem::Vec3>& points,
+                            std::vector<dem::Vec3>& displacement,
+                            std::vector<dem::Vec3>& velocity) const;
 
   // The top face as an interface mesh (plate_solver.h): its cell vertices along x and y, nodal
   // forces along z on its Q2 nodes (the same vector on every rank), and the nodes' motion.

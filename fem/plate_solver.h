@@ -35,7 +35,7 @@ namespace softimpact::fem {
 
 constexpr int dim = 3;
 using Point3 = dealii::Point<dim>;
-using Vec3 = dealii::Tensor<1, dim>;
+using Tensor1 = dealii::Tensor<1, dim>;
 using Vector = dealii::PETScWrappers::MPI::Vector;
 using Matrix = dealii::PETScWrappers::MPI::SparseMatrix;
 
@@ -68,26 +68,26 @@ public:
   // vertices and rank boundaries). Every rank passes its own points (maybe none); the loads
   // of all ranks add up. No constraints applied: the raw nodal forces.
   Vector assemble_point_forces(const std::vector<Point3>& points,
-                               const std::vector<Vec3>& forces) const;
+                               const std::vector<Tensor1>& forces) const;
   // Consistent nodal load of the static load of the parameter file (uniform, sinusoidal or
   // central point).
   Vector assemble_static_load() const;
   // The load of the next steps: point part + scale * pattern part (constrained entries dropped).
-  void set_point_forces(const std::vector<Point3>& points, const std::vector<Vec3>& forces);
+  void set_point_forces(const std::vector<Point3>& points, const std::vector<Tensor1>& forces);
   void set_load_pattern(const Vector& pattern);
   void set_pattern_scale(double scale) { pattern_scale_ = scale; }
   const Vector& point_load() const { return point_load_; }
 
   // Total force and moment about `about` of a nodal load vector (support points x forces).
-  Vec3 total_force(const Vector& nodal_load) const;
-  Vec3 total_moment(const Vector& nodal_load, const Point3& about) const;
+  Tensor1 total_force(const Vector& nodal_load) const;
+  Tensor1 total_moment(const Vector& nodal_load, const Point3& about) const;
 
   // ---- evaluation (collective) ------------------------------------------------------------
   // Values at this rank's points (points anywhere in the solid, typically z = 0).
-  std::vector<Vec3> displacement_at(const std::vector<Point3>& points) const;
-  std::vector<Vec3> velocity_at(const std::vector<Point3>& points) const;
+  std::vector<Tensor1> displacement_at(const std::vector<Point3>& points) const;
+  std::vector<Tensor1> velocity_at(const std::vector<Point3>& points) const;
   // Sets the displacement to the interpolant of f (3 components) and the velocity to zero.
-  void interpolate_displacement(const std::function<Vec3(const Point3&)>& f);
+  void interpolate_displacement(const std::function<Tensor1(const Point3&)>& f);
   const Vector& displacement() const { return u_; }
   const Vector& velocity() const { return v_; }
 
@@ -175,7 +175,7 @@ private:
   std::vector<double> on_top_face(const Vector& x) const;
   dealii::Utilities::MPI::RemotePointEvaluation<dim, dim>&
   evaluation_cache(const std::vector<Point3>& points) const;
-  std::vector<Vec3> values_at(const Vector& ghosted, const std::vector<Point3>& points) const;
+  std::vector<Tensor1> values_at(const Vector& ghosted, const std::vector<Point3>& points) const;
 
   PlateParameters prm_;
   MPI_Comm comm_;

@@ -36,7 +36,7 @@ void require_all_found(const Utilities::MPI::RemotePointEvaluation<dim, dim>& rp
 } // namespace
 
 Vector PlateSolver::assemble_point_forces(const std::vector<Point3>& points,
-                                          const std::vector<Vec3>& forces) const {
+                                          const std::vector<Tensor1>& forces) const {
   if (points.size() != forces.size())
     throw std::invalid_argument("assemble_point_forces: points and forces differ in number");
   // enforce_unique_mapping: a point on a shared face/edge/vertex goes to one cell only, so its
@@ -49,8 +49,8 @@ Vector PlateSolver::assemble_point_forces(const std::vector<Point3>& points,
   const unsigned int n = fe_.n_dofs_per_cell();
   std::vector<types::global_dof_index> dofs(n);
   dealii::Vector<double> fe_load(n);
-  std::vector<Vec3> buffer;
-  const auto scatter = [&](const ArrayView<const Vec3>& values,
+  std::vector<Tensor1> buffer;
+  const auto scatter = [&](const ArrayView<const Tensor1>& values,
                            const Utilities::MPI::RemotePointEvaluation<dim, dim>::CellData& cd) {
     unsigned int k = 0;
     for (unsigned int c = 0; c < cd.cells.size(); ++c) {
@@ -70,18 +70,18 @@ Vector PlateSolver::assemble_point_forces(const std::vector<Point3>& points,
       load.add(dofs, fe_load);
     }
   };
-  rpe.process_and_evaluate<Vec3>(forces, buffer, scatter);
+  rpe.process_and_evaluate<Tensor1>(forces, buffer, scatter);
   load.compress(VectorOperation::add);
   return load;
 }
 
 void PlateSolver::set_point_forces(const std::vector<Point3>& points,
-                                   const std::vector<Vec3>& forces) {
+                                   const std::vector<Tensor1>& forces) {
   point_load_ = assemble_point_forces(points, forces);
 }
 
-Vec3 PlateSolver::total_force(const Vector& nodal_load) const {
-  Vec3 f;
+Tensor1 PlateSolver::total_force(const Vector& nodal_load) const {
+  Tensor1 f;
   for (unsigned int c = 0; c < dim; ++c) {
     const IndexSet comp =
         DoFTools::extract_dofs(dof_handler_, fe_.component_mask(FEValuesExtractors::Scalar(c)));
@@ -91,16 +91,16 @@ Vec3 PlateSolver::total_force(const Vector& nodal_load) const {
   return Utilities::MPI::sum(f, comm_);
 }
 
-Vec3 PlateSolver::total_moment(const Vector& nodal_load, const Point3& about) const {
+Tensor1 PlateSolver::total_moment(const Vector& nodal_load, const Point3& about) const {
   // Moment of the nodal forces at the Q2 support points: r x f, each owned dof once.
   std::map<types::global_dof_index, Point3> support;
   DoFTools::map_dofs_to_support_points(mapping_, dof_handler_, support);
-  Vec3 m;
+  Tensor1 m;
   for (unsigned int c = 0; c < dim; ++c) {
     const IndexSet comp =
         DoFTools::extract_dofs(dof_handler_, fe_.component_mask(FEValuesExtractors::Scalar(c)));
     for (const auto i : comp) {
-      Vec3 f;
+      Tensor1 f;
       f[c] = nodal_load[i];
       m += cross_product_3d(support.at(i) - about, f);
     }
@@ -126,27 +126,27 @@ void PlateSolver::sync_ghosts() const {
   v_ghost_ = v_;
 }
 
-std::vector<Vec3> PlateSolver::values_at(const Vector& ghosted,
-                                         const std::vector<Point3>& points) const {
+std::vector<Tensor1> PlateSolver::values_at(const Vector& ghosted,
+                                            const std::vector<Point3>& points) const {
   auto& cache = evaluation_cache(points);
   return VectorTools::point_values<dim>(cache, dof_handler_, ghosted);
 }
 
-std::vector<Vec3> PlateSolver::displacement_at(const std::vector<Point3>& points) const {
+std::vector<Tensor1> PlateSolver::displacement_at(const std::vector<Point3>& points) const {
   u_ghost_ = u_;
   return values_at(u_ghost_, points);
 }
 
-std::vector<Vec3> PlateSolver::velocity_at(const std::vector<Point3>& points) const {
+std::vector<Tensor1> PlateSolver::velocity_at(const std::vector<Point3>& points) const {
   v_ghost_ = v_;
   return values_at(v_ghost_, points);
 }
 
-void PlateSolver::interpolate_displacement(const std::function<Vec3(const Point3&)>& f) {
+void PlateSolver::interpolate_displacement(const std::function<Tensor1(const Point3&)>& f) {
   struct Field : public Function<dim> {
-    explicit Field(const std::function<Vec3(const Point3&)>& g) : Function<dim>(dim), g(g) {}
+    explicit Field(const std::function<Tensor1(const Point3&)>& g) : Function<dim>(dim), g(g) {}
     double value(const Point<dim>& p, const unsigned int c) const override { return g(p)[c]; }
-    const std::function<Vec3(const Point3&)>& g;
+    const std::function<Tensor1(const Point3&)>& g;
   } field(f);
   VectorTools::interpolate(mapping_, dof_handler_, field, u_);
   v_ = 0;

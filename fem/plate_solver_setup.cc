@@ -257,7 +257,7 @@ void PlateSolver::assemble_matrices() {
   dealii::Vector<double> mle(n);
   std::vector<types::global_dof_index> dofs(n);
   std::vector<SymmetricTensor<2, dim>> eps(n), sig(n);
-  std::vector<Vec3> phi(n);
+  std::vector<Tensor1> phi(n);
 
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
     if (!cell->is_locally_owned())
@@ -322,10 +322,10 @@ double PlateSolver::mass() const {
 Vector PlateSolver::assemble_static_load() const {
   if (prm_.static_load == StaticLoadType::point) {
     std::vector<Point3> pts;
-    std::vector<Vec3> f;
+    std::vector<Tensor1> f;
     if (Utilities::MPI::this_mpi_process(comm_) == 0) {
       pts.emplace_back(0.5 * prm_.length_x, 0.5 * prm_.length_y, 0.0);
-      Vec3 down;
+      Tensor1 down;
       down[2] = -prm_.load_magnitude;
       f.push_back(down);
     }

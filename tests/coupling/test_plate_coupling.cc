@@ -105,7 +105,7 @@ TEST(PlateExchange, BiquadraticTopFaceFieldIsSeenExactly) {
                    2000 * x * x * y - 3000 * x * y * y + 90000 * x * x * y * y);
   };
   plate.solver().interpolate_displacement([&](const fem::Point3& p) {
-    fem::Vec3 u;
+    fem::Tensor1 u;
     u[2] = field(p[0], p[1]);
     return u;
   });

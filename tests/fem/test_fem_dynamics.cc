@@ -50,10 +50,10 @@ TEST(Dynamics, NewmarkEnergyEqualsWorkOfThePulse) {
   PlateParameters p = small_plate();
   PlateSolver plate(p, MPI_COMM_WORLD);
   std::vector<Point3> c;
-  std::vector<Vec3> f;
+  std::vector<Tensor1> f;
   if (this_mpi_process(MPI_COMM_WORLD) == 0) {
     c = {Point3(0.05, 0.05, 0.0)};
-    f = {Vec3()};
+    f = {Tensor1()};
     f[0][2] = -1.0;
   }
   plate.set_load_pattern(plate.assemble_point_forces(c, f));
@@ -115,15 +115,15 @@ TEST(Dynamics, SameTransientOnOneAndTwoRanks) {
   p.length_y = 0.08;
   const unsigned int rank = this_mpi_process(MPI_COMM_WORLD);
   for (const TimeMethod m : {TimeMethod::newmark, TimeMethod::explicit_central_difference}) {
-    std::vector<std::vector<Vec3>> u_hist, v_hist; // [world, self]
+    std::vector<std::vector<Tensor1>> u_hist, v_hist; // [world, self]
     for (MPI_Comm comm : {MPI_COMM_WORLD, MPI_COMM_SELF}) {
       PlateSolver plate(p, comm);
       const bool root = this_mpi_process(comm) == 0;
       std::vector<Point3> c, probes;
-      std::vector<Vec3> f;
+      std::vector<Tensor1> f;
       if (root) {
         c = {Point3(0.05, 0.04, 0.0)};
-        f = {Vec3()};
+        f = {Tensor1()};
         f[0][2] = -1.0;
         probes = {Point3(0.05, 0.04, 0.0), Point3(0.021, 0.033, 0.0), Point3(0.09, 0.07, -0.002)};
       }
@@ -185,11 +185,11 @@ History gaussian_pulse_run(TimeMethod method, double dt, double f_cut = 50e3) {
   PlateSolver plate(p, MPI_COMM_WORLD);
   const bool root = this_mpi_process(MPI_COMM_WORLD) == 0;
   std::vector<Point3> c, probe;
-  std::vector<Vec3> f;
+  std::vector<Tensor1> f;
   if (root) {
     c = {Point3(0.075, 0.05, 0.0)};
     probe = {Point3(0.075, 0.05, -0.002)};
-    f = {Vec3()};
+    f = {Tensor1()};
     f[0][2] = -1.0;
   }
   plate.set_load_pattern(plate.assemble_point_forces(c, f));

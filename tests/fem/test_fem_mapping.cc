@@ -47,10 +47,10 @@ std::vector<Point3> awkward_points(const PlateParameters& p, unsigned int seed) 
   return pts;
 }
 
-std::vector<Vec3> random_forces(std::size_t n, unsigned int seed) {
+std::vector<Tensor1> random_forces(std::size_t n, unsigned int seed) {
   std::mt19937 gen(seed + 1000);
   std::uniform_real_distribution<double> u(-10, 10);
-  std::vector<Vec3> f(n);
+  std::vector<Tensor1> f(n);
   for (auto& v : f)
     for (unsigned int c = 0; c < 3; ++c)
       v[c] = u(gen);
@@ -65,7 +65,7 @@ TEST(Mapping, PointForcesKeepTotalForceAndMoment) {
   const auto pts = awkward_points(p, 7 + rank);
   const auto forces = random_forces(pts.size(), 7 + rank);
   const Point3 about(0.03, 0.07, -0.001);
-  Vec3 f_in, m_in;
+  Tensor1 f_in, m_in;
   double scale = 0;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     f_in += forces[i];
@@ -77,7 +77,7 @@ TEST(Mapping, PointForcesKeepTotalForceAndMoment) {
   scale = dealii::Utilities::MPI::sum(scale, MPI_COMM_WORLD);
 
   const Vector load = plate.assemble_point_forces(pts, forces);
-  const Vec3 f_out = plate.total_force(load), m_out = plate.total_moment(load, about);
+  const Tensor1 f_out = plate.total_force(load), m_out = plate.total_moment(load, about);
   for (unsigned int c = 0; c < 3; ++c) {
     EXPECT_NEAR(f_out[c], f_in[c], 1e-12 * scale) << "force component " << c;
     EXPECT_NEAR(m_out[c], m_in[c], 1e-12 * scale * p.length_x) << "moment component " << c;
@@ -90,17 +90,17 @@ TEST(Mapping, AllPointsOnOneRankGiveTheSameLoad) {
   PlateSolver plate(p, MPI_COMM_WORLD);
   const unsigned int rank = this_mpi_process(MPI_COMM_WORLD);
   std::vector<Point3> pts;
-  std::vector<Vec3> forces;
+  std::vector<Tensor1> forces;
   if (rank == 0) {
     pts = awkward_points(p, 3);
     forces = random_forces(pts.size(), 3);
   }
   const Vector load = plate.assemble_point_forces(pts, forces);
-  Vec3 f_in;
+  Tensor1 f_in;
   for (const auto& f : forces)
     f_in += f;
   f_in = dealii::Utilities::MPI::sum(f_in, MPI_COMM_WORLD);
-  const Vec3 f_out = plate.total_force(load);
+  const Tensor1 f_out = plate.total_force(load);
   for (unsigned int c = 0; c < 3; ++c)
     EXPECT_NEAR(f_out[c], f_in[c], 1e-12 * 600);
 }
@@ -110,7 +110,7 @@ TEST(Mapping, TriquadraticFieldIsEvaluatedExactly) {
   PlateSolver plate(p, MPI_COMM_WORLD);
   // A field in the Q2 space of every cell: products of quadratics in x, y, z.
   const auto field = [](const Point3& x) {
-    Vec3 u;
+    Tensor1 u;
     u[0] = 1e-3 * (1 + 3 * x[0] - 20 * x[0] * x[0]) * (1 + 5 * x[1] * x[1]);
     u[1] = 2e-4 * x[0] * x[1] * (1 + 100 * x[2]) + 1e-5;
     u[2] = -1e-3 * x[0] * (0.15 - x[0]) * x[1] * (0.1 - x[1]) * (1 + 2000 * x[2] * x[2]) * 100;
@@ -122,7 +122,7 @@ TEST(Mapping, TriquadraticFieldIsEvaluatedExactly) {
   const auto u = plate.displacement_at(pts);
   ASSERT_EQ(u.size(), pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    const Vec3 e = field(pts[i]);
+    const Tensor1 e = field(pts[i]);
     for (unsigned int c = 0; c < 3; ++c)
       EXPECT_NEAR(u[i][c], e[c], 1e-15) << pts[i];
   }
@@ -132,32 +132,32 @@ TEST(Mapping, PlateModelInterfaceCountsForcesOnceAndEvaluatesTheTopFace) {
   PlateParameters p = coupon_like();
   PlateModel model(p);
   const unsigned int rank = this_mpi_process(MPI_COMM_WORLD);
-  std::vector<PlateModel::Vec3> pts, forces;
+  std::vector<softimpact::dem::Vec3> pts, forces;
   if (rank == 0) {
     // Mesh vertices shared by 4 cells; the second a hair above the face (contact overlap).
-    pts = {{{0.075, 0.05, 0.0}}, {{0.05, 0.025, 2e-6}}};
-    forces = {{{0.0, 0.0, -100.0}}, {{1.0, 2.0, -50.0}}};
+    pts = {{0.075, 0.05, 0.0}, {0.05, 0.025, 2e-6}};
+    forces = {{0.0, 0.0, -100.0}, {1.0, 2.0, -50.0}};
   }
   model.set_point_forces(pts, forces);
-  const Vec3 total = model.solver().total_force(model.solver().point_load());
+  const Tensor1 total = model.solver().total_force(model.solver().point_load());
   EXPECT_NEAR(total[2], -150.0, 1e-10);
   EXPECT_NEAR(total[0], 1.0, 1e-12);
   const double dt = 0.5 * model.critical_time_step();
   for (int n = 0; n < 20; ++n)
     model.advance(dt);
   EXPECT_NE(model.method_used().find("explicit"), std::string::npos) << model.method_used();
-  std::vector<PlateModel::Vec3> u, v;
+  std::vector<softimpact::dem::Vec3> u, v;
   model.evaluate_top_surface(pts, u, v);
   ASSERT_EQ(u.size(), pts.size());
   if (rank == 0) {
-    EXPECT_LT(u[0][2], 0.0); // pushed down
+    EXPECT_LT(u[0].z, 0.0); // pushed down
   }
   EXPECT_GT(model.work_received(), 0.0);
   // A point off the plate is refused on every rank (the check is collective).
-  std::vector<PlateModel::Vec3> off, push;
+  std::vector<softimpact::dem::Vec3> off, push;
   if (rank == 0) {
-    off = {{{0.2, 0.05, 0.0}}};
-    push = {{{0.0, 0.0, -1.0}}};
+    off = {{0.2, 0.05, 0.0}};
+    push = {{0.0, 0.0, -1.0}};
   }
   EXPECT_THROW(model.set_point_forces(off, push), std::runtime_error);
   // Work in = energy stored, to the time-discretisation error of the explicit scheme.
