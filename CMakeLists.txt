@@ -10,19 +10,22 @@ option(SOFTIMPACT_WITH_FEM "Build the deal.II plate (fem/)" ON)
 # being edited).
 option(SOFTIMPACT_FEM_ONLY "Build only fem/ and its tests" OFF)
 
-# deal.II must be found before project() so that it can seed the compiler cache variables.
-find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} /usr/lib/x86_64-linux-gnu/cmake/deal.II)
-set(_softimpact_build_type ${CMAKE_BUILD_TYPE})
-deal_ii_initialize_cached_variables()
-set(CMAKE_BUILD_TYPE ${_softimpact_build_type} CACHE STRING "Build type" FORCE)
-
-project(SoftImpact VERSION 0.1.0 LANGUAGES CXX)
+# deal.II must be found before project() so that it can seed the compiler cache variables. A
+# build without the plate needs no deal.II at all.
+if(SOFTIMPACT_WITH_FEM OR SOFTIMPACT_FEM_ONLY)
+  find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} /usr/lib/x86_64-linux-gnu/cmake/deal.II)
+  set(_softimpact_build_type ${CMAKE_BUILD_TYPE})
+  deal_ii_initialize_cached_variables()
+  set(CMAKE_BUILD_TYPE ${_softimpact_build_type} CACHE STRING "Build type" FORCE)
+endif()
 # deal.II's cache seeding empties the Release flags (its targets get theirs from
-# deal_ii_setup_target); our own libraries need them. -fno-math-errno lets sqrt be one
-# instruction; it changes no result.
+# deal_ii_setup_target); our own libraries need them, with or without deal.II. -fno-math-errno
+# lets sqrt be one instruction; it changes no result.
 if(NOT CMAKE_CXX_FLAGS_RELEASE)
   set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG -fno-math-errno" CACHE STRING "Release flags" FORCE)
 endif()
+
+project(SoftImpact VERSION 0.1.0 LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
@@ -30,6 +33,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 find_package(OpenMP)
 find_package(GTest REQUIRED)
+find_package(Boost 1.66 REQUIRED) # header-only: property_tree reads JSON scenes
 find_package(Python3 COMPONENTS Interpreter)
 # Plots need Debian's matplotlib: prefer the system interpreter, which sees it.
 set(SOFTIMPACT_PYTHON "" CACHE FILEPATH "Python interpreter that imports matplotlib")
@@ -66,6 +70,14 @@ set(SOFTIMPACT_WARNINGS -Wall -Wextra -Wpedantic)
 if(SOFTIMPACT_WERROR)
   list(APPEND SOFTIMPACT_WARNINGS -Werror)
 endif()
+
+# A program that links the plate links deal.II as deal.II asks (its flags and libraries); without
+# the plate there is nothing to add.
+function(softimpact_link_plate target)
+  if(TARGET softimpact_fem)
+    deal_ii_setup_target(${target})
+  endif()
+endfunction()
 
 enable_testing()
 # MPI tests (fem/, and the plate behind the coupling) run as root in CI: OpenMPI needs these in

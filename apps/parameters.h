@@ -1,6 +1,7 @@
 #pragma once
-// A scene described by a parameter file (deal.II ParameterHandler .prm, or .json). The parsing
-// lives here, outside dem/, so the DEM core never sees deal.II.
+// A scene described by a parameter file (.prm in deal.II's ParameterHandler syntax, or .json),
+// read by apps/parameter_table.h: the entries, their defaults and ranges, and the checks that tie
+// several together.
 #include "coupling/impact_run.h"
 #include "coupling/load_map.h"
 #include "coupling/physical_scales.h"

@@ -1,8 +1,7 @@
 #pragma once
-// A scene file as the .prm text that deal.II's ParameterHandler reads. deal.II follows
-// `include` lines and boost's JSON reader nests without a bound, both by recursion, so a file
-// that includes itself or a deeply nested JSON file would overflow the stack: this reads them
-// first, with bounds.
+// A scene file as one .prm text for the scene grammar (apps/parameter_table.h): `include` lines
+// replaced by the files they name, and JSON turned into .prm, both with bounds (boost's JSON
+// reader recurses without one, and a file that includes itself would never end).
 #include <string>
 
 namespace softimpact::app {
@@ -13,10 +12,10 @@ struct SceneText {
 };
 
 // A .prm file (the name must end in .prm or .json) with every `include` line replaced by the file
-// it names (as deal.II would read it, relative to the working directory), or a .json file's tree as
-// .prm text. Throws UsageError naming the file and what is allowed for: an include cycle, includes
-// nested past 8 levels, JSON nested past 32 levels, a JSON array, a JSON key or value over several
-// lines (it would smuggle lines into the scene), a directory.
+// it names (relative to the working directory, as deal.II's ParameterHandler reads it), or a .json
+// file's tree as .prm text. Throws UsageError naming the file and what is allowed for: an include
+// cycle, includes nested past 8 levels, JSON nested past 32 levels, a JSON array, a JSON key or
+// value over several lines (it would smuggle lines into the scene), a directory.
 SceneText scene_text(const std::string& path);
 
 } // namespace softimpact::app
