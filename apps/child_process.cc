@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdlib>
+#include <cstring>
 #include <fcntl.h>
 #include <spawn.h>
 #include <sstream>
@@ -39,7 +40,7 @@ std::vector<char*> child_environment() {
 int run_program(const std::vector<std::string>& argv, const std::string& working_directory,
                 bool quiet, const std::string& log_file) {
   if (argv.empty())
-    return -1;
+    return not_started;
   std::vector<char*> args;
   for (const std::string& a : argv)
     args.push_back(const_cast<char*>(a.c_str()));
@@ -59,19 +60,29 @@ int run_program(const std::vector<std::string>& argv, const std::string& working
   const int started = posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), env.data());
   posix_spawn_file_actions_destroy(&actions);
   if (started != 0)
-    return -1;
+    return not_started;
   int status = 0;
   bool passed_on = false;
   while (waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR)
-      return -1;
+      return not_started;
     if (stop_signal() && !passed_on) { // the child stops too, and cleans up after itself
       ::kill(pid, stop_signal());
       passed_on = true;
     }
   }
   stop_if_asked();
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (WIFSIGNALED(status))
+    return -WTERMSIG(status);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : not_started;
+}
+
+std::string how_it_ended(int status) {
+  if (status == not_started)
+    return "could not start";
+  if (status < 0)
+    return "killed by signal " + std::to_string(-status) + " (" + ::strsignal(-status) + ")";
+  return "exit " + std::to_string(status);
 }
 
 bool on_path(const std::string& name) {

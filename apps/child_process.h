@@ -8,11 +8,17 @@ namespace softimpact::app {
 
 // Runs argv[0] (looked up on the PATH when it has no slash) with argv, in working_directory
 // if not empty, with its standard output and error sent to /dev/null if quiet, or else to
-// log_file if one is named (made or truncated); waits for it. Returns its exit status, or -1
-// if it could not start or was ended by a signal. Under mpirun the child does not inherit the
-// launcher's variables: it is a process of its own, not another copy of this rank.
+// log_file if one is named (made or truncated); waits for it. Returns its exit status (0 to
+// 255), minus the signal's number if a signal ended it, or not_started. Under mpirun the child
+// does not inherit the launcher's variables: it is a process of its own, not another copy of
+// this rank.
 int run_program(const std::vector<std::string>& argv, const std::string& working_directory = "",
                 bool quiet = false, const std::string& log_file = "");
+constexpr int not_started = -1000;
+
+// run_program's status in words, for messages: "exit 3", "killed by signal 9 (Killed)",
+// "could not start".
+std::string how_it_ended(int status);
 
 // Whether an executable of this name is on the PATH.
 bool on_path(const std::string& name);

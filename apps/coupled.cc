@@ -352,7 +352,7 @@ void run_children(const std::vector<std::string>& base, const std::vector<SeedRu
   for (std::size_t k = 0; k < mine.size(); ++k)
     if (status[k] != 0) {
       const std::string m = "coupled: the " + rungs[mine[k] / seeds.size()] + " run (" +
-                            dir_of(mine[k]) + ") failed (exit " + std::to_string(status[k]) +
+                            dir_of(mine[k]) + ") failed (" + how_it_ended(status[k]) +
                             "): " + last_line(logs[k]);
       if (status[k] == 2)
         throw UsageError(m);

@@ -531,7 +531,7 @@ bool run_plot(const std::string& name, const std::vector<std::string>& args) {
   argv.insert(argv.end(), args.begin(), args.end());
   const int rc = run_program(argv);
   if (rc != 0)
-    std::cerr << "warning: plotting script " << name << " failed (exit " << rc << ")\n";
+    std::cerr << "warning: plotting script " << name << " failed (" << how_it_ended(rc) << ")\n";
   return rc == 0;
 }
 

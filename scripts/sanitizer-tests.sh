@@ -22,5 +22,6 @@ if ldd "$dir/bin/softimpact" | grep -E 'deal|petsc|libmpi'; then
   echo "sanitizer-tests: softimpact built without the plate links the libraries above" >&2
   exit 1
 fi
-# OpenMPI and PETSc keep their allocations to the end of the process: no leak detection.
-ASAN_OPTIONS=detect_leaks=0 ctest --test-dir "$dir" -L "dem|coupling|apps" --output-on-failure -j2
+# Without the plate no library keeps its allocations to the end of the process (OpenMPI and PETSc
+# do), so a leak is an error too.
+ASAN_OPTIONS=detect_leaks=1 ctest --test-dir "$dir" -L "dem|coupling|apps" --output-on-failure -j2

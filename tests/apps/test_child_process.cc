@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <csignal>
+
 #include <filesystem>
 
 namespace fs = std::filesystem;
@@ -22,11 +24,21 @@ std::string fresh_dir(const std::string& name) {
 TEST(ChildProcess, ReturnsTheExitStatusAndFailsCleanlyOnAMissingProgram) {
   EXPECT_EQ(run_program({"sh", "-c", "exit 3"}), 3);
   EXPECT_EQ(run_program({"true"}), 0);
-  EXPECT_EQ(run_program({"softimpact-no-such-program"}), -1);
-  EXPECT_EQ(run_program({}), -1);
+  EXPECT_EQ(run_program({"softimpact-no-such-program"}), softimpact::app::not_started);
+  EXPECT_EQ(run_program({}), softimpact::app::not_started);
   EXPECT_TRUE(on_path("sh"));
   EXPECT_FALSE(on_path("softimpact-no-such-program"));
   EXPECT_FALSE(on_path("/bin/sh")); // a path is not a name to look up
+}
+
+TEST(ChildProcess, SaysHowAChildEnded) {
+  // A child ended by a signal is told apart from one that exited or never started.
+  const int killed = run_program({"sh", "-c", "kill -KILL $$"});
+  EXPECT_EQ(killed, -SIGKILL);
+  EXPECT_EQ(softimpact::app::how_it_ended(killed), "killed by signal 9 (Killed)");
+  EXPECT_EQ(softimpact::app::how_it_ended(3), "exit 3");
+  EXPECT_EQ(softimpact::app::how_it_ended(run_program({"softimpact-no-such-program"})),
+            "could not start");
 }
 
 TEST(ChildProcess, HostileArgumentsAreNamesNotCommands) {
