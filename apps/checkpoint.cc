@@ -27,7 +27,7 @@ std::string magic() {
   const std::uint16_t one = 1;
   unsigned char first;
   std::memcpy(&first, &one, 1);
-  return std::string("softimpact checkpoint 1 ") + (first ? "little-endian" : "big-endian") +
+  return std::string("softimpact checkpoint 2 ") + (first ? "little-endian" : "big-endian") +
          " double" + std::to_string(8 * sizeof(double)) + " long" +
          std::to_string(8 * sizeof(long));
 }

@@ -22,10 +22,10 @@ namespace softimpact::app {
 namespace {
 
 // Lower bounds of what a grain, a step, an unknown cost, below what this machine has ever
-// measured (docs/performance.md: 12 to 20 million grain-steps per second on both cores; the
-// full plate's step about 1e-7 s per unknown), so that a refusal is never a false alarm.
+// measured (docs/performance.md: at most 41 million grain-steps per second on one thread, 51 on
+// two; the full plate's step about 1e-7 s per unknown), so that a refusal is never a false alarm.
 constexpr double bytes_per_grain = 300;          // measured: 440 in a compaction
-constexpr double grain_steps_per_second = 2.5e7; // faster than any run here (1.8e7 compacting)
+constexpr double grain_steps_per_second = 1e8; // twice the fastest run here
 constexpr double bytes_per_unknown = 4000;       // a Q2 stiffness row alone: ~375 entries
 constexpr double seconds_per_unknown_step = 5e-8;
 constexpr double compaction_steps = 20000;  // converged cubes took 27500 (docs/paper_report.md)

@@ -129,7 +129,7 @@ bool StopRule::done(long n, double t, const WindowAverage& windows, double first
   return released || unloaded;
 }
 
-double ImpactRun::step(long n) {
+ImpactRun::StepLoad ImpactRun::step(long n) {
   const double dt = p_.dt;
   dem::ParticleSet& q = sys_.particles;
   try {
@@ -159,7 +159,7 @@ double ImpactRun::step(long n) {
       if (load_map_)
         load_map_->add_impulse(n, q.x[c.i], q.y[c.i], c.jz);
     }
-  return target_step_.normal_force + event_impulse / dt;
+  return {target_step_.normal_force, event_impulse};
 }
 
 void ImpactRun::record(ImpactResult& r, const LedgerSample& s) {
@@ -235,6 +235,9 @@ void ImpactRun::start() {
   l.e0 = first.total();
   r.ledger.push_back(first);
   r.step_force.push_back(target_step_.normal_force);
+  l.windows->add(0, target_step_.normal_force);
+  if (load_map_)
+    load_map_->add(0, target_step_.contacts);
   l.expected = expected_steps(p_, bag_radius_);
   l.stop.emplace(p_, l.windows->per_window(), l.windows->window());
   l.started = true;
@@ -250,12 +253,13 @@ ImpactResult ImpactRun::run() {
   WindowAverage& windows = *l.windows;
   const double dt = p_.dt;
   for (long n = l.n + 1; n <= p_.max_steps; ++n) {
-    const double f = step(n);
+    const StepLoad load = step(n);
+    const double f = load.force + load.event_impulse / dt; // the events spread over the step
     const double t = n * dt;
     l.dissipated.add(dt,
                      sys_.last_contacts().dissipated_power + target_step_.tally.dissipated_power,
                      sys_.events().dissipated_energy);
-    windows.add(n, f);
+    windows.add(n, load.force, load.event_impulse);
     r.step_force.push_back(f);
     r.impulse += dt * f;
     if (load_map_)

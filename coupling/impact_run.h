@@ -151,9 +151,12 @@ private:
   void place_and_launch();
   void start();
   void check_exchange_rate() const;
-  // One step of the impactor against the target; returns the step's target force (with the
-  // event impulses spread over the step).
-  double step(long n);
+  // One step of the impactor against the target: the target's force at the step's end and
+  // the event impulses of contacts that opened or closed inside it.
+  struct StepLoad {
+    double force = 0, event_impulse = 0;
+  };
+  StepLoad step(long n);
   LedgerSample sample(double t, double dissipated) const;
   // Appends a ledger sample and its error against the first sample.
   static void record(ImpactResult& r, const LedgerSample& s);

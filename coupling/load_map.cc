@@ -42,10 +42,20 @@ void LoadMap::deposit(std::size_t k, double x, double y, double load) {
     grid_impulse_[k][static_cast<std::size_t>(cy * n + cx)] += load;
 }
 
+// The windows of the force's rule (window_average.h): a force at a window's edge is half in
+// each of the two windows.
 void LoadMap::add(long step, const std::vector<ContactRecord>& contacts) {
   const std::size_t k = static_cast<std::size_t>(window_of_step(step, per_window_));
-  for (const ContactRecord& c : contacts)
-    deposit(k, c.x, c.y, -c.fz * dt_); // impulse pressing the target down
+  for (std::size_t i = 0; i + 2 < carried_.size(); i += 3)
+    deposit(k, carried_[i], carried_[i + 1], carried_[i + 2]);
+  carried_.clear();
+  const bool edge = on_window_edge(step, per_window_);
+  const double weight = (edge ? 0.5 : 1.0) * dt_;
+  for (const ContactRecord& c : contacts) {
+    deposit(k, c.x, c.y, -c.fz * weight); // impulse pressing the target down
+    if (edge && step > 0)
+      carried_.insert(carried_.end(), {c.x, c.y, -c.fz * weight});
+  }
 }
 
 void LoadMap::add_impulse(long step, double x, double y, double impulse) {

@@ -26,6 +26,7 @@ class LoadMap {
 public:
   LoadMap(const LoadMapParameters& p, double window, double dt);
 
+  // The contacts' forces at the end of step n (t = n dt; n = 0 at the start).
   void add(long step, const std::vector<ContactRecord>& contacts);
   // One impulse (pressing the target down) at (x, y) in step `step`.
   void add_impulse(long step, double x, double y, double impulse);
@@ -56,6 +57,7 @@ private:
   double window_, dt_;
   long per_window_;
   std::vector<std::vector<double>> ring_impulse_, grid_impulse_;
+  std::vector<double> carried_; // x, y, impulse of an edge's halves that belong to the next window
 };
 
 } // namespace softimpact::coupling

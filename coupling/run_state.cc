@@ -12,11 +12,13 @@ namespace softimpact::coupling {
 void WindowAverage::save_state(dem::StateWriter& w) const {
   w.section("windows");
   w.put(impulse_);
+  w.put(carried_);
 }
 
 void WindowAverage::restore_state(dem::StateReader& r) {
   r.section("windows");
   r.get(impulse_);
+  r.get(carried_);
 }
 
 void DissipationIntegral::save_state(dem::StateWriter& w) const {
@@ -46,6 +48,7 @@ void LoadMap::save_state(dem::StateWriter& w) const {
     w.put(ring_impulse_[k]);
     w.put(grid_impulse_[k]);
   }
+  w.put(carried_);
 }
 
 void LoadMap::restore_state(dem::StateReader& r) {
@@ -61,6 +64,7 @@ void LoadMap::restore_state(dem::StateReader& r) {
         grid.back().size() != static_cast<std::size_t>(p_.cells_per_side) * p_.cells_per_side)
       throw dem::StateError("the state's load map has another size than the scene's");
   }
+  r.get(carried_);
   ring_impulse_ = std::move(rings);
   grid_impulse_ = std::move(grid);
 }

@@ -1,9 +1,13 @@
 #pragma once
 // The paper's "macroscopic" contact force (section 3.3): over windows of length T, the
-// impulse the target received in (t_(k-1), t_k], divided by T, with t_k = k T from the start
-// of the run. Step n (time n dt) contributes the impulse dt F_n; summed this way the windows
-// add up exactly to the momentum the target gave the impactor (velocity Verlet's trapezoid,
-// with no force at the first and last step).
+// impulse the target gave the impactor in (t_(k-1), t_k], divided by T, with t_k = k T from
+// the start of the run. Velocity Verlet delivers the force F_n at t_n in two halves, dt/2 in
+// the step that ends at t_n and dt/2 in the next one, and a contact's event impulse inside its
+// step: so a window holds dt F_n for the steps inside it, dt/2 F for each of its two edges, and
+// its steps' event impulses. That is the impactor's momentum change over the window to
+// round-off, which converges at second order in dt (the force at the window's end counted
+// whole, as the step's, would be first order). A half that the run's last step leaves for the
+// next window is never delivered, and is not counted.
 #include "dem/state_stream.h"
 
 #include <cmath>
@@ -24,9 +28,15 @@ inline long steps_per_window(double window, double dt) {
   return n;
 }
 
-// Window of step n >= 1: the k with (k-1) T < n dt <= k T, counted from 0.
+// Window of step n >= 1: the k with (k-1) T < n dt <= k T, counted from 0; step 0 (t = 0)
+// opens window 0.
 inline long window_of_step(long step, long per_window) {
-  return (step - 1) / per_window;
+  return step == 0 ? 0 : (step - 1) / per_window;
+}
+
+// Whether step n ends on a window's edge, where its force is shared by two windows.
+inline bool on_window_edge(long step, long per_window) {
+  return step % per_window == 0;
 }
 
 class WindowAverage {
@@ -34,11 +44,15 @@ public:
   WindowAverage(double window, double dt)
       : window_(window), dt_(dt), per_window_(steps_per_window(window, dt)) {}
 
-  void add(long step, double force) {
+  // The target's force at the end of step n (t = n dt; n = 0 for the force at the start) and
+  // the event impulses of step n.
+  void add(long step, double force, double event_impulse = 0.0) {
     const long k = window_of_step(step, per_window_);
     if (static_cast<long>(impulse_.size()) <= k)
       impulse_.resize(k + 1, 0.0);
-    impulse_[k] += dt_ * force;
+    const bool edge = on_window_edge(step, per_window_);
+    impulse_[k] += carried_ + (edge ? 0.5 : 1.0) * dt_ * force + event_impulse;
+    carried_ = edge && step > 0 ? 0.5 * dt_ * force : 0.0;
   }
   std::size_t size() const { return impulse_.size(); }
   double time(std::size_t k) const { return (k + 1) * window_; } // t_k, end of the window
@@ -54,6 +68,7 @@ private:
   double window_, dt_;
   long per_window_;
   std::vector<double> impulse_;
+  double carried_ = 0; // the half of an edge's impulse that belongs to the next window
 };
 
 } // namespace softimpact::coupling

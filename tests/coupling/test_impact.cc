@@ -32,19 +32,23 @@ dem::DemSystem single_grain() {
 
 } // namespace
 
-TEST(WindowAverage, ImpulsesLandInTheirWindow) {
-  // dt = 0.1, T = 1: steps 1..10 are window 0 (t in (0, 1]), 11..20 window 1.
+TEST(WindowAverage, AWindowHoldsTheImpulseVelocityVerletDeliversInIt) {
+  // dt = 0.1, T = 1: steps 1..10 end in window 0 (t in (0, 1]), 11..20 in window 1. Velocity
+  // Verlet delivers F(t_n) half before t_n and half after it, so a window is the trapezoid rule
+  // over its steps, exact for a force linear in time: F = 1 + 3 t gives the integrals 2.5 and
+  // 5.5 over the two windows.
   coupling::WindowAverage w(1.0, 0.1);
   EXPECT_EQ(w.per_window(), 10);
-  for (long n = 1; n <= 20; ++n)
-    w.add(n, n <= 10 ? 2.0 : 5.0);
-  ASSERT_EQ(w.size(), 2u);
-  EXPECT_NEAR(w.force(0), 2.0, 1e-14); // a constant force averages to itself
-  EXPECT_NEAR(w.force(1), 5.0, 1e-14);
+  for (long n = 0; n <= 20; ++n)
+    w.add(n, 1.0 + 3.0 * (0.1 * n));
+  ASSERT_EQ(w.size(), 2u); // the half that step 20 leaves for a third window is never delivered
+  EXPECT_NEAR(w.force(0), 2.5, 1e-14);
+  EXPECT_NEAR(w.force(1), 5.5, 1e-14);
   EXPECT_DOUBLE_EQ(w.time(0), 1.0);
   EXPECT_DOUBLE_EQ(w.time(1), 2.0);
-  w.add(21, 1.0);
-  EXPECT_NEAR(w.force(2), 0.1, 1e-14); // one step of a 10-step window
+  // The next step opens window 2 with that half; an event impulse lands whole in its step.
+  w.add(21, 0.0, 0.25);
+  EXPECT_NEAR(w.force(2), 0.5 * 0.1 * 7.0 + 0.25, 1e-14);
   EXPECT_THROW(coupling::WindowAverage(1.0, 0.3), std::invalid_argument);
 }
 
@@ -70,6 +74,69 @@ TEST(ImpactRun, SingleGrainBounceMatchesTheClosedForm) {
   EXPECT_NEAR(r.contact_time, dem::contact_duration(1, 1, alpha), 2 * dt);
   // Stop criterion: exactly Delta T_arret after the last contact step.
   EXPECT_NEAR(r.steps * dt, r.last_contact + p.stop_after_release, 1e-9);
+}
+
+TEST(ImpactRun, SingleGrainWindowsConvergeAtSecondOrderToTheClosedForm) {
+  // One grain (m = 1, k = 1, damping ratio alpha) meets the plane at t0 = gap / v, inside a
+  // window. In contact its upward velocity is u = -v e^(-alpha tau) (cos w_d tau - alpha / w_d
+  // sin w_d tau), tau = t - t0, until the overlap closes at tau = pi / w_d; then e v. A window's
+  // force is the momentum change over it, (u(b) - u(a)) / T. Velocity Verlet is second order
+  // (with the event corrections at the contact's ends), and so must the windows be.
+  const double alpha = 0.1, v = 0.02, gap = 0.1037, T = 1.0;
+  const double wd = std::sqrt(1 - alpha * alpha), t0 = gap / v, tc = M_PI / wd;
+  auto u = [&](double t) {
+    const double tau = std::min(std::max(t - t0, 0.0), tc);
+    return -v * std::exp(-alpha * tau) * (std::cos(wd * tau) - alpha / wd * std::sin(wd * tau));
+  };
+  std::vector<double> error;
+  for (double dt : {0.02, 0.01, 0.005}) {
+    dem::DemSystem s = single_grain();
+    s.model.alpha = alpha;
+    coupling::RigidPlane plane;
+    coupling::ImpactParameters p;
+    p.speed = v;
+    p.dt = dt;
+    p.gap = gap;
+    p.window = T;
+    p.stop_after_release = 2.0;
+    coupling::ImpactRun run(s, plane, p, 1.0);
+    const auto r = run.run();
+    double worst = 0;
+    for (std::size_t k = 0; k < r.window_force.size(); ++k)
+      worst = std::max(worst, std::abs(r.window_force[k] - (u((k + 1) * T) - u(k * T)) / T));
+    error.push_back(worst / r.peak_force);
+  }
+  // Second order: a step four times shorter, an error about sixteen times smaller (the
+  // step's force counted whole in the window where the step ends was first order: four).
+  EXPECT_GT(error[0] / error[2], 10.0) << error[0] << " " << error[1] << " " << error[2];
+  EXPECT_LT(error[2], 1e-4) << error[2];
+}
+
+TEST(ImpactRun, EveryWindowIsTheBagsMomentumChangeOverIt) {
+  // The target is the bag's only external force: the bag's momentum change over a window is
+  // the window's impulse, to round-off (window_average.h).
+  for (double alpha : {0.01, 0.9}) {
+    dem::DemSystem s = small_bag(alpha);
+    coupling::RigidPlane plane;
+    coupling::ImpactParameters p;
+    p.speed = 0.02;
+    coupling::ImpactRun run(s, plane, p, 4.0);
+    const long per_window = coupling::steps_per_window(p.window, p.dt);
+    std::vector<double> at_edges; // the bag's momentum at t_1, t_2, ...
+    run.set_step_observer([&](long n, const coupling::TargetStep&) {
+      if (n % per_window == 0)
+        at_edges.push_back(dem::momentum(s.particles).z);
+    });
+    const auto r = run.run();
+    const double scale = r.total_mass * p.speed;
+    double before = -scale; // every grain launched at -v0
+    ASSERT_GE(at_edges.size(), 3u);
+    for (std::size_t k = 0; k < at_edges.size() && k < r.window_force.size(); ++k) {
+      EXPECT_NEAR(r.window_force[k] * p.window, at_edges[k] - before, 1e-11 * scale)
+          << "alpha " << alpha << ", window " << k;
+      before = at_edges[k];
+    }
+  }
 }
 
 TEST(ImpactRun, StopsAtTheStepCap) {
@@ -157,18 +224,22 @@ TEST(LoadMap, RingsAndGridKeepTheTotalAndThePlace) {
   lp.cell = 2.0;
   lp.cells_per_side = 10;
   coupling::LoadMap map(lp, 1.0, 0.5);
-  // Two steps in window 0: forces 3 at (0.5, 0), 1 at (0, 2.5); one in window 1: 4 at (-3, -3).
+  // Steps of 0.5 in windows of 1: force 3 at (0.5, 0) at t = 0.5, inside window 0; 1 at
+  // (0, 2.5) at t = 1, the edge, half in each window; 4 at (-3, -3) at t = 1.5, in window 1.
   map.add(1, {{0, 0.5, 0.0, 0, 0, 0, -3.0}});
   map.add(2, {{1, 0.0, 2.5, 0, 0, 0, -1.0}});
   map.add(3, {{2, -3.0, -3.0, 0, 0, 0, -4.0}});
   ASSERT_EQ(map.windows(), 2u);
-  EXPECT_NEAR(map.window_force(0), (3.0 + 1.0) * 0.5 / 1.0, 1e-15);
+  EXPECT_NEAR(map.window_force(0), (3.0 * 0.5 + 1.0 * 0.25) / 1.0, 1e-15);
+  EXPECT_NEAR(map.window_force(1), (1.0 * 0.25 + 4.0 * 0.5) / 1.0, 1e-15);
   EXPECT_NEAR(map.ring_force(0, 0), 1.5, 1e-15);
-  EXPECT_NEAR(map.ring_force(0, 2), 0.5, 1e-15);
+  EXPECT_NEAR(map.ring_force(0, 2), 0.25, 1e-15);
+  EXPECT_NEAR(map.ring_force(1, 2), 0.25, 1e-15);
   EXPECT_NEAR(map.ring_force(1, 4), 2.0, 1e-15); // r = 4.24
   // Grid cells: 10 cells of 2 from -10 to 10; (0.5, 0) in (5, 5), (-3, -3) in (3, 3).
   EXPECT_NEAR(map.cell_force(0, 5, 5), 1.5, 1e-15);
-  EXPECT_NEAR(map.cell_force(0, 5, 6), 0.5, 1e-15);
+  EXPECT_NEAR(map.cell_force(0, 5, 6), 0.25, 1e-15);
+  EXPECT_NEAR(map.cell_force(1, 5, 6), 0.25, 1e-15);
   EXPECT_NEAR(map.cell_force(1, 3, 3), 2.0, 1e-15);
 }
 
