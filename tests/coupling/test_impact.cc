@@ -30,6 +30,22 @@ dem::DemSystem single_grain() {
   return s;
 }
 
+// One grain (r = m = k = 1) dropped on the plane from `gap` above touching, windows of 1.
+coupling::ImpactResult single_grain_impact(double alpha, double v, double dt, double gap,
+                                           double stop_after_release) {
+  dem::DemSystem s = single_grain();
+  s.model.alpha = alpha;
+  coupling::RigidPlane plane;
+  coupling::ImpactParameters p;
+  p.speed = v;
+  p.dt = dt;
+  p.gap = gap;
+  p.window = 1.0;
+  p.stop_after_release = stop_after_release;
+  coupling::ImpactRun run(s, plane, p, 1.0);
+  return run.run();
+}
+
 } // namespace
 
 TEST(WindowAverage, AWindowHoldsTheImpulseVelocityVerletDeliversInIt) {
@@ -54,18 +70,8 @@ TEST(WindowAverage, AWindowHoldsTheImpulseVelocityVerletDeliversInIt) {
 
 TEST(ImpactRun, SingleGrainBounceMatchesTheClosedForm) {
   // One grain on the plane: impulse m v (1 + e), contact duration pi / w_d, rebound e v.
-  const double alpha = 0.1, v = 0.02, dt = 0.01;
-  dem::DemSystem s = single_grain();
-  s.model.alpha = alpha;
-  coupling::RigidPlane plane;
-  coupling::ImpactParameters p;
-  p.speed = v;
-  p.dt = dt;
-  p.gap = 0.1; // centre at R + gap with R = 1: 0.1 above touching
-  p.window = 1.0;
-  p.stop_after_release = 5.0;
-  coupling::ImpactRun run(s, plane, p, 1.0);
-  const auto r = run.run();
+  const double alpha = 0.1, v = 0.02, dt = 0.01, stop_after_release = 5.0;
+  const auto r = single_grain_impact(alpha, v, dt, 0.1, stop_after_release);
   const double e = dem::restitution(alpha);
   EXPECT_EQ(r.stop, coupling::StopReason::released);
   EXPECT_NEAR(r.impulse, v * (1 + e), 1e-3 * v);
@@ -73,7 +79,7 @@ TEST(ImpactRun, SingleGrainBounceMatchesTheClosedForm) {
   // Step resolution: first and last steps with the grain on the plane.
   EXPECT_NEAR(r.contact_time, dem::contact_duration(1, 1, alpha), 2 * dt);
   // Stop criterion: exactly Delta T_arret after the last contact step.
-  EXPECT_NEAR(r.steps * dt, r.last_contact + p.stop_after_release, 1e-9);
+  EXPECT_NEAR(r.steps * dt, r.last_contact + stop_after_release, 1e-9);
 }
 
 TEST(ImpactRun, SingleGrainWindowsConvergeAtSecondOrderToTheClosedForm) {
@@ -90,17 +96,7 @@ TEST(ImpactRun, SingleGrainWindowsConvergeAtSecondOrderToTheClosedForm) {
   };
   std::vector<double> error;
   for (double dt : {0.02, 0.01, 0.005}) {
-    dem::DemSystem s = single_grain();
-    s.model.alpha = alpha;
-    coupling::RigidPlane plane;
-    coupling::ImpactParameters p;
-    p.speed = v;
-    p.dt = dt;
-    p.gap = gap;
-    p.window = T;
-    p.stop_after_release = 2.0;
-    coupling::ImpactRun run(s, plane, p, 1.0);
-    const auto r = run.run();
+    const auto r = single_grain_impact(alpha, v, dt, gap, 2.0);
     double worst = 0;
     for (std::size_t k = 0; k < r.window_force.size(); ++k)
       worst = std::max(worst, std::abs(r.window_force[k] - (u((k + 1) * T) - u(k * T)) / T));
@@ -110,33 +106,6 @@ TEST(ImpactRun, SingleGrainWindowsConvergeAtSecondOrderToTheClosedForm) {
   // step's force counted whole in the window where the step ends was first order: four).
   EXPECT_GT(error[0] / error[2], 10.0) << error[0] << " " << error[1] << " " << error[2];
   EXPECT_LT(error[2], 1e-4) << error[2];
-}
-
-TEST(ImpactRun, EveryWindowIsTheBagsMomentumChangeOverIt) {
-  // The target is the bag's only external force: the bag's momentum change over a window is
-  // the window's impulse, to round-off (window_average.h).
-  for (double alpha : {0.01, 0.9}) {
-    dem::DemSystem s = small_bag(alpha);
-    coupling::RigidPlane plane;
-    coupling::ImpactParameters p;
-    p.speed = 0.02;
-    coupling::ImpactRun run(s, plane, p, 4.0);
-    const long per_window = coupling::steps_per_window(p.window, p.dt);
-    std::vector<double> at_edges; // the bag's momentum at t_1, t_2, ...
-    run.set_step_observer([&](long n, const coupling::TargetStep&) {
-      if (n % per_window == 0)
-        at_edges.push_back(dem::momentum(s.particles).z);
-    });
-    const auto r = run.run();
-    const double scale = r.total_mass * p.speed;
-    double before = -scale; // every grain launched at -v0
-    ASSERT_GE(at_edges.size(), 3u);
-    for (std::size_t k = 0; k < at_edges.size() && k < r.window_force.size(); ++k) {
-      EXPECT_NEAR(r.window_force[k] * p.window, at_edges[k] - before, 1e-11 * scale)
-          << "alpha " << alpha << ", window " << k;
-      before = at_edges[k];
-    }
-  }
 }
 
 TEST(ImpactRun, StopsAtTheStepCap) {
@@ -152,15 +121,31 @@ TEST(ImpactRun, StopsAtTheStepCap) {
   EXPECT_LT(r.first_contact, 0);
 }
 
-TEST(ImpactRun, ImpulseEqualsMomentumChangeOfTheBag) {
+TEST(ImpactRun, ImpulseEqualsMomentumChangeOfTheBagInEveryWindow) {
   for (double alpha : {0.01, 0.9}) {
     dem::DemSystem s = small_bag(alpha);
     coupling::RigidPlane plane;
     coupling::ImpactParameters p;
     p.speed = 0.02;
     coupling::ImpactRun run(s, plane, p, 4.0);
+    const long per_window = coupling::steps_per_window(p.window, p.dt);
+    std::vector<double> at_edges; // the bag's momentum at t_1, t_2, ...
+    run.set_step_observer([&](long n, const coupling::TargetStep&) {
+      if (n % per_window == 0)
+        at_edges.push_back(dem::momentum(s.particles).z);
+    });
     const auto r = run.run();
     ASSERT_GT(r.impulse, 0);
+    // The target is the bag's only external force: the bag's momentum change over a window is
+    // the window's impulse, to round-off (window_average.h).
+    const double scale = r.total_mass * p.speed;
+    double before = -scale; // every grain launched at -v0
+    ASSERT_GE(at_edges.size(), 3u);
+    for (std::size_t k = 0; k < at_edges.size() && k < r.window_force.size(); ++k) {
+      EXPECT_NEAR(r.window_force[k] * p.window, at_edges[k] - before, 1e-11 * scale)
+          << "alpha " << alpha << ", window " << k;
+      before = at_edges[k];
+    }
     EXPECT_NEAR(r.impulse / r.momentum_change, 1.0, 1e-9) << "alpha " << alpha;
     // The windows add up to the same impulse.
     const double windows =
