@@ -49,11 +49,11 @@ void LoadMap::add(long step, const std::vector<ContactRecord>& contacts) {
   for (std::size_t i = 0; i + 2 < carried_.size(); i += 3)
     deposit(k, carried_[i], carried_[i + 1], carried_[i + 2]);
   carried_.clear();
-  const bool edge = on_window_edge(step, per_window_);
-  const double weight = (edge ? 0.5 : 1.0) * dt_;
+  const double weight = own_share(step, per_window_) * dt_;
+  const bool carry = shares_with_next_window(step, per_window_);
   for (const ContactRecord& c : contacts) {
     deposit(k, c.x, c.y, -c.fz * weight); // impulse pressing the target down
-    if (edge && step > 0)
+    if (carry)
       carried_.insert(carried_.end(), {c.x, c.y, -c.fz * weight});
   }
 }

@@ -34,9 +34,13 @@ inline long window_of_step(long step, long per_window) {
   return step == 0 ? 0 : (step - 1) / per_window;
 }
 
-// Whether step n ends on a window's edge, where its force is shared by two windows.
-inline bool on_window_edge(long step, long per_window) {
-  return step % per_window == 0;
+// The share of the impulse dt F of the force at the end of step n that step n's own window
+// holds: half on a window's edge, where the other half goes to the next window (none at t = 0).
+inline double own_share(long step, long per_window) {
+  return step % per_window == 0 ? 0.5 : 1.0;
+}
+inline bool shares_with_next_window(long step, long per_window) {
+  return step > 0 && step % per_window == 0;
 }
 
 class WindowAverage {
@@ -50,9 +54,9 @@ public:
     const long k = window_of_step(step, per_window_);
     if (static_cast<long>(impulse_.size()) <= k)
       impulse_.resize(k + 1, 0.0);
-    const bool edge = on_window_edge(step, per_window_);
-    impulse_[k] += carried_ + (edge ? 0.5 : 1.0) * dt_ * force + event_impulse;
-    carried_ = edge && step > 0 ? 0.5 * dt_ * force : 0.0;
+    const double own = own_share(step, per_window_) * dt_ * force;
+    impulse_[k] += carried_ + own + event_impulse;
+    carried_ = shares_with_next_window(step, per_window_) ? own : 0.0;
   }
   std::size_t size() const { return impulse_.size(); }
   double time(std::size_t k) const { return (k + 1) * window_; } // t_k, end of the window
