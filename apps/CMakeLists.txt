@@ -1,6 +1,6 @@
 # The command-line programs: plain C++ (parameter_table.cc reads the .prm/.json scene files); the
 # plate comes in through softimpact_coupling_plate when the build has it.
-add_library(softimpact_app STATIC parameter_table.cc parameters.cc scene_file.cc checkpoint.cc study.cc resources.cc result_folder.cc stop_request.cc child_process.cc options.cc run_command.cc snapshots.cc coupled.cc paper.cc statements.cc sweep.cc bench.cc lammps_peer.cc pulse.cc)
+add_library(softimpact_app STATIC parameter_table.cc parameters.cc scene_file.cc checkpoint.cc study.cc resources.cc result_folder.cc stop_request.cc child_process.cc options.cc run_command.cc snapshots.cc coupled.cc paper.cc statements.cc sweep.cc bench.cc lammps_peer.cc pulse.cc loading_phase.cc)
 target_link_libraries(softimpact_app softimpact_coupling softimpact_coupling_plate Boost::headers) # JSON scenes
 target_compile_options(softimpact_app PRIVATE ${SOFTIMPACT_WARNINGS})
 # boost 1.74's property_tree still includes the old bind header, which announces itself.

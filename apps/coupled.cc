@@ -7,6 +7,7 @@
 #include "apps/checkpoint.h"
 #include "apps/child_process.h"
 #include "apps/commands.h"
+#include "apps/loading_phase.h"
 #include "apps/parameters.h"
 #include "apps/pulse.h"
 #include "apps/resources.h"
@@ -105,7 +106,8 @@ struct RungResult {
   long steps = 0;
   unsigned long dofs = 0; // the target's unknowns (target.csv; none on the rigid plane)
   double wall = 0;
-  std::vector<double> t, force; // the force windows: their ends and means (non-dimensional)
+  std::vector<double> t, force;   // the force windows: their ends and means (non-dimensional)
+  std::vector<double> deflection; // the centre deflection's mean over each force window [m]
 };
 
 RungResult read_rung(const std::string& dir, const std::string& rung, const PhysicalScales& u) {
@@ -135,9 +137,12 @@ RungResult read_rung(const std::string& dir, const std::string& rung, const Phys
   r.pulse_ms = pulse_of(r.t, r.force, r.peak, window).span() * u.time() * 1e3;
   if (fs::exists(dir + "/target.csv"))
     r.dofs = static_cast<unsigned long>(column(dir + "/target.csv", "degrees_of_freedom").front());
-  if (fs::exists(dir + "/deflection.csv"))
-    for (double w : column(dir + "/deflection.csv", "w_m"))
-      r.deflection_mm = std::max(r.deflection_mm, w * 1e3);
+  if (fs::exists(dir + "/deflection.csv")) {
+    const std::vector<double> w = column(dir + "/deflection.csv", "w_m");
+    for (double x : w)
+      r.deflection_mm = std::max(r.deflection_mm, x * 1e3);
+    r.deflection = window_means(column(dir + "/deflection.csv", "t"), w, r.t, window);
+  }
   const auto total = column(dir + "/energy.csv", "total");
   const double incident = s("E_incident");
   for (double e : total)
@@ -459,6 +464,30 @@ void difference_table(std::ostream& o, const std::vector<SeedRun>& seeds, std::s
   }
 }
 
+// Each rung's windows against the full plate's up to its ensemble-mean peak (apps/loading_phase.h):
+// the force, and the centre deflection averaged over the same windows.
+void loading_phase_table(std::ostream& o, const std::vector<SeedRun>& seeds, std::size_t plate) {
+  auto worst = [&](std::size_t k, std::vector<double> RungResult::*x) {
+    std::vector<std::vector<double>> a, b;
+    for (const SeedRun& r : seeds) {
+      a.push_back(r.rows[k].*x);
+      b.push_back(r.rows[plate].*x);
+    }
+    const LoadingPhase d = loading_phase_difference(a, b);
+    std::ostringstream w;
+    w << std::showpos << std::fixed << std::setprecision(2) << 100 * d.mean << std::noshowpos
+      << " ± " << 100 * d.standard_error << " (window " << d.worst_window + 1 << " of "
+      << d.peak_window + 1 << ")";
+    return w.str();
+  };
+  o << "| target | force [% of the mean peak window] | centre deflection [% of its mean peak "
+       "window] |\n|---|---|---|\n";
+  for (std::size_t k = 0; k < plate; ++k)
+    o << "| " << seeds.front().rows[k].rung << " | " << worst(k, &RungResult::force) << " | "
+      << (seeds.front().rows[k].deflection.empty() ? "(none)" : worst(k, &RungResult::deflection))
+      << " |\n";
+}
+
 // ensemble.csv (a row per seed and target), criteria.csv (a row per seed) and report.md: each
 // target's measures over the seeds, and their differences from the rigid plane and from the
 // full plate with their standard errors.
@@ -508,6 +537,12 @@ void write_ensemble(const std::string& dir, const std::vector<SeedRun>& seeds, d
     difference_table(o, seeds, 0);
     o << "\n## Each rung against the full plate (the reference)\n\n";
     difference_table(o, seeds, plate);
+    o << "\n## The loading phase: each rung against the full plate, window by window\n\n"
+      << "Window by window up to the full plate's mean peak window, the rung's window less the "
+         "full plate's, averaged over the bags (a single bag's loading phase is moved by its "
+         "chaos once its peak comes late): the window where the mean, one standard error "
+         "added, is largest.\n\n";
+    loading_phase_table(o, seeds, plate);
     // auto's pick against what these bags measured: the pick holds where its mean peak
     // difference from the full plate, one standard error added, is within the tolerance.
     const std::size_t k = static_cast<std::size_t>(

@@ -21,7 +21,7 @@ add_dependencies(test_fuzz softimpact)
 gtest_discover_tests(test_fuzz PROPERTIES LABELS apps TIMEOUT 1500 COST 400)
 
 # The statements' logic and the ensemble's statistics, on made-up measures.
-add_executable(test_statements test_statements.cc)
+add_executable(test_statements test_statements.cc test_loading_phase.cc)
 target_link_libraries(test_statements softimpact_app GTest::gtest_main)
 softimpact_link_plate(test_statements)
 gtest_discover_tests(test_statements PROPERTIES LABELS apps)

@@ -572,6 +572,14 @@ TEST(Cli, CoupledOverSeedsKeepsEachBagAndItsSerialRun) {
       rigid_peak[line.substr(0, a)] = std::stod(line.substr(b + 1));
   }
   EXPECT_EQ(rows, 8);
+  // The report compares each rung's loading phase with the full plate's, window by window.
+  std::ifstream report_file(d + "/out/report.md");
+  const std::string report((std::istreambuf_iterator<char>(report_file)),
+                           std::istreambuf_iterator<char>());
+  const std::size_t phase = report.find("## The loading phase");
+  ASSERT_NE(phase, std::string::npos) << report;
+  EXPECT_NE(report.find("| modal plate | ", phase), std::string::npos) << report;
+  EXPECT_NE(report.find("| rigid plane | ", phase), std::string::npos) << report;
   ASSERT_EQ(rigid_peak.size(), 2u);
   EXPECT_NE(rigid_peak["3"], rigid_peak["4"]); // two bags, two histories
   // The same bag alone: its summary's non-dimensional peak, in N with the scene's units.
