@@ -623,12 +623,23 @@ std::string make_stage(std::optional<ResultFolder>& folder, const std::string& o
   return coupling::from_first_job_rank(folder ? folder->path() : "");
 }
 
+std::string rung_program() {
+  return executable_dir() + "/softimpact";
+}
+
 // What coupled needs of a scene beyond what read_scene checks.
 void check_coupled_scene(const Scene& s, const Options& o) {
   if (!s.units.active())
-    throw UsageError("coupled: the scene needs its physical units (Units: Length, Mass, "
+    throw UsageError("the scene needs its physical units (Units: Length, Mass, "
                      "Stiffness > 0): the plate is in SI");
   coupling::check_target(s.target);
+  // Each run is a child `softimpact run`, the program beside this one (an installed tree,
+  // or the build's bin/): without it every run would fail at its start.
+  const std::string program = rung_program();
+  if (::access(program.c_str(), X_OK) != 0)
+    throw UsageError("each run is a child " + program +
+                     ", which is not there or not executable (allowed: coupled started from "
+                     "where the softimpact program is, as installed or built)");
   if (o.has("--seeds") && !s.particles_file.empty())
     throw UsageError(
         "--seeds: the scene's bag is read from Impactor/Particles file = " + s.particles_file +
@@ -640,7 +651,7 @@ void check_coupled_scene(const Scene& s, const Options& o) {
 // Their resources were checked here, all of them together (--no-limits).
 std::vector<std::string> child_command(const std::string& stage, const std::string& scene_path,
                                        const Scene& s) {
-  std::vector<std::string> base = {executable_dir() + "/softimpact", "run",
+  std::vector<std::string> base = {rung_program(), "run",
                                    stage + "/scene" + fs::path(scene_path).extension().string(),
                                    "--no-limits"};
   if (!s.cache_directory.empty())
