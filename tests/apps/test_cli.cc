@@ -982,6 +982,19 @@ TEST(Cli, AKilledCoupledRunResumesToTheBitsOfTheUninterruptedOne) {
   EXPECT_FALSE(fs::exists(out + ".checkpoint"));
 }
 
+TEST(Cli, CoupledWithoutTheProgramBesideItStopsBeforeAnyOutput) {
+  // coupled starts each run as the softimpact program beside itself: a copy under another
+  // name, alone in its folder, has none, and says so before it writes anything.
+  const std::string d = temp_dir("coupled_alone");
+  const std::string lone = d + "/si";
+  fs::copy_file(SOFTIMPACT_BIN, lone);
+  const std::string scene = write(d + "/s.prm", target_scene(d, ""));
+  const Outcome r = run_shell(lone + " coupled --out " + d + "/out --scene " + scene);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(d + "/softimpact, which is not there"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/out"));
+}
+
 #if defined(SOFTIMPACT_MPIEXEC)
 TEST(Cli, APlateRunOnSeveralRanksRefusesCheckpointsBeforeAnyWork) {
   // Its dofs are spread over the ranks: not saved yet, and said so.
@@ -996,19 +1009,6 @@ TEST(Cli, APlateRunOnSeveralRanksRefusesCheckpointsBeforeAnyWork) {
   EXPECT_NE(r.output.find("run it on one rank"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d + "/out"));
   EXPECT_FALSE(fs::exists(d + "/out.checkpoint"));
-}
-
-TEST(Cli, CoupledWithoutTheProgramBesideItStopsBeforeAnyOutput) {
-  // coupled starts each run as the softimpact program beside itself: a copy under another
-  // name, alone in its folder, has none, and says so before it writes anything.
-  const std::string d = temp_dir("coupled_alone");
-  const std::string lone = d + "/si";
-  fs::copy_file(SOFTIMPACT_BIN, lone);
-  const std::string scene = write(d + "/s.prm", target_scene(d, ""));
-  const Outcome r = run_shell(lone + " coupled --out " + d + "/out --scene " + scene);
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find(d + "/softimpact, which is not there"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(d + "/out"));
 }
 
 TEST(Cli, CoupledOnTwoRanksGivesEachBagTheBitsOfTheSerialRun) {
