@@ -113,8 +113,10 @@ def main(out):
     ax.set_title("each rung's error against auto's rule", fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
-    fig.suptitle("When the plate matters: %d bags per point, mean ± standard error"
-                 % min(s["seeds"] for s in studies), fontsize=11)
+    fewest, most = min(s["seeds"] for s in studies), max(s["seeds"] for s in studies)
+    bags = "%d" % fewest if fewest == most else "%d to %d" % (fewest, most)
+    fig.suptitle("When the plate matters: %s bags per point, mean ± standard error" % bags,
+                 fontsize=11)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "plate_study.png"), dpi=120)
 

@@ -108,14 +108,14 @@ TEST(ModelLadder, EstimatesBoundWhatTheStiffnessStudyMeasured) {
   };
   for (const Measured& m : study)
     check(m, 1);
-  // At 5 m/s the contact lasts 5.3 ms and the per-seed differences spread more: eight bags
-  // give standard errors of 0.6 to 2.8 % and cannot bound a 1 or 2 % claim. There the rule
+  // At 5 m/s the contact lasts 5.3 ms and the per-seed differences spread more: 16 to 24 bags
+  // give standard errors of 0.9 to 1.5 % and cannot bound a 1 or 2 % claim. There the rule
   // must not be contradicted: no measured mean beyond its claim by more than one standard
-  // error. (Sixteen bags on the 4 mm coupon, docs/coupled_experiment.md, put the rigid plane
-  // at +2.58 +- 1.56 %: 1.1 standard errors above the claim; the rule is open there.)
-  const Measured slow[] = {{0.00621, 1.63, 22.8, 2.89, 2.46, -1.76, 2.82, 0.27, 2.57},
-                           {0.0253, 1.85, 11.9, 2.20, 1.06, -1.60, 1.34, -1.44, 1.36},
-                           {0.0373, 3.26, 12.9, 4.42, 1.83, -1.28, 2.16, 1.72, 2.12},
+  // error. (On the 4 mm coupon, 24 bags put the rigid plane at +1.81 +- 1.12 % against the
+  // rule's 0.93 %: 0.8 standard errors above it, docs/coupled_experiment.md.)
+  const Measured slow[] = {{0.00621, 1.63, 22.8, 1.81, 1.12, -0.58, 1.18, 1.34, 1.19},
+                           {0.0253, 1.85, 11.9, 0.90, 0.94, -2.22, 0.86, -0.42, 0.90},
+                           {0.0373, 3.26, 12.9, 3.10, 1.35, -0.98, 1.11, 1.67, 1.48},
                            {0.262, 6.53, 6.85, 26.81, 1.92, -9.06, 0.61, 1.30, 0.70}};
   for (const Measured& m : slow)
     check(m, -1);
