@@ -113,10 +113,10 @@ TEST(PlateLadder, ModalRungFollowsTheFullPlate) {
   // rung (modes below the 50 kHz cut-off, the residual flexibility of the rest) against the
   // full explicit plate, both every DEM step, over the windows up to the peak. Measured: force
   // 2.7 %, deflection 1.7 %. The coupling issue asks 2 % of both; on this one bag the force
-  // misses it, where the full plate itself is 2.2 to 4.0 % (force) and 3.4 % (deflection) from
-  // its twin on a mesh twice as fine (docs/coupling.md): the grains' contacts ring at 160 to
-  // 220 kHz, which neither mesh resolves. The default scene's ensemble holds 2 %; this guards
-  // the rung at 3 % for the force.
+  // misses it, where the full plate itself is 2.3 to 4.2 % (force) and 3.3 % (deflection) off
+  // its twin on a mesh twice as fine, and the modal rung 2.2 to 2.3 % (docs/coupling.md): the
+  // grains' contacts ring at 160 to 220 kHz, which neither mesh resolves. The default scene's
+  // ensemble holds 2 %; this guards the rung at 3 % for the force.
   const fem::PlateParameters coupon; // the default: explicit at dt = 0.1 us
   const LadderRun full = on_plate(coupon, 1, loading_steps);
   const coupling::PhysicalScales units = coupling::glass_bead_scales();
@@ -144,4 +144,3 @@ TEST(PlateLadder, ModalRungFollowsTheFullPlate) {
   EXPECT_LT(force, 0.03);
   EXPECT_LT(deflection, 0.02);
 }
-
