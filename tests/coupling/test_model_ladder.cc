@@ -78,7 +78,7 @@ TEST(ModelLadder, RigidPlaneErrorBoundsTheSeriesSpringsAndPicksTheCheapestWithin
 }
 
 TEST(ModelLadder, EstimatesBoundWhatTheStiffnessStudyMeasured) {
-  // docs/coupled_experiment.md: the test-3 bag over eight seeds at 20 and 13 m/s on four
+  // docs/coupled_experiment.md: the test-3 bag over 8 to 24 seeds at 20 and 13 m/s on four
   // plates, the criteria the runs printed, and each rung's measured peak difference from the
   // full plate (mean, standard error; per cent). A rule that claims less than it measured is
   // wrong.
@@ -86,14 +86,14 @@ TEST(ModelLadder, EstimatesBoundWhatTheStiffnessStudyMeasured) {
     double stiffness_ratio, mass_ratio, periods, rigid, rigid_se, spring, spring_se, modal,
         modal_se;
   };
-  const Measured study[] = {{0.0636, 1.63, 7.12, 1.81, 1.31, -7.68, 0.99, -0.95, 0.70},
-                            {0.382, 3.26, 4.03, 28.96, 1.33, -5.68, 0.79, -0.51, 0.81},
+  const Measured study[] = {{0.0637, 1.63, 7.12, 2.99, 0.81, -5.94, 0.49, 0.15, 0.40},
+                            {0.382, 3.26, 4.03, 26.98, 1.13, -5.83, 0.46, -0.43, 0.49},
                             {2.68, 6.53, 2.14, 65.37, 2.90, -25.21, 0.23, 0.20, 0.33},
-                            {0.259, 1.85, 3.73, 28.66, 1.13, -1.58, 0.73, -1.29, 0.52},
-                            {0.0309, 1.63, 10.2, 1.89, 1.79, -0.70, 1.07, -0.53, 0.92},
-                            {0.185, 3.26, 5.79, 19.60, 2.12, -6.73, 1.06, 1.03, 0.50},
-                            {1.3, 6.53, 3.07, 47.06, 2.15, -19.77, 0.42, -0.45, 0.55},
-                            {0.126, 1.85, 5.35, 15.30, 2.62, -5.33, 1.09, 0.57, 0.90}};
+                            {0.259, 1.85, 3.73, 27.69, 1.16, -2.24, 0.33, -0.35, 0.31},
+                            {0.0309, 1.63, 10.2, -0.20, 1.18, -2.05, 0.69, -1.20, 0.65},
+                            {0.185, 3.27, 5.79, 18.79, 1.16, -6.43, 0.42, 0.52, 0.32},
+                            {1.3, 6.53, 3.07, 45.22, 1.96, -19.73, 0.26, -0.33, 0.30},
+                            {0.126, 1.85, 5.35, 14.72, 1.61, -5.17, 0.75, 0.60, 0.50}};
   // Each rung's claim against |mean| + se times one standard error.
   auto check = [](const Measured& m, double se) {
     coupling::LadderCriteria c = coupon();
