@@ -573,9 +573,7 @@ TEST(Cli, CoupledOverSeedsKeepsEachBagAndItsSerialRun) {
   }
   EXPECT_EQ(rows, 8);
   // The report compares each rung's loading phase with the full plate's, window by window.
-  std::ifstream report_file(d + "/out/report.md");
-  const std::string report((std::istreambuf_iterator<char>(report_file)),
-                           std::istreambuf_iterator<char>());
+  const std::string report = bytes_of(d + "/out/report.md");
   const std::size_t phase = report.find("## The loading phase");
   ASSERT_NE(phase, std::string::npos) << report;
   EXPECT_NE(report.find("| modal plate | ", phase), std::string::npos) << report;
