@@ -41,6 +41,7 @@ int run_program(const std::vector<std::string>& argv, const std::string& working
                 bool quiet, const std::string& log_file) {
   if (argv.empty())
     return not_started;
+  stop_if_asked(); // a child started now would never hear of the stop
   std::vector<char*> args;
   for (const std::string& a : argv)
     args.push_back(const_cast<char*>(a.c_str()));
@@ -63,23 +64,28 @@ int run_program(const std::vector<std::string>& argv, const std::string& working
     return not_started;
   int status = 0;
   bool passed_on = false;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR)
-      return not_started;
-    if (stop_signal() && !passed_on) { // the child stops too, and cleans up after itself
-      ::kill(pid, stop_signal());
-      passed_on = true;
+  {
+    const StopPassedOn pass(pid); // the child stops too, and cleans up after itself
+    while (waitpid(pid, &status, 0) < 0) {
+      if (errno != EINTR)
+        return lost;
+      if (stop_signal() && !passed_on && !pass.by_the_handler()) {
+        ::kill(pid, stop_signal());
+        passed_on = true;
+      }
     }
   }
   stop_if_asked();
   if (WIFSIGNALED(status))
     return -WTERMSIG(status);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : not_started;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : lost;
 }
 
 std::string how_it_ended(int status) {
   if (status == not_started)
     return "could not start";
+  if (status == lost)
+    return "could not be waited for";
   if (status < 0)
     return "killed by signal " + std::to_string(-status) + " (" + ::strsignal(-status) + ")";
   return "exit " + std::to_string(status);

@@ -9,15 +9,19 @@ namespace softimpact::app {
 // Runs argv[0] (looked up on the PATH when it has no slash) with argv, in working_directory
 // if not empty, with its standard output and error sent to /dev/null if quiet, or else to
 // log_file if one is named (made or truncated); waits for it. Returns its exit status (0 to
-// 255), minus the signal's number if a signal ended it, or not_started. Under mpirun the child
+// 255), minus the signal's number if a signal ended it, not_started, or lost (started, but
+// waitpid failed: its end is unknown). A stop asked for (apps/stop_request.h) before the start
+// throws Stopped and starts nothing; one asked for while it waits is passed on to the child,
+// and throws Stopped once the child has ended. Under mpirun the child
 // does not inherit the launcher's variables: it is a process of its own, not another copy of
 // this rank.
 int run_program(const std::vector<std::string>& argv, const std::string& working_directory = "",
                 bool quiet = false, const std::string& log_file = "");
 constexpr int not_started = -1000;
+constexpr int lost = -1001;
 
 // run_program's status in words, for messages: "exit 3", "killed by signal 9 (Killed)",
-// "could not start".
+// "could not start", "could not be waited for".
 std::string how_it_ended(int status);
 
 // Whether an executable of this name is on the PATH.

@@ -21,4 +21,20 @@ int stop_signal();
 // Throws Stopped once a stop was asked for.
 void stop_if_asked();
 
+// While it lives, a stop signal is passed on to the child process `pid` by the handler itself:
+// the signal interrupts one thread of a command, and the child that another thread waits for
+// must hear of it too. A stop that came before it was made is passed on at once.
+class StopPassedOn {
+public:
+  explicit StopPassedOn(int pid);
+  ~StopPassedOn();
+  StopPassedOn(const StopPassedOn&) = delete;
+  StopPassedOn& operator=(const StopPassedOn&) = delete;
+  // Whether the handler passes it on (false once more children live at once than it keeps).
+  bool by_the_handler() const;
+
+private:
+  int slot_;
+};
+
 } // namespace softimpact::app

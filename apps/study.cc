@@ -495,7 +495,9 @@ std::vector<std::exception_ptr> run_side_by_side(int jobs, std::size_t count,
   std::vector<std::exception_ptr> errors(count);
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
-    for (std::size_t k; (k = next++) < count;) {
+    // Once a stop is asked for, no job starts: a job started after it (a child run that never
+    // saw the signal) would run to its end before the command could stop.
+    for (std::size_t k; !stop_signal() && (k = next++) < count;) {
       try {
         job(k);
       } catch (...) {

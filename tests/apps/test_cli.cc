@@ -980,6 +980,40 @@ TEST(Cli, AKilledCoupledRunResumesToTheBitsOfTheUninterruptedOne) {
   EXPECT_FALSE(fs::exists(out + ".checkpoint"));
 }
 
+TEST(Cli, AStoppedCoupledCommandStopsEveryRunAndStartsNoOther) {
+  // SIGTERM to coupled reaches the runs of both its threads (the signal interrupts one), and
+  // no run starts after it: the two costliest rungs (plate, modal) had started, each saves its
+  // state and stops; the spring mass and the rigid plane never start. Each run alone would
+  // take tens of seconds (a bag at 1e-5 of the speed, 400 000 steps).
+  NEEDS_THE_PLATE();
+  const std::string d = temp_dir("stop_coupled");
+  const std::string plate = coarse_plate(d);
+  const std::string scene =
+      write(d + "/s.prm", target_scene(d, "  set Plate file = " + plate + "\n") +
+                              "subsection Run\n  set Impact speed = 0.00001\n"
+                              "  set Max steps = 400000\n  set Snapshots = false\nend\n");
+  const std::string out = d + "/out", runs = out + ".checkpoint/runs";
+  const auto r =
+      run_shell(std::string(SOFTIMPACT_BIN) + " coupled --out " + out + " --scene " + scene +
+                " --jobs 2 --checkpoint-every 1000 > " + d +
+                "/term.log 2>&1 & pid=$!; for i in $(seq 1200); do test $(ls -d " + runs +
+                "/*.checkpoint 2> /dev/null | wc -l) = 2 && break; sleep 0.05; "
+                "done; sleep 0.5; kill -TERM $pid; wait $pid; echo \"exit $?\"; cat " +
+                d + "/term.log");
+  EXPECT_NE(r.output.find("exit 143"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("stopped by SIGTERM"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  std::vector<std::string> started;
+  for (const auto& e : fs::directory_iterator(runs)) {
+    const std::string name = e.path().stem().string(); // seed<N>_<rung>
+    if (e.path().extension() == ".checkpoint")
+      started.push_back(name.substr(name.find('_') + 1));
+    EXPECT_FALSE(fs::exists(e.path() / "summary.csv")) << e.path() << " ran to its end";
+  }
+  std::sort(started.begin(), started.end());
+  EXPECT_EQ(started, (std::vector<std::string>{"modal_plate", "plate"})) << r.output;
+}
+
 TEST(Cli, CoupledWithoutTheProgramBesideItStopsBeforeAnyOutput) {
   // coupled starts each run as the softimpact program beside itself: a copy under another
   // name, alone in its folder, has none, and says so before it writes anything.
