@@ -11,6 +11,7 @@ add_library(softimpact_fem
   plate_model.cc
   ranks.cc
   plate_solver_interface.cc
+  symmetric_block_matrix.cc
   plate_command.cc)
 target_include_directories(softimpact_fem PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
                                                  $<INSTALL_INTERFACE:include/softimpact>)

@@ -15,6 +15,7 @@
 
 #include "fem/plate_model.h"
 #include "fem/plate_solver.h"
+#include "fem/symmetric_block_matrix.h"
 
 namespace softimpact::fem {
 using namespace dealii;
@@ -110,7 +111,18 @@ PlateSolver::ProductTimes PlateSolver::time_stiffness_products(unsigned int repe
   }
   diff = Utilities::MPI::max(diff, comm_);
   largest = Utilities::MPI::max(largest, comm_);
-  return {sparse, matrix_free, diff / largest};
+
+  t0 = std::chrono::steady_clock::now();
+  const SymmetricBlockMatrix upper(stiffness_, dim);
+  const double copy = milliseconds_since(t0, 1);
+  Vector su(owned_, comm_);
+  t0 = std::chrono::steady_clock::now();
+  for (unsigned int r = 0; r < repeats; ++r)
+    upper.vmult(su, u);
+  const double symmetric = milliseconds_since(t0, repeats);
+  su.add(-1.0, ku);
+  return {sparse, matrix_free, diff / largest, symmetric, su.linfty_norm() / ku.linfty_norm(),
+          copy};
 }
 
 } // namespace softimpact::fem
@@ -129,7 +141,9 @@ int main(int argc, char** argv) {
       std::cout << plate.n_dofs() << " dofs, " << plate.n_cells() << " cells, " << repeats
                 << " products: sparse " << t.sparse_ms << " ms, matrix-free " << t.matrix_free_ms
                 << " ms (" << t.sparse_ms / t.matrix_free_ms << " x); largest difference "
-                << t.difference << " of the largest entry\n";
+                << t.difference << " of the largest entry; upper triangle in 3 x 3 blocks "
+                << t.symmetric_ms << " ms (" << t.sparse_ms / t.symmetric_ms << " x), differs by "
+                << t.symmetric_difference << ", copied in " << t.copy_ms << " ms\n";
   } catch (const std::exception& e) {
     std::cerr << "plate_products: " << e.what() << "\n";
     return 2;

@@ -33,6 +33,7 @@ class SparseDirectMUMPS;
 
 namespace softimpact::fem {
 
+class SymmetricBlockMatrix;
 constexpr int dim = 3;
 using Point3 = dealii::Point<dim>;
 using Tensor1 = dealii::Tensor<1, dim>;
@@ -137,14 +138,17 @@ public:
   // The modes below f_cut and the residual flexibility on the top face (plate_model.h).
   TopFaceModes top_face_modes(double f_cut);
 
-  // ---- the stiffness product, sparse against matrix-free ----------------------------------
-  // Times K u with the assembled PETSc matrix and with deal.II's MatrixFree (sum
-  // factorisation, QGauss(3), the cell's stiffness at its centre) over `repeats` products of
-  // the same u, and the largest difference of the two products on the free dofs relative to
-  // the largest entry (the same operator when each cell holds one material and QGauss(3) is
-  // its rule). Defined in plate_products.cc, built with the benchmark only.
+  // ---- the stiffness product: general sparse, matrix-free, upper triangle -----------------
+  // Times K u with the assembled PETSc matrix, with deal.II's MatrixFree (sum factorisation,
+  // QGauss(3), the cell's stiffness at its centre) and with the upper triangle in 3 x 3 blocks
+  // that the stepping methods use (symmetric_block_matrix.h), over `repeats` products of the
+  // same u; the largest difference of each to the first relative to its largest entry (the
+  // matrix-free operator is the same when each cell holds one material and QGauss(3) is its
+  // rule); and the time to make the upper copy. Defined in plate_products.cc, built with the
+  // benchmark only.
   struct ProductTimes {
     double sparse_ms, matrix_free_ms, difference;
+    double symmetric_ms, symmetric_difference, copy_ms; // the upper triangle in 3 x 3 blocks
   };
   ProductTimes time_stiffness_products(unsigned int repeats);
 
@@ -165,6 +169,8 @@ private:
   void assemble_matrices();
   unsigned int group_at(double z) const; // ply group containing depth z
   Vector effective_load() const;
+  // dst = K src, through the stored upper triangle once the dynamics have started.
+  void multiply_stiffness(Vector& dst, const Vector& src) const;
   void step_explicit(const Vector& f);
   void step_newmark(const Vector& f);
   void step_modal(const Vector& f);
@@ -193,6 +199,8 @@ private:
   std::vector<dealii::Quadrature<dim>> cell_quadrature_;
 
   Matrix stiffness_, mass_;
+  // K's upper triangle in 3 x 3 blocks, a third of its bytes: the stepping methods' product.
+  std::unique_ptr<SymmetricBlockMatrix> upper_stiffness_;
   Vector lumped_mass_, inverse_lumped_mass_; // inverse is 0 on constrained dofs
   Vector u_, v_, internal_force_;            // internal_force_ = K u (explicit)
   Vector point_load_, pattern_;

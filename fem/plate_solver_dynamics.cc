@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "fem/plate_solver.h"
+#include "fem/symmetric_block_matrix.h"
 
 namespace softimpact::fem {
 using namespace dealii;
@@ -34,10 +35,12 @@ void PlateSolver::start_dynamics(TimeMethod method, double dt) {
         << dt_crit << " or the newmark method.";
       throw UnstableStep(s.str(), dt_crit);
     }
-    stiffness_.vmult(internal_force_, u_);
+    upper_stiffness_ = std::make_unique<SymmetricBlockMatrix>(stiffness_, dim);
+    multiply_stiffness(internal_force_, u_);
     break;
   }
   case TimeMethod::newmark: {
+    upper_stiffness_ = std::make_unique<SymmetricBlockMatrix>(stiffness_, dim);
     // Effective matrix K + 4/dt^2 M, factorised by MUMPS on the first solve and reused.
     newmark_matrix_ = 0;
     newmark_matrix_.add(1.0, stiffness_);
@@ -157,7 +160,14 @@ void PlateSolver::restore_dynamic_state(const PlateState& s) {
   step_ = static_cast<unsigned int>(s.step);
   // What the explicit step carries from the last one: K u, the same product it made there.
   if (method_ == TimeMethod::explicit_central_difference)
-    stiffness_.vmult(internal_force_, u_);
+    multiply_stiffness(internal_force_, u_);
+}
+
+void PlateSolver::multiply_stiffness(Vector& dst, const Vector& src) const {
+  if (upper_stiffness_)
+    upper_stiffness_->vmult(dst, src);
+  else
+    stiffness_.vmult(dst, src);
 }
 
 void PlateSolver::step_explicit(const Vector& f) {
@@ -168,7 +178,7 @@ void PlateSolver::step_explicit(const Vector& f) {
   a.scale(inverse_lumped_mass_); // zero acceleration on supported dofs
   v_.add(0.5 * dt_, a);
   u_.add(dt_, v_);
-  stiffness_.vmult(internal_force_, u_);
+  multiply_stiffness(internal_force_, u_);
   a = f;
   a.add(-1.0, internal_force_);
   a.scale(inverse_lumped_mass_);
@@ -183,7 +193,7 @@ void PlateSolver::step_newmark(const Vector& f) {
   mass_.vmult(rhs, v_);
   rhs *= 4.0 / dt_;
   rhs.add(2.0, f);
-  stiffness_.vmult(tmp, u_);
+  multiply_stiffness(tmp, u_);
   rhs.add(-2.0, tmp);
   constraints_.set_zero(rhs);
   newmark_solver_->solve(newmark_matrix_, du, rhs);

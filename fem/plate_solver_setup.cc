@@ -19,6 +19,7 @@
 
 #include "fem/laminate.h"
 #include "fem/plate_solver.h"
+#include "fem/symmetric_block_matrix.h"
 
 namespace softimpact::fem {
 using namespace dealii;
@@ -388,7 +389,7 @@ void PlateSolver::solve_static() {
 
 double PlateSolver::strain_energy() const {
   Vector ku(owned_, comm_);
-  stiffness_.vmult(ku, u_);
+  multiply_stiffness(ku, u_);
   return 0.5 * (u_ * ku);
 }
 

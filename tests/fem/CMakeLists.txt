@@ -6,7 +6,8 @@ add_executable(fem_tests
   test_fem_modes.cc
   test_fem_mapping.cc
   test_fem_dynamics.cc
-  test_fem_command.cc)
+  test_fem_command.cc
+  test_fem_symmetric_block.cc)
 target_link_libraries(fem_tests softimpact_fem GTest::gtest)
 target_include_directories(fem_tests PRIVATE ${CMAKE_SOURCE_DIR})
 deal_ii_setup_target(fem_tests)
@@ -35,3 +36,5 @@ softimpact_fem_test(fem_dynamics "Dynamics.*:-Dynamics.SameTransientOnOneAndTwoR
 softimpact_fem_test(fem_transient_np2 "Dynamics.SameTransientOnOneAndTwoRanks" 2)
 softimpact_fem_test(fem_command_np1 "Command.*" 1)
 softimpact_fem_test(fem_command_np2 "Command.*" 2)
+softimpact_fem_test(fem_symmetric_block_np1 "SymmetricBlock.*" 1)
+softimpact_fem_test(fem_symmetric_block_np2 "SymmetricBlock.*" 2)
