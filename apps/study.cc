@@ -514,6 +514,9 @@ std::vector<std::exception_ptr> run_side_by_side(int jobs, std::size_t count,
   worker();
   for (std::thread& t : pool)
     t.join();
+  // The jobs that never started were stopped too (next may have passed count: clamp).
+  for (std::size_t k = std::min<std::size_t>(next, count); k < count; ++k)
+    errors[k] = std::make_exception_ptr(Stopped(stop_signal()));
   return errors;
 }
 

@@ -88,7 +88,7 @@ double wall_clock();
 // Runs job(0), ..., job(count - 1), up to `jobs` at a time (this thread and jobs - 1 more, or
 // fewer if no more threads can be had), taking them in index order; none starts once a stop
 // signal has come (apps/stop_request.h). Returns what each job threw (null for those that did
-// not, or never started), once all are done.
+// not; Stopped for those that never started), once all are done.
 std::vector<std::exception_ptr> run_side_by_side(int jobs, std::size_t count,
                                                  const std::function<void(std::size_t)>& job);
 // Throws UsageError unless the force window is a whole number of time steps.
