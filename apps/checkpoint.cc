@@ -1,6 +1,7 @@
 #include "apps/checkpoint.h"
 
 #include "apps/parameters.h"
+#include "apps/stop_request.h"
 #include "dem/io.h"
 #include "dem/state_stream.h"
 
@@ -305,6 +306,12 @@ void Checkpoints::remove() const {
 
 std::string Checkpoints::resume_hint() const {
   return "softimpact " + command_ + " --resume " + out_;
+}
+
+void Checkpoints::stop_runs_if_asked() const {
+  if (const int signal = stop_signal())
+    throw Stopped(
+        signal, on() ? "; the runs' states are saved: continue with `" + resume_hint() + "`" : "");
 }
 
 SaveClock::SaveClock(const CheckpointPolicy& p) : p_(p), last_(seconds_now()) {}

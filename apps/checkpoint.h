@@ -78,6 +78,9 @@ public:
 
   // How to resume, for messages.
   std::string resume_hint() const;
+  // Once a stop was asked for (apps/stop_request.h), after side-by-side runs that each stopped
+  // and saved their states: throws Stopped, saying how to resume when they saved.
+  void stop_runs_if_asked() const;
   // Makes the folder and its command file now (save() does at its first call); nothing when
   // off or resumed.
   void open() const;

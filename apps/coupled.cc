@@ -14,7 +14,6 @@
 #include "apps/result_folder.h"
 #include "apps/scene_file.h"
 #include "apps/statements.h"
-#include "apps/stop_request.h"
 #include "apps/study.h"
 #include "coupling/job_ranks.h"
 #include "coupling/model_ladder.h"
@@ -347,10 +346,7 @@ void run_children(const std::vector<std::string>& base, const std::vector<SeedRu
       });
   line.finish();
   // The children were stopped too: they removed their stages, and saved their states.
-  if (const int signal = stop_signal())
-    throw Stopped(signal, saves.on() ? "; the runs' states are saved: continue with `" +
-                                           saves.resume_hint() + "`"
-                                     : "");
+  saves.stop_runs_if_asked();
   for (const std::exception_ptr& e : errors)
     if (e)
       std::rethrow_exception(e);

@@ -7,7 +7,6 @@
 #include "apps/resources.h"
 #include "apps/result_folder.h"
 #include "apps/statements.h"
-#include "apps/stop_request.h"
 #include "apps/study.h"
 #include "coupling/job_ranks.h"
 #include "dem/io.h"
@@ -180,10 +179,7 @@ Study run_study(const Scene& base, const std::vector<int>& tests, int jobs, cons
         }
       });
   // The runs were stopped too (those that had started saved their states), or never started.
-  if (const int signal = stop_signal())
-    throw Stopped(signal, saves.on() ? "; the runs' states are saved: continue with `" +
-                                           saves.resume_hint() + "`"
-                                     : "");
+  saves.stop_runs_if_asked();
   for (std::size_t k = 0; k < order.size(); ++k)
     work[order[k]].error = errors[k];
   std::map<int, SummaryRow> rows;

@@ -1,7 +1,8 @@
-// The plate's stiffness stored once more, for its explicit step: the upper triangle only, in
-// 3 x 3 blocks (one per pair of nodes: a node's three displacement dofs are numbered together).
-// The explicit plate's cost is its K u product, bound by memory traffic; this copy holds a
-// third of the general sparse matrix's bytes. Internal header (includes deal.II's PETSc types).
+// The plate's stiffness stored once more, for its stepping methods' K u: the upper triangle
+// only, in 3 x 3 blocks (one per pair of nodes: a node's three displacement dofs are numbered
+// together). The explicit plate's cost is that product, bound by memory traffic; this copy
+// holds a third of the general sparse matrix's bytes. Internal header (includes deal.II's
+// PETSc types).
 #pragma once
 
 #include <deal.II/lac/petsc_sparse_matrix.h>
