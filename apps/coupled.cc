@@ -256,21 +256,24 @@ SeedRun prepare_seed(Scene s, int seed) {
   return r;
 }
 
-// auto's criteria for every seed. Under mpirun each rank first obtains its share of the bags'
-// cubes, so that a cache to fill is filled in parallel; then every rank reads them all (the
-// plate's figures behind the criteria are collective).
-std::vector<SeedRun> prepare_seeds(const Scene& s, const std::vector<int>& list) {
+// auto's criteria for every seed. Each rank first obtains its share of the bags' cubes (every
+// ranks-th), `jobs` at a time, so that a cache to fill is filled in parallel; then every rank
+// reads them all (the plate's figures behind the criteria are collective).
+std::vector<SeedRun> prepare_seeds(const Scene& s, const std::vector<int>& list, int jobs) {
   const auto rank = static_cast<std::size_t>(coupling::job_rank());
   const auto ranks = static_cast<std::size_t>(coupling::job_size());
   auto fill_my_cubes = [&] {
-    for (std::size_t k = rank; k < list.size() && s.particles_file.empty(); k += ranks) {
-      Scene one = s;
-      one.grains.seed = static_cast<std::uint64_t>(list[k]);
-      obtain_cube(one, one.carve.radius, true);
+    std::vector<Scene> mine;
+    for (std::size_t k = rank; k < list.size(); k += ranks) {
+      mine.push_back(s);
+      mine.back().grains.seed = static_cast<std::uint64_t>(list[k]);
     }
+    fill_cube_cache(mine, s.carve.radius, jobs);
+    // A rank's one missing cube (which fill_cube_cache leaves): here, not on every rank below.
+    for (std::size_t k = 0; ranks > 1 && k < mine.size() && s.particles_file.empty(); ++k)
+      obtain_cube(mine[k], s.carve.radius, true);
   };
-  if (ranks > 1)
-    coupling::on_every_job_rank_or_throw(coupling::caught(fill_my_cubes), "coupled");
+  coupling::on_every_job_rank_or_throw(coupling::caught(fill_my_cubes), "coupled");
   std::vector<SeedRun> out;
   for (int seed : list)
     out.push_back(prepare_seed(s, seed));
@@ -711,7 +714,7 @@ int coupled_command(const Args& arguments) {
   coupling::on_every_job_rank_or_throw(
       coupling::caught([&] { check_fits_here(o, demand(s, seed_list), jobs * ranks, out); }),
       "coupled");
-  std::vector<SeedRun> seeds = prepare_seeds(s, seed_list);
+  std::vector<SeedRun> seeds = prepare_seeds(s, seed_list, jobs);
   if (rank == 0)
     std::cout << seeds.front().criteria_text << "\n";
 

@@ -404,10 +404,15 @@ int jobs_per_rank(int jobs, bool given) {
   return given ? jobs : std::max(1, jobs / coupling::job_ranks_here());
 }
 
+struct RankJobs {
+  int tests, cubes; // side by side on this rank: tests of a study, bags' cubes to compact
+};
+
 // The studies of several bags, each rank's share of the seeds (every ranks-th from its rank),
 // then the ensemble from rank 0.
+
 int run_ensemble(const Scene& base, const std::vector<int>& tests, const std::vector<int>& seeds,
-                 int rank_jobs, const std::string& dir, const Checkpoints& saves) {
+                 RankJobs rank_jobs, const std::string& dir, const Checkpoints& saves) {
   const int ranks = coupling::job_size(), rank = coupling::job_rank();
   // An ensemble of an earlier call must not outlive a failure of this one.
   auto clear_ensemble = [&] {
@@ -419,6 +424,17 @@ int run_ensemble(const Scene& base, const std::vector<int>& tests, const std::ve
     std::filesystem::remove(dir + "/ensemble.csv");
   };
   coupling::on_every_job_rank_or_throw(coupling::caught(clear_ensemble), "paper");
+  // This rank's bags' cubes first, side by side: a cold cache fills in parallel.
+  auto fill_my_cubes = [&] {
+    std::vector<Scene> bags;
+    for (std::size_t k = static_cast<std::size_t>(rank); k < seeds.size();
+         k += static_cast<std::size_t>(ranks)) {
+      bags.push_back(base);
+      bags.back().grains.seed = static_cast<std::uint64_t>(seeds[k]);
+    }
+    fill_cube_cache(bags, 23.0, rank_jobs.cubes);
+  };
+  coupling::on_every_job_rank_or_throw(coupling::caught(fill_my_cubes), "paper");
   std::string mine; // this rank's bags' measures, for rank 0
   auto run_my_seeds = [&] {
     for (std::size_t k = static_cast<std::size_t>(rank); k < seeds.size();
@@ -427,7 +443,7 @@ int run_ensemble(const Scene& base, const std::vector<int>& tests, const std::ve
       s.grains.seed = static_cast<std::uint64_t>(seeds[k]);
       std::cerr << "seed " << seeds[k] << " (" << k + 1 << " of " << seeds.size() << ")\n";
       const std::string seed = "seed" + std::to_string(seeds[k]);
-      const Study st = run_study(s, tests, rank_jobs, dir + "/" + seed, saves, seed + "_");
+      const Study st = run_study(s, tests, rank_jobs.tests, dir + "/" + seed, saves, seed + "_");
       mine += as_text(seed_measures(seeds[k], st));
     }
   };
@@ -477,9 +493,9 @@ int paper_command(const Args& given) {
   // Tests run side by side, one thread each by default: independent runs share nothing, so
   // each keeps its core's speed and its bits.
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int jobs = std::min<int>(
-      static_cast<int>(o.get_whole("--jobs", std::max(1, cores / base.threads), 1, 64)),
-      static_cast<int>(tests.size()));
+  const int side_by_side =
+      static_cast<int>(o.get_whole("--jobs", std::max(1, cores / base.threads), 1, 64));
+  const int jobs = std::min<int>(side_by_side, static_cast<int>(tests.size()));
   // The paper stops "after a maximal number of iterations" too: with the paper's rule alone
   // (--stop-fraction 0), alpha = 0.9 keeps grains stuck to the target for ever
   // (docs/reproduction.md); 250000 steps is 1.5 times the longest contact that ends by itself.
@@ -505,13 +521,14 @@ int paper_command(const Args& given) {
                                        }),
                                        "paper");
   const int rank_jobs = jobs_per_rank(jobs, o.has("--jobs")); // collective: every rank asks
+  const int rank_cubes = jobs_per_rank(side_by_side, o.has("--jobs")); // bags' cubes at a time
   try {
     if (seeds.size() == 1) {
       base.grains.seed = static_cast<std::uint64_t>(seeds.front());
       if (coupling::job_rank() == 0) // one bag: one rank
         run_study(base, tests, rank_jobs, dir, saves, "");
     } else {
-      run_ensemble(base, tests, seeds, rank_jobs, dir, saves);
+      run_ensemble(base, tests, seeds, {rank_jobs, rank_cubes}, dir, saves);
     }
   } catch (const dem::Diverged&) {
     saves.remove(); // it would diverge again

@@ -110,7 +110,7 @@ std::string cube_path(const Scene& s, double largest_radius) {
          dem::fnv1a_hex(cube_key(s, cube_grains_per_side(s, largest_radius))) + ".csv";
 }
 
-dem::CompactedCube obtain_cube(const Scene& s, double largest_radius, bool verbose) {
+dem::CompactedCube obtain_cube(const Scene& s, double largest_radius, bool verbose, bool progress) {
   dem::CompactionParameters c = s.compaction;
   c.grains_per_side = cube_grains_per_side(s, largest_radius);
   c.threads = s.threads;
@@ -131,9 +131,10 @@ dem::CompactedCube obtain_cube(const Scene& s, double largest_radius, bool verbo
     std::cerr << "warning: the cache file " << path << " " << why
               << ": compacting the cube again to replace it\n";
   }
+  // Each message in one write: cubes may compact side by side (fill_cube_cache).
   if (verbose)
-    std::cerr << "compacting a cube of " << c.grains_per_side << "^3 grains (once; cached in "
-              << dir << ")\n";
+    std::cerr << "compacting a cube of " + std::to_string(c.grains_per_side) +
+                     "^3 grains (once; cached in " + dir + ")\n";
   ProgressLine line("compaction");
   const double t0 = now_seconds();
   dem::CompactedCube cube = [&] {
@@ -141,7 +142,8 @@ dem::CompactedCube obtain_cube(const Scene& s, double largest_radius, bool verbo
       return dem::compact(s.grains, c, [&](long step, double) {
         // The run ends on convergence, typically within a fifth of the step cap.
         stop_if_asked();
-        line.update(std::min(0.99, step / (0.2 * c.max_steps)), "step " + std::to_string(step));
+        if (progress)
+          line.update(std::min(0.99, step / (0.2 * c.max_steps)), "step " + std::to_string(step));
       });
     } catch (const dem::Diverged& e) {
       std::ostringstream o;
@@ -155,13 +157,15 @@ dem::CompactedCube obtain_cube(const Scene& s, double largest_radius, bool verbo
   }();
   line.finish();
   const auto& r = cube.report;
-  if (verbose)
-    std::cerr << "compaction: " << r.steps << " steps in " << std::fixed << std::setprecision(1)
-              << now_seconds() - t0 << std::defaultfloat << std::setprecision(4)
-              << " s, solid fraction " << r.core_solid_fraction << " (core), " << r.solid_fraction
-              << " (whole box), " << r.contacts_per_grain << " contacts per grain, mean overlap "
-              << r.mean_overlap << (r.converged ? "" : "  [NOT converged: step cap reached]")
-              << "\n";
+  if (verbose) {
+    std::ostringstream o;
+    o << "compaction: " << r.steps << " steps in " << std::fixed << std::setprecision(1)
+      << now_seconds() - t0 << std::defaultfloat << std::setprecision(4) << " s, solid fraction "
+      << r.core_solid_fraction << " (core), " << r.solid_fraction << " (whole box), "
+      << r.contacts_per_grain << " contacts per grain, mean overlap " << r.mean_overlap
+      << (r.converged ? "" : "  [NOT converged: step cap reached]") << "\n";
+    std::cerr << o.str();
+  }
   std::error_code ec;
   fs::create_directories(dir, ec);
   try {
@@ -170,6 +174,42 @@ dem::CompactedCube obtain_cube(const Scene& s, double largest_radius, bool verbo
     std::cerr << "warning: could not cache the compacted cube: " << e.what() << "\n";
   }
   return cube;
+}
+
+void fill_cube_cache(const std::vector<Scene>& scenes, double largest_radius, int jobs) {
+  std::vector<const Scene*> missing;
+  std::vector<std::string> paths;
+  for (const Scene& s : scenes) {
+    const std::string path = cube_path(s, largest_radius);
+    if (s.particles_file.empty() && !fs::exists(path) &&
+        std::find(paths.begin(), paths.end(), path) == paths.end()) {
+      missing.push_back(&s);
+      paths.push_back(path);
+    }
+  }
+  const std::size_t workers = std::min<std::size_t>(std::max(jobs, 1), missing.size());
+  if (workers < 2)
+    return; // one cube or one core: obtain_cube compacts it, with its progress line
+  std::cerr << "compacting " << missing.size() << " cubes, " << workers << " at a time\n";
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> give_up{false}; // after a failure no cube starts
+  std::vector<std::exception_ptr> failed(missing.size());
+  std::vector<std::thread> team;
+  for (std::size_t w = 0; w < workers; ++w)
+    team.emplace_back([&] {
+      for (std::size_t k = next++; k < missing.size() && !give_up; k = next++)
+        try {
+          obtain_cube(*missing[k], largest_radius, true, false);
+        } catch (...) {
+          failed[k] = std::current_exception();
+          give_up = true;
+        }
+    });
+  for (std::thread& t : team)
+    t.join();
+  for (const std::exception_ptr& e : failed)
+    if (e)
+      std::rethrow_exception(e);
 }
 
 dem::Impactor obtain_impactor(const Scene& s, const dem::CompactedCube* cube) {

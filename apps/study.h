@@ -32,8 +32,16 @@ int cube_grains_per_side(const Scene& s, double largest_radius);
 std::string cube_path(const Scene& s, double largest_radius);
 
 // The compacted cube: read from the cache when one with the same construction parameters is
-// there, else compacted and stored.
-dem::CompactedCube obtain_cube(const Scene& s, double largest_radius, bool verbose);
+// there, else compacted and stored. progress: the terminal's progress line (off where several
+// cubes compact at once).
+dem::CompactedCube obtain_cube(const Scene& s, double largest_radius, bool verbose,
+                               bool progress = true);
+
+// The cubes of these scenes' bags that the cache lacks, compacted `jobs` at a time, each on a
+// thread of its own (a cube's bits do not depend on what runs beside it), and cached: a cold
+// cache of an ensemble fills in about 1 / jobs of the time. Once every started cube has
+// finished, rethrows the first failure (a stop included).
+void fill_cube_cache(const std::vector<Scene>& scenes, double largest_radius, int jobs);
 
 // The scene's bag: loaded from its files, or carved from the cube.
 dem::Impactor obtain_impactor(const Scene& s, const dem::CompactedCube* cube);

@@ -554,8 +554,10 @@ TEST(Cli, CoupledOverSeedsKeepsEachBagAndItsSerialRun) {
   const std::string plate = coarse_plate(d);
   const std::string scene =
       write(d + "/s.prm", target_scene(d, "  set Plate file = " + plate + "\n"));
-  auto r = softimpact("coupled --out " + d + "/out --scene " + scene + " --seeds 3,4");
+  auto r = softimpact("coupled --out " + d + "/out --scene " + scene + " --seeds 3,4 --jobs 2");
   ASSERT_EQ(r.code, 0) << r.output;
+  // The cold cache's two cubes compacted side by side (checked below against one alone).
+  EXPECT_NE(r.output.find("compacting 2 cubes, 2 at a time"), std::string::npos) << r.output;
   for (const char* f : {"report.md", "ensemble.csv", "criteria.csv", "seed3/summary.csv",
                         "seed4/summary.csv", "seed4/plate/deflection.csv"})
     EXPECT_TRUE(fs::exists(d + "/out/" + f)) << f;
@@ -580,9 +582,20 @@ TEST(Cli, CoupledOverSeedsKeepsEachBagAndItsSerialRun) {
   EXPECT_NE(report.find("| rigid plane | ", phase), std::string::npos) << report;
   ASSERT_EQ(rigid_peak.size(), 2u);
   EXPECT_NE(rigid_peak["3"], rigid_peak["4"]); // two bags, two histories
-  // The same bag alone: its summary's non-dimensional peak, in N with the scene's units.
-  r = softimpact("run " + scene + " --seed 4 --target 'rigid plane' --out " + d + "/alone");
+  // The same bag alone, its cube compacted alone into a cache of its own: the cube's bytes
+  // are those compacted beside another's, and the summary's non-dimensional peak, in N with
+  // the scene's units, is the ensemble's.
+  r = softimpact("run " + scene + " --seed 4 --target 'rigid plane' --cache-dir " + d +
+                 "/alone_cache --out " + d + "/alone");
   ASSERT_EQ(r.code, 0) << r.output;
+  int cubes = 0;
+  for (const auto& e : fs::directory_iterator(d + "/alone_cache")) {
+    ++cubes;
+    const std::string beside = d + "/cache/" + e.path().filename().string();
+    ASSERT_TRUE(fs::exists(beside)) << beside;
+    EXPECT_EQ(bytes_of(e.path().string()), bytes_of(beside)) << beside;
+  }
+  EXPECT_EQ(cubes, 1);
   std::ifstream s(d + "/alone/summary.csv");
   std::getline(s, line);
   std::getline(s, line);
