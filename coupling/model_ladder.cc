@@ -9,12 +9,13 @@ namespace softimpact::coupling {
 
 namespace {
 constexpr double unknown = std::numeric_limits<double>::infinity();
-// The stiffness study (docs/coupled_experiment.md): the test-3 bag over 8 to 24 seeds on four
+// The stiffness study (docs/coupled_experiment.md): the test-3 bag over 8 to 48 seeds on four
 // plates (the 4, 2 and 1 mm laminate, 2 mm of aluminium) at 13 and 20 m/s, each rung's mean
 // peak-force difference from the full plate plus its standard error, the largest over the
 // eight scenes. Spring mass: up to 25.4 % (its point-load spring and one-mode mass miss the
 // plate under a spread load, worst on the 1 mm laminate); modal plate with a 50 kHz cut-off:
-// up to 1.85 % (the 4 mm coupon at 13 m/s, 16 bags).
+// up to 1.28 % (the 2 mm aluminium at 13 m/s, 32 bags), rounded up: 1 % would not hold there
+// nor on the 4 mm coupon at 13 m/s (1.10 %, 48 bags).
 constexpr double spring_error = 0.26;
 constexpr double modal_error = 0.020;
 // The series springs' estimate of the rigid plane's error against what the study measured
@@ -73,10 +74,10 @@ std::vector<RungEstimate> expected_errors(const LadderCriteria& c) {
     // Measured at the modal rung's default cut-off and every DEM step: not carried elsewhere.
     const bool as_measured = c.modal_cutoff >= 50e3 && c.rate == 1;
     e.push_back({as_measured ? spring_error : unknown,
-                 as_measured ? "measured, 8 to 24 bags on each of 4 plates at 13 and 20 m/s"
+                 as_measured ? "measured, 8 to 48 bags on each of 4 plates at 13 and 20 m/s"
                              : "measured only at coupling rate 1"});
     e.push_back({as_measured ? modal_error : unknown,
-                 as_measured ? "measured, 8 to 24 bags on each of 4 plates at 13 and 20 m/s"
+                 as_measured ? "measured, 8 to 48 bags on each of 4 plates at 13 and 20 m/s"
                              : "measured only at a 50 kHz cut-off or above, coupling rate 1"});
   } else if (c.small_mass()) {
     // The bag as a mass on its spring against the plate's point impedance (oracles.md): the

@@ -78,7 +78,7 @@ TEST(ModelLadder, RigidPlaneErrorBoundsTheSeriesSpringsAndPicksTheCheapestWithin
 }
 
 TEST(ModelLadder, EstimatesBoundWhatTheStiffnessStudyMeasured) {
-  // docs/coupled_experiment.md: the test-3 bag over 8 to 24 seeds at 20 and 13 m/s on four
+  // docs/coupled_experiment.md: the test-3 bag over 8 to 48 seeds at 20 and 13 m/s on four
   // plates, the criteria the runs printed, and each rung's measured peak difference from the
   // full plate (mean, standard error; per cent). A rule that claims less than it measured is
   // wrong.
@@ -90,10 +90,10 @@ TEST(ModelLadder, EstimatesBoundWhatTheStiffnessStudyMeasured) {
                             {0.382, 3.26, 4.03, 26.98, 1.13, -5.83, 0.46, -0.43, 0.49},
                             {2.68, 6.53, 2.14, 65.37, 2.90, -25.21, 0.23, 0.20, 0.33},
                             {0.259, 1.85, 3.73, 27.69, 1.16, -2.24, 0.33, -0.35, 0.31},
-                            {0.0309, 1.63, 10.2, -0.20, 1.18, -2.05, 0.69, -1.20, 0.65},
+                            {0.0309, 1.63, 10.2, -0.48, 0.55, -2.11, 0.43, -0.66, 0.45},
                             {0.185, 3.27, 5.79, 18.79, 1.16, -6.43, 0.42, 0.52, 0.32},
                             {1.3, 6.53, 3.07, 45.22, 1.96, -19.73, 0.26, -0.33, 0.30},
-                            {0.126, 1.85, 5.35, 14.72, 1.61, -5.17, 0.75, 0.60, 0.50}};
+                            {0.126, 1.85, 5.35, 15.34, 0.97, -4.74, 0.51, 0.84, 0.44}};
   // Each rung's claim against |mean| + se times one standard error.
   auto check = [](const Measured& m, double se) {
     coupling::LadderCriteria c = coupon();
