@@ -269,9 +269,6 @@ std::vector<SeedRun> prepare_seeds(const Scene& s, const std::vector<int>& list,
       mine.back().grains.seed = static_cast<std::uint64_t>(list[k]);
     }
     fill_cube_cache(mine, s.carve.radius, jobs);
-    // A rank's one missing cube (which fill_cube_cache leaves): here, not on every rank below.
-    for (std::size_t k = 0; ranks > 1 && k < mine.size() && s.particles_file.empty(); ++k)
-      obtain_cube(mine[k], s.carve.radius, true);
   };
   coupling::on_every_job_rank_or_throw(coupling::caught(fill_my_cubes), "coupled");
   std::vector<SeedRun> out;

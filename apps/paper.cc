@@ -410,7 +410,6 @@ struct RankJobs {
 
 // The studies of several bags, each rank's share of the seeds (every ranks-th from its rank),
 // then the ensemble from rank 0.
-
 int run_ensemble(const Scene& base, const std::vector<int>& tests, const std::vector<int>& seeds,
                  RankJobs rank_jobs, const std::string& dir, const Checkpoints& saves) {
   const int ranks = coupling::job_size(), rank = coupling::job_rank();

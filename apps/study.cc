@@ -188,8 +188,11 @@ void fill_cube_cache(const std::vector<Scene>& scenes, double largest_radius, in
     }
   }
   const std::size_t workers = std::min<std::size_t>(std::max(jobs, 1), missing.size());
-  if (workers < 2)
-    return; // one cube or one core: obtain_cube compacts it, with its progress line
+  if (workers < 2) { // one cube or one core: one after the other, with the progress line
+    for (const Scene* s : missing)
+      obtain_cube(*s, largest_radius, true);
+    return;
+  }
   std::cerr << "compacting " << missing.size() << " cubes, " << workers << " at a time\n";
   std::atomic<std::size_t> next{0};
   std::atomic<bool> give_up{false}; // after a failure no cube starts

@@ -39,8 +39,9 @@ dem::CompactedCube obtain_cube(const Scene& s, double largest_radius, bool verbo
 
 // The cubes of these scenes' bags that the cache lacks, compacted `jobs` at a time, each on a
 // thread of its own (a cube's bits do not depend on what runs beside it), and cached: a cold
-// cache of an ensemble fills in about 1 / jobs of the time. Once every started cube has
-// finished, rethrows the first failure (a stop included).
+// cache of an ensemble fills in about 1 / jobs of the time (one at a time, with the progress
+// line, when jobs or the missing cubes are one). Once every started cube has finished,
+// rethrows the first failure (a stop included).
 void fill_cube_cache(const std::vector<Scene>& scenes, double largest_radius, int jobs);
 
 // The scene's bag: loaded from its files, or carved from the cube.
