@@ -7,6 +7,7 @@
 #include "apps/resources.h"
 #include "apps/result_folder.h"
 #include "apps/statements.h"
+#include "apps/stop_request.h"
 #include "apps/study.h"
 #include "coupling/job_ranks.h"
 #include "dem/io.h"
@@ -423,6 +424,12 @@ int run_ensemble(const Scene& base, const std::vector<int>& tests, const std::ve
     std::filesystem::remove(dir + "/ensemble.csv");
   };
   coupling::on_every_job_rank_or_throw(coupling::caught(clear_ensemble), "paper");
+  // The ensemble's folder is not staged (each seed's study is): a stop says what it holds.
+  auto stopped_in = [&](const Stopped& e) {
+    return Stopped(e.signal, e.note,
+                   dir + " keeps each seed's study whole (this call's or an earlier one's) and "
+                         "no ensemble.md or ensemble.csv, which a finished call writes");
+  };
   // This rank's bags' cubes first, side by side: a cold cache fills in parallel.
   auto fill_my_cubes = [&] {
     std::vector<Scene> bags;
@@ -431,7 +438,11 @@ int run_ensemble(const Scene& base, const std::vector<int>& tests, const std::ve
       bags.push_back(base);
       bags.back().grains.seed = static_cast<std::uint64_t>(seeds[k]);
     }
-    fill_cube_cache(bags, 23.0, rank_jobs.cubes);
+    try {
+      fill_cube_cache(bags, 23.0, rank_jobs.cubes);
+    } catch (const Stopped& e) {
+      throw stopped_in(e);
+    }
   };
   coupling::on_every_job_rank_or_throw(coupling::caught(fill_my_cubes), "paper");
   std::string mine; // this rank's bags' measures, for rank 0
@@ -442,8 +453,12 @@ int run_ensemble(const Scene& base, const std::vector<int>& tests, const std::ve
       s.grains.seed = static_cast<std::uint64_t>(seeds[k]);
       std::cerr << "seed " << seeds[k] << " (" << k + 1 << " of " << seeds.size() << ")\n";
       const std::string seed = "seed" + std::to_string(seeds[k]);
-      const Study st = run_study(s, tests, rank_jobs.tests, dir + "/" + seed, saves, seed + "_");
-      mine += as_text(seed_measures(seeds[k], st));
+      try {
+        const Study st = run_study(s, tests, rank_jobs.tests, dir + "/" + seed, saves, seed + "_");
+        mine += as_text(seed_measures(seeds[k], st));
+      } catch (const Stopped& e) {
+        throw stopped_in(e);
+      }
     }
   };
   coupling::on_every_job_rank_or_throw(coupling::caught(run_my_seeds), "paper");

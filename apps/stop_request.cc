@@ -30,10 +30,10 @@ extern "C" void record_stop(int signal) {
 
 } // namespace
 
-Stopped::Stopped(int s, const std::string& note)
-    : std::runtime_error(std::string("stopped by ") + (s == SIGINT ? "SIGINT" : "SIGTERM") +
-                         "; the output directory keeps its previous result" + note),
-      signal(s) {}
+Stopped::Stopped(int s, const std::string& note, const std::string& kept)
+    : std::runtime_error(std::string("stopped by ") + (s == SIGINT ? "SIGINT" : "SIGTERM") + "; " +
+                         kept + note),
+      signal(s), note(note) {}
 
 void catch_stop_signals() {
   struct sigaction a {};

@@ -9,9 +9,11 @@
 namespace softimpact::app {
 
 struct Stopped : std::runtime_error {
-  // note: what else was kept (a checkpoint), for the message.
-  explicit Stopped(int signal, const std::string& note = "");
+  // kept: what the output directory holds now; note: what else was kept (a checkpoint).
+  explicit Stopped(int signal, const std::string& note = "",
+                   const std::string& kept = "the output directory keeps its previous result");
   int signal;
+  std::string note;
 };
 
 // Installs the handlers (once, at the start of main).

@@ -1133,6 +1133,25 @@ TEST(Cli, PaperOnTwoRanksGivesEachBagTheBitsOfTheSerialRun) {
     EXPECT_FALSE(bytes_of(d + "/ranks/" + f).empty()) << f;
     EXPECT_EQ(bytes_of(d + "/serial/" + f), bytes_of(d + "/ranks/" + f)) << f;
   }
+  // A call into the same folder stopped (SIGTERM) in its first seed's study: the ensemble's
+  // folder is not staged, so it keeps each seed's study whole and loses the earlier ensemble
+  // files, and the message says so rather than "keeps its previous result".
+  const std::string ranks = d + "/ranks";
+  r = run_shell(std::string(SOFTIMPACT_BIN) + args + ranks + " > " + d +
+                "/term.log 2>&1 & pid=$!; for i in $(seq 300); do ls -d " + ranks +
+                "/seed*.partial-* > /dev/null 2>&1 && break; sleep 0.1; done; sleep 0.3; "
+                "kill -TERM $pid; wait $pid; echo \"exit $?\"; cat " +
+                d + "/term.log");
+  EXPECT_NE(r.output.find("exit 143"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(ranks + " keeps each seed's study whole"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("keeps its previous result"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(ranks + "/ensemble.md"));
+  for (const char* f : {"seed5/summary.csv", "seed6/summary.csv"})
+    EXPECT_EQ(lines_without(ranks + "/" + f, {"wall_seconds"}),
+              lines_without(serial + "/" + f, {"wall_seconds"}))
+        << f;
+  for (const auto& e : fs::directory_iterator(ranks))
+    EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
 }
 #endif
 
