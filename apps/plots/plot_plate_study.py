@@ -3,9 +3,12 @@ full plate's peak force and pulse over the rigid plane's (mean of the per-seed r
 error as the error bar) against the bag-to-plate stiffness ratio and against Olsson's
 impactor-to-plate mass ratio (criteria.csv, as auto computes them); and each rung's peak-force
 difference from the full plate, the measurement behind auto's rule. Writes OUT/plate_study.csv,
-OUT/plate_study.png and prints the table in markdown.
+OUT/plate_study.png and prints the table in markdown. With --table, draws the chart from a
+plate_study.csv instead (docs/plate_study.csv: the table of docs/coupled_experiment.md, whose
+rows pool batches of bags that are no longer on the machine).
 
 usage: plot_plate_study.py OUT
+       plot_plate_study.py --table CSV OUT.png
 """
 import csv
 import glob
@@ -21,7 +24,6 @@ import matplotlib.pyplot as plt  # noqa: E402
 from spread import mean_se  # noqa: E402
 
 RUNGS = ["rigid plane", "spring mass", "modal plate"]
-
 
 
 def study(folder):
@@ -71,7 +73,27 @@ def main(out):
                   s["plate"], s["speed_m_s"], s["seeds"], s["stiffness_ratio"], s["mass_ratio"],
                   s["periods_in_contact"], *s["peak"], *s["pulse"], *s["rigid plane"],
                   *s["spring mass"], *s["modal plate"], s["auto_pick"]))
+    draw(studies, os.path.join(out, "plate_study.png"))
 
+
+def read_table(path):
+    """The studies of a plate_study.csv (the impulse columns may be absent)."""
+    def pair(r, key):
+        return float(r[key]), float(r[key + "_se"])
+    studies = []
+    for r in csv.DictReader(open(path)):
+        s = {"plate": r["plate"], "speed_m_s": float(r["speed_m_s"]), "seeds": int(r["seeds"]),
+             "stiffness_ratio": float(r["stiffness_ratio"]), "mass_ratio": float(r["mass_ratio"]),
+             "peak": pair(r, "peak_ratio"), "pulse": pair(r, "pulse_ratio")}
+        for rung in RUNGS:
+            s[rung] = pair(r, rung.replace(" ", "_") + "_peak_pct")
+        studies.append(s)
+    if not studies:
+        sys.exit("plot_plate_study.py: no rows in " + path)
+    return studies
+
+
+def draw(studies, png):
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.4))
     speeds = sorted({s["speed_m_s"] for s in studies})
     marks = dict(zip(speeds, "osD^v"))
@@ -118,10 +140,13 @@ def main(out):
     fig.suptitle("When the plate matters: %s bags per point, mean ± standard error" % bags,
                  fontsize=11)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "plate_study.png"), dpi=120)
+    fig.savefig(png, dpi=120)
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
+    if len(sys.argv) == 4 and sys.argv[1] == "--table":
+        draw(read_table(sys.argv[2]), sys.argv[3])
+    elif len(sys.argv) == 2:
+        main(sys.argv[1])
+    else:
         sys.exit(__doc__)
-    main(sys.argv[1])
