@@ -21,7 +21,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from spread import mean_se  # noqa: E402
+from spread import mean_se, pooled  # noqa: E402
 
 RUNGS = ["rigid plane", "spring mass", "modal plate"]
 
@@ -93,6 +93,21 @@ def read_table(path):
     return studies
 
 
+def print_pooled(studies):
+    """The modal rung's peak difference from the full plate pooled over the scenes
+    (spread.pooled), at 13 and 20 m/s and at every speed: what a scene the study did not run
+    may expect. (The other rungs' differences follow the scene, as auto's rule models them:
+    pooling them means nothing.)"""
+    for name, chosen in (("13 and 20 m/s", [s for s in studies if s["speed_m_s"] > 6]),
+                         ("every speed", studies)):
+        for rung in ["modal plate"]:
+            mu, se, tau, q, df, bound = pooled([s[rung][0] for s in chosen],
+                                               [s[rung][1] for s in chosen])
+            print("%s over %d scenes at %s: mean %+.2f +- %.2f %%, between-scene spread %.2f %%, "
+                  "Q = %.1f on %d degrees of freedom; a new scene within %.2f %% (95 %%)"
+                  % (rung, len(chosen), name, mu, se, tau, q, df, bound))
+
+
 def draw(studies, png):
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.4))
     speeds = sorted({s["speed_m_s"] for s in studies})
@@ -145,7 +160,9 @@ def draw(studies, png):
 
 if __name__ == "__main__":
     if len(sys.argv) == 4 and sys.argv[1] == "--table":
-        draw(read_table(sys.argv[2]), sys.argv[3])
+        studies = read_table(sys.argv[2])
+        draw(studies, sys.argv[3])
+        print_pooled(studies)
     elif len(sys.argv) == 2:
         main(sys.argv[1])
     else:
