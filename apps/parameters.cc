@@ -111,7 +111,7 @@ void declare_target(ParameterTable& prm, const Scene& d) {
               "the plate's parameter file (softimpact plate --print-parameters); empty: "
               "the default composite coupon");
   prm.declare("Spring stiffness", "0", Pattern::real(0, big),
-              "spring mass: k in N/m; 0: the plate's static centre stiffness");
+              "spring mass: k in N/m; 0: the plate's static stiffness at the impact point");
   prm.declare("Spring mass", "0", Pattern::real(0, big),
               "spring mass: m in kg; 0: k / (2 pi f1)^2, f1 the plate's first frequency");
   prm.declare("Coupling rate", "1", Pattern::integer(1, 100000),
@@ -119,6 +119,10 @@ void declare_target(ParameterTable& prm, const Scene& d) {
   prm.declare("Tolerance", "0.01", Pattern::real(1e-6, 1),
               "auto: the relative error of the peak force the scene accepts against the "
               "full plate");
+  prm.declare("Impact point x", "0", Pattern::real(-big, big),
+              "where the bag's axis meets the plate, in m from the centre of its free "
+              "span along x (every target but the rigid plane, which is the same everywhere)");
+  prm.declare("Impact point y", "0", Pattern::real(-big, big), "the same along y");
 }
 
 void declare_load_map(ParameterTable& prm, const Scene& d) {
@@ -209,6 +213,7 @@ Scene extract(ParameterTable& prm) {
   s.target.spring_mass = prm.real("Spring mass");
   s.target.rate = prm.integer("Coupling rate");
   s.target.tolerance = prm.real("Tolerance");
+  s.target.impact_point = {{prm.real("Impact point x"), prm.real("Impact point y")}};
   prm.leave();
   prm.enter("Load map");
   s.loads.ring_width = prm.real("Ring width");

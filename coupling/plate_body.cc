@@ -5,13 +5,15 @@
 
 namespace softimpact::coupling {
 
-InterfaceMesh centred_face(const std::vector<double>& x, const std::vector<double>& y) {
-  return InterfaceMesh(x, y).rescaled(0.5 * (x.front() + x.back()), 0.5 * (y.front() + y.back()),
-                                      1.0);
+InterfaceMesh centred_face(const std::vector<double>& x, const std::vector<double>& y,
+                           std::array<double, 2> impact_point) {
+  return InterfaceMesh(x, y).rescaled(0.5 * (x.front() + x.back()) + impact_point[0],
+                                      0.5 * (y.front() + y.back()) + impact_point[1], 1.0);
 }
 
-PlateBody::PlateBody(fem::PlateModel& plate, double dt)
-    : plate_(plate), mesh_(centred_face(plate.top_x_vertices(), plate.top_y_vertices())),
+PlateBody::PlateBody(fem::PlateModel& plate, double dt, std::array<double, 2> impact_point)
+    : plate_(plate), impact_point_(impact_point),
+      mesh_(centred_face(plate.top_x_vertices(), plate.top_y_vertices(), impact_point)),
       stable_step_(plate.start(dt)) {}
 
 std::string PlateBody::name() const {
@@ -42,7 +44,8 @@ double PlateBody::mass() const {
 
 std::array<double, 2> PlateBody::face_origin() const {
   const std::vector<double>&x = plate_.top_x_vertices(), &y = plate_.top_y_vertices();
-  return {{0.5 * (x.front() + x.back()), 0.5 * (y.front() + y.back())}};
+  return {{0.5 * (x.front() + x.back()) + impact_point_[0],
+           0.5 * (y.front() + y.back()) + impact_point_[1]}};
 }
 
 std::string PlateBody::write_vtu(const std::string& dir, unsigned int counter,

@@ -1,8 +1,9 @@
 #pragma once
 // The deal.II plate (fem/) as the structure behind a deformable target: its top face is the
-// interface mesh, centred on the impact point (the centre of the face). deal.II-free: the
-// plate is reached through fem/plate_model.h. Every rank runs the same DEM and exchange (the
-// DEM is replicated), so the nodal loads and the face's motion are the same on every rank.
+// interface mesh, measured from the impact point (the face's centre, or a point off it).
+// deal.II-free: the plate is reached through fem/plate_model.h. Every rank runs the same DEM and
+// exchange (the DEM is replicated), so the nodal loads and the face's motion are the same on every
+// rank.
 #include "coupling/elastic_body.h"
 
 #include <memory>
@@ -13,14 +14,16 @@ class PlateModel;
 
 namespace softimpact::coupling {
 
-// The plate's top face as an interface mesh, measured from its centre (the impact point),
-// from its cells' vertices along x and y.
-InterfaceMesh centred_face(const std::vector<double>& x, const std::vector<double>& y);
+// The plate's top face as an interface mesh measured from the impact point, from its cells'
+// vertices along x and y; impact_point: from the face's centre, in the vertices' units.
+InterfaceMesh centred_face(const std::vector<double>& x, const std::vector<double>& y,
+                           std::array<double, 2> impact_point = {{0.0, 0.0}});
 
 class PlateBody final : public ElasticBody {
 public:
-  // dt: the body's step [s], fixed for the run (it chooses the plate's method).
-  PlateBody(fem::PlateModel& plate, double dt);
+  // dt: the body's step [s], fixed for the run (it chooses the plate's method); impact_point:
+  // from the top face's centre [m].
+  PlateBody(fem::PlateModel& plate, double dt, std::array<double, 2> impact_point = {{0.0, 0.0}});
   std::string name() const override;
   const InterfaceMesh& interface() const override { return mesh_; }
   void advance(double dt, const std::vector<double>& nodal_force) override;
@@ -41,6 +44,7 @@ public:
 
 private:
   fem::PlateModel& plate_;
+  std::array<double, 2> impact_point_;
   InterfaceMesh mesh_;
   double stable_step_;
 };

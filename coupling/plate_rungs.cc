@@ -64,7 +64,7 @@ private:
   static ModalPlate reduce(const fem::PlateParameters& p, const TargetChoice& c,
                            std::string& note) {
     fem::TopFaceModes m = obtain_reduction(p, plate_text(c), c.cache_directory, note);
-    return ModalPlate(centred_face(m.x_vertices, m.y_vertices), std::move(m.omega),
+    return ModalPlate(centred_face(m.x_vertices, m.y_vertices, c.impact_point), std::move(m.omega),
                       std::move(m.shape), std::move(m.flexibility), m.mass);
   }
   std::string note_; // before body_: reduce() writes it
@@ -77,7 +77,8 @@ class BuiltPlate final : public BuiltTarget {
 public:
   BuiltPlate(const fem::PlateParameters& p, const TargetChoice& c, const PhysicalScales& u,
              double dt)
-      : plate_(p), body_(plate_, c.rate * dt * u.time()), target_(body_, u, c.rate) {
+      : plate_(p), body_(plate_, c.rate * dt * u.time(), c.impact_point),
+        target_(body_, u, c.rate) {
     std::ostringstream o;
     o << "plate: " << plate_.mass() << " kg, stepping every " << c.rate << " DEM step(s) ("
       << c.rate * dt * u.time() << " s)";
@@ -99,7 +100,7 @@ private:
 
 PlateFigures plate_figures(const TargetChoice& c) {
   const fem::PlateParameters p = plate_parameters(c);
-  const fem::SpringEquivalent e = fem::spring_equivalent(p);
+  const fem::SpringEquivalent e = fem::spring_equivalent(p, c.impact_point[0], c.impact_point[1]);
   return {e.stiffness, e.frequency, e.free_mass, p.frequency_cutoff};
 }
 

@@ -11,8 +11,8 @@
 
 namespace softimpact::coupling {
 
-// The plate of a choice reduced to a spring: its static centre stiffness [N/m], first
-// frequency [Hz] and the mass of its free span [kg].
+// The plate of a choice reduced to a spring: its static stiffness at the impact point [N/m],
+// first frequency [Hz] and the mass of its free span [kg].
 struct PlateFigures {
   double stiffness = 0, frequency = 0, free_mass = 0;
   double cutoff = 0; // the plate file's modal cut-off [Hz]

@@ -1,7 +1,7 @@
 #pragma once
 // The plate reduced to its first mode: a plane that moves as one, a mass on a spring (the
-// plate's static centre stiffness and the mass that gives its first frequency). Integrated
-// exactly for a load held constant over the step, so its step is never the limit.
+// plate's static stiffness at the impact point and the mass that gives its first frequency).
+// Integrated exactly for a load held constant over the step, so its step is never the limit.
 #include "coupling/elastic_body.h"
 
 namespace softimpact::coupling {

@@ -30,8 +30,8 @@ public:
     std::ostringstream o;
     if (k == 0 || m == 0) {
       const PlateFigures e = plate_figures(c);
-      o << "from the plate: static centre stiffness " << e.stiffness << " N/m, first mode "
-        << e.frequency << " Hz; ";
+      o << "from the plate: static stiffness at the impact point " << e.stiffness
+        << " N/m, first mode " << e.frequency << " Hz; ";
       if (k == 0)
         k = e.stiffness;
       if (m == 0)
@@ -129,19 +129,40 @@ LadderCriteria ladder_criteria(const TargetChoice& c, const PhysicalScales& u,
 }
 
 namespace {
-// A bag wider than the plate's free span would land on the clamp (or past the edge), where the
-// plate's answer is not the one the scene asks about.
+// A bag wider than the plate's free span, or off its centre by more than the span leaves
+// room for, would land on the clamp (or past the edge), where the plate's answer is not the
+// one the scene asks about.
 void check_bag_fits(const TargetChoice& c, const PhysicalScales& u, const BagScale& bag) {
   const std::array<double, 2> span = plate_free_span(c);
-  const double radius = bag.radius * u.length, half = 0.5 * std::min(span[0], span[1]);
-  if (radius <= half)
-    return;
-  std::ostringstream o;
-  o << "Impactor/Radius = " << bag.radius << " (" << radius * 1e3
-    << " mm): the bag is wider than the plate's free span, " << span[0] * 1e3 << " x "
-    << span[1] * 1e3 << " mm (" << plate_file_entry(c) << "); allowed: a radius up to "
-    << half * 1e3 << " mm";
-  throw std::invalid_argument(o.str());
+  const double radius = bag.radius * u.length;
+  auto refuse = [&](const std::string& what, const std::string& allowed) {
+    std::ostringstream o;
+    o << what << " the plate's free span, " << span[0] * 1e3 << " x " << span[1] * 1e3 << " mm ("
+      << plate_file_entry(c) << "); allowed: " << allowed;
+    throw std::invalid_argument(o.str());
+  };
+  auto mm = [](double m) {
+    std::ostringstream o;
+    o << m * 1e3 << " mm";
+    return o.str();
+  };
+  std::ostringstream bag_entry_text;
+  bag_entry_text << "Impactor/Radius = " << bag.radius << " (" << mm(radius) << ")";
+  const std::string bag_entry = bag_entry_text.str();
+  const double half = 0.5 * std::min(span[0], span[1]);
+  if (radius > half)
+    refuse(bag_entry + ": the bag is wider than", "a radius up to " + mm(half));
+  for (int a = 0; a < 2; ++a) {
+    const double at = c.impact_point[a], room = 0.5 * span[a];
+    const std::string name = std::string("Target/Impact point ") + (a == 0 ? "x" : "y");
+    std::ostringstream entry;
+    entry << name << " = " << at << " (" << mm(at) << ")";
+    if (std::abs(at) > room)
+      refuse(entry.str() + " is off", "|" + name + "| up to " + mm(room));
+    if (std::abs(at) + radius > room)
+      refuse(entry.str() + " with " + bag_entry + ": the bag reaches past the edge of",
+             "|" + name + "| up to " + mm(room - radius) + " for this bag");
+  }
 }
 } // namespace
 

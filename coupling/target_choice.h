@@ -7,6 +7,7 @@
 #include "coupling/physical_scales.h"
 #include "coupling/target.h"
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -16,11 +17,13 @@ namespace softimpact::coupling {
 struct TargetChoice {
   std::string type = "rigid plane"; // rigid plane | spring mass | modal plate | plate | auto
   std::string plate_file;           // the plate's parameter file; empty: the default coupon
-  double spring_stiffness = 0;      // [N/m]; 0: the plate's static centre stiffness
+  double spring_stiffness = 0;      // [N/m]; 0: the plate's static stiffness at impact_point
   double spring_mass = 0;           // [kg]; 0: the mass that gives the plate's first frequency
   long rate = 1;                    // DEM steps per target step
   double tolerance = 0.01;          // auto: the peak-force error the scene accepts
-  std::string cache_directory;      // where the modal reduction is kept; empty: nowhere
+  // Where the bag's axis meets the plate: from the centre of its free span [m] (x, y).
+  std::array<double, 2> impact_point = {{0.0, 0.0}};
+  std::string cache_directory; // where the modal reduction is kept; empty: nowhere
 };
 
 // The impactor as auto's criteria see it, in DEM units (M_moy, r_moy, r_moy / T_c).

@@ -27,22 +27,29 @@ void to_vectors(const std::vector<Tensor1>& in, std::vector<dem::Vec3>& out) {
 }
 } // namespace
 
-SpringEquivalent spring_equivalent(const PlateParameters& parameters) {
+SpringEquivalent spring_equivalent(const PlateParameters& p, double x, double y) {
   ensure_mpi();
-  PlateParameters p = parameters;
-  p.static_load = StaticLoadType::point;
-  p.load_magnitude = 1.0e3;
   PlateSolver plate(p, MPI_COMM_WORLD);
-  plate.set_load_pattern(plate.assemble_static_load());
+  const double force = 1.0e3;
+  const Point3 at(0.5 * p.length_x + x, 0.5 * p.length_y + y, 0.0);
+  std::vector<Point3> points;
+  std::vector<Tensor1> forces;
+  if (process_rank() == 0) { // the ranks' loads add up
+    points.push_back(at);
+    Tensor1 down;
+    down[2] = -force;
+    forces.push_back(down);
+  }
+  plate.set_load_pattern(plate.assemble_point_forces(points, forces));
   plate.set_pattern_scale(1.0);
   plate.solve_static();
-  const Point3 mid(0.5 * p.length_x, 0.5 * p.length_y, -0.5 * p.thickness);
-  const double w = std::abs(plate.displacement_at({mid})[0][2]);
+  const Point3 below(at[0], at[1], -0.5 * p.thickness);
+  const double w = std::abs(plate.displacement_at({below})[0][2]);
   const double f1 = plate.compute_modes(1).at(0);
   const double free_share = p.support == SupportType::clamped_window
                                 ? p.window_x * p.window_y / (p.length_x * p.length_y)
                                 : 1.0;
-  return {p.load_magnitude / w, f1, plate.mass() * free_share};
+  return {force / w, f1, plate.mass() * free_share};
 }
 
 PlateModel::PlateModel(const PlateParameters& parameters) {

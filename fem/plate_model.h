@@ -17,15 +17,16 @@ namespace softimpact::fem {
 
 class PlateSolver;
 
-// The plate reduced to a spring and mass: the static stiffness at the top-face centre (point
-// load, deflection read at the mid-plane centre: the top-face point under a point force is
-// singular in the 3D solid) and the first natural frequency.
+// The plate reduced to a spring and mass: the static stiffness at a point of the top face,
+// (x, y) from its centre [m] (point load, deflection read on the mid-plane under it: the
+// top-face point under a point force is singular in the 3D solid), and the first natural
+// frequency.
 struct SpringEquivalent {
   double stiffness; // [N/m]
   double frequency; // [Hz]
   double free_mass; // of the span free to move (the clamped window's, or the whole plate) [kg]
 };
-SpringEquivalent spring_equivalent(const PlateParameters& p);
+SpringEquivalent spring_equivalent(const PlateParameters& p, double x = 0, double y = 0);
 
 // The plate reduced on its top face (the mode-acceleration method): a load f on the face's
 // nodes moves them by sum_i shape_i q_i + G f, with q_i'' + omega_i^2 q_i = shape_i . f for the

@@ -1155,7 +1155,7 @@ TEST(Cli, PaperOnTwoRanksGivesEachBagTheBitsOfTheSerialRun) {
 }
 #endif
 
-TEST(Cli, BagWiderThanThePlatesWindowIsRefusedBeforeAnyOutput) {
+TEST(Cli, BagWiderThanThePlatesWindowOrOffItIsRefusedBeforeAnyOutput) {
   NEEDS_THE_PLATE();
   // The R = 4 mm bag on a coupon whose clamped window is 8 x 5 mm: it would land on the clamp.
   const std::string d = temp_dir("wide_bag");
@@ -1174,6 +1174,33 @@ TEST(Cli, BagWiderThanThePlatesWindowIsRefusedBeforeAnyOutput) {
     EXPECT_NE(r.output.find("up to 2.5 mm"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(d + "/out")) << type;
   }
+  // On a 30 x 20 mm window: an impact point off it, and one the 4 mm bag overhangs, whether
+  // run alone or by coupled (which refuses the scene for all its targets at once).
+  const std::string wide =
+      write(d + "/wide.prm", "subsection Geometry\n  set Length x = 0.04\n  set Length y = "
+                             "0.03\nend\nsubsection Support\n  set Window x = 0.03\n  set "
+                             "Window y = 0.02\nend\n");
+  const std::pair<const char*, const char*> bad[] = {
+      {"  set Impact point x = 0.02\n",
+       "Target/Impact point x = 0.02 (20 mm) is off the plate's free span, 30 x 20 mm"},
+      {"  set Impact point y = -0.007\n",
+       "Target/Impact point y = -0.007 (-7 mm) with Impactor/Radius = 4 (4 mm): the bag reaches "
+       "past the edge of the plate's free span, 30 x 20 mm"}};
+  for (const auto& [entry, message] : bad)
+    for (const char* type : {"plate", "modal plate", "spring mass", "auto"}) {
+      const std::string scene =
+          write(d + "/off.prm", target_scene(d, std::string("  set Type = ") + type +
+                                                    "\n  set Plate file = " + wide + "\n" + entry));
+      const auto r = softimpact("run " + scene + " --out " + d + "/out");
+      EXPECT_EQ(r.code, 2) << type << ": " << r.output;
+      EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+      EXPECT_NE(r.output.find("allowed: |Target/Impact point"), std::string::npos) << r.output;
+      EXPECT_FALSE(fs::exists(d + "/out")) << type;
+    }
+  const auto r = softimpact("coupled --scene " + d + "/off.prm --out " + d + "/coupled");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("Target/Impact point y = -0.007"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/coupled"));
 }
 
 TEST(Cli, PlateStepPastTheExplicitLimitNamesTheRateBeforeAnyOutput) {

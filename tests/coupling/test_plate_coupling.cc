@@ -190,6 +190,83 @@ TEST(PlateImpact, LedgerWithThePlateClosesAtSecondOrder) {
 
 namespace {
 
+// A heavy grain (radius 1 mm, the given contact stiffness k [N/m] and mass m [kg], no contact
+// damping) dropped at 0.1 m/s on the small coupon at a point of its window, (x, y) from the
+// centre [m]; the plate steps by Newmark with the DEM. Returns every step's contact force.
+std::vector<double> heavy_grain_at(std::array<double, 2> at, double k, double m) {
+  fem::PlateParameters pp = small_coupon();
+  pp.method = fem::TimeMethod::newmark;
+  const coupling::PhysicalScales scales{1e-3, m, k};
+  // The exchange is explicit: the step resolves the contact on the face's nodal masses.
+  const double dt = 0.002;
+  fem::PlateModel plate(pp);
+  coupling::PlateBody body(plate, dt * scales.time(), at);
+  coupling::ElasticTarget target(body, scales, 1);
+  dem::DemSystem s;
+  s.particles.add(0, 0, 0, 1.0, 1.0, 1.0);
+  s.model.alpha = 0;
+  coupling::ImpactParameters p;
+  p.speed = 0.1 / scales.velocity();
+  p.dt = dt;
+  p.gap = 0.02;
+  p.window = 0.1;
+  p.stop_after_release = 0.5;
+  p.max_steps = static_cast<long>(20.0 / dt);
+  p.check_every = 10;
+  coupling::ImpactRun run(s, target, p, 1.0);
+  const auto r = run.run();
+  EXPECT_LT(r.ledger_max_error, 1e-3);
+  EXPECT_EQ(r.stop, coupling::StopReason::released);
+  EXPECT_NEAR(r.target_impulse / r.momentum_change, 1.0, 1e-9);
+  return r.step_force;
+}
+
+double largest(const std::vector<double>& f) {
+  return *std::max_element(f.begin(), f.end());
+}
+
+} // namespace
+
+TEST(PlateImpact, OffCentreGrainMeetsThePlatesStiffnessWhereItFalls) {
+  // The isotropic coupon is symmetric about both axes of its window: its static stiffness is
+  // the same at (x, y), (-x, y) and (-x, -y), and higher off the centre. A grain heavy enough
+  // that its contact lasts about 20 first periods meets the plate as that static spring in
+  // series with its own: its peak force goes with sqrt(k k_p / (k + k_p)), k_p the plate's
+  // stiffness where it falls (the plate's inertia and the face's local give, which the
+  // mid-plane stiffness leaves out, are about the same at both points). If the impact point
+  // were ignored, the two peaks would be the same: the series springs differ by 4.8 %.
+  const fem::PlateParameters pp = small_coupon();
+  const std::array<double, 2> at = {{0.03, 0.015}};
+  const fem::SpringEquivalent centre = fem::spring_equivalent(pp),
+                              off = fem::spring_equivalent(pp, at[0], at[1]),
+                              mirrored = fem::spring_equivalent(pp, -at[0], at[1]),
+                              turned = fem::spring_equivalent(pp, -at[0], -at[1]);
+  EXPECT_NEAR(mirrored.stiffness / off.stiffness, 1.0, 1e-9);
+  EXPECT_NEAR(turned.stiffness / off.stiffness, 1.0, 1e-9);
+  EXPECT_GT(off.stiffness, 1.1 * centre.stiffness);
+  // The grain's spring a quarter of the plate's: the face answers a step late, and where it
+  // answers without inertia (Newmark's step is long against the face's nodal masses) that lag
+  // iterates the contact force by -k / k_face each step, which diverged at k = k_plate.
+  const double k = 0.25 * centre.stiffness;
+  const double series_centre = k * centre.stiffness / (k + centre.stiffness);
+  const double m = series_centre * std::pow(20.0 / (M_PI * centre.frequency), 2);
+  const std::vector<double> f_centre = heavy_grain_at({{0.0, 0.0}}, k, m),
+                            f_off = heavy_grain_at(at, k, m),
+                            f_turned = heavy_grain_at({{-at[0], -at[1]}}, k, m);
+  const double series_off = k * off.stiffness / (k + off.stiffness);
+  const double expected = std::sqrt(series_off / series_centre);
+  std::cout << "plate stiffness " << centre.stiffness << " N/m at the centre, " << off.stiffness
+            << " at (30, 15) mm; peak force off the centre over at it "
+            << largest(f_off) / largest(f_centre) << ", series springs " << expected << "\n";
+  EXPECT_NEAR(largest(f_off) / largest(f_centre) / expected, 1.0, 0.01);
+  // The turned point's history is the same, step by step.
+  ASSERT_EQ(f_turned.size(), f_off.size());
+  for (std::size_t n = 0; n < f_off.size(); ++n)
+    ASSERT_NEAR(f_turned[n], f_off[n], 1e-9 * largest(f_off)) << "step " << n;
+}
+
+namespace {
+
 // A small bag (R = 4 r_moy of 1 mm glass beads) on a coarse aluminium coupon, explicit plate.
 std::vector<double> small_bag_on_plate() {
   dem::DemSystem s = test::carved_bag(4.0, 0.01);
