@@ -118,6 +118,36 @@ TEST(PlateExchange, BiquadraticTopFaceFieldIsSeenExactly) {
 
 namespace {
 
+// One grain (radius, mass and stiffness 1 in the scales' units, no contact damping) dropped at
+// `speed` [m/s] on the plate at `at` [m] from its face's centre, the plate stepping every `rate`
+// DEM steps of dt; force windows of `window` and at most `horizon`, in T_c. The grain must leave
+// with the momentum the plate took.
+coupling::ImpactResult grain_on_plate(const fem::PlateParameters& pp,
+                                      const coupling::PhysicalScales& scales, double speed,
+                                      double dt, long rate, double window, double horizon,
+                                      std::array<double, 2> at = {{0.0, 0.0}}) {
+  fem::PlateModel plate(pp);
+  coupling::PlateBody body(plate, rate * dt * scales.time(), at);
+  coupling::ElasticTarget target(body, scales, rate);
+  dem::DemSystem s;
+  s.particles.add(0, 0, 0, 1.0, 1.0, 1.0);
+  s.model.alpha = 0;
+  coupling::ImpactParameters p;
+  p.speed = speed / scales.velocity();
+  p.dt = dt;
+  p.gap = 0.02;
+  p.window = window;
+  p.stop_after_release = 0.5;
+  p.max_steps = static_cast<long>(horizon / dt);
+  p.check_every = 10;
+  coupling::ImpactRun run(s, target, p, 1.0);
+  const auto r = run.run();
+  EXPECT_EQ(r.stop, coupling::StopReason::released);
+  // The impulse the plate took is the grain's momentum change.
+  EXPECT_NEAR(r.target_impulse / r.momentum_change, 1.0, 1e-9);
+  return r;
+}
+
 // A 1 mm aluminium plate, 0.3 m square: Z = 8 sqrt(D rho h). A mass m on a contact spring k (no
 // contact damping) meets it at v0 = 1 m/s; zeta = sqrt(k m) / (2 Z) = 0.3 at w = sqrt(k/m) =
 // 5000 rad/s. Checks of the set-up: flexural wavelength at w 0.11 m, 11 elements of 10 mm (10
@@ -141,27 +171,7 @@ coupling::ImpactResult grain_on_thin_plate(double dt, long rate) {
   const double Z = 8 * std::sqrt(D * pp.density_isotropic * pp.thickness);
   const double w = 5000.0;
   const double k = 2 * Z * impedance_zeta * w, m = k / (w * w);
-  const coupling::PhysicalScales scales{1e-3, m, k};
-  fem::PlateModel plate(pp);
-  coupling::PlateBody body(plate, rate * dt * scales.time());
-  coupling::ElasticTarget target(body, scales, rate);
-  dem::DemSystem s;
-  s.particles.add(0, 0, 0, 1.0, 1.0, 1.0);
-  s.model.alpha = 0;
-  coupling::ImpactParameters p;
-  p.speed = 1.0 / scales.velocity(); // 1 m/s
-  p.dt = dt;
-  p.gap = 0.02;
-  p.window = 1.0;
-  p.stop_after_release = 0.5;
-  p.max_steps = static_cast<long>(10.0 / dt);
-  p.check_every = 10;
-  coupling::ImpactRun run(s, target, p, 1.0);
-  const auto r = run.run();
-  EXPECT_EQ(r.stop, coupling::StopReason::released);
-  // The impulse the plate took is the grain's momentum change.
-  EXPECT_NEAR(r.target_impulse / r.momentum_change, 1.0, 1e-9);
-  return r;
+  return grain_on_plate(pp, {1e-3, m, k}, 1.0, dt, rate, 1.0, 10.0);
 }
 
 } // namespace
@@ -196,28 +206,8 @@ namespace {
 std::vector<double> heavy_grain_at(std::array<double, 2> at, double k, double m) {
   fem::PlateParameters pp = small_coupon();
   pp.method = fem::TimeMethod::newmark;
-  const coupling::PhysicalScales scales{1e-3, m, k};
-  // The exchange is explicit: the step resolves the contact on the face's nodal masses.
-  const double dt = 0.002;
-  fem::PlateModel plate(pp);
-  coupling::PlateBody body(plate, dt * scales.time(), at);
-  coupling::ElasticTarget target(body, scales, 1);
-  dem::DemSystem s;
-  s.particles.add(0, 0, 0, 1.0, 1.0, 1.0);
-  s.model.alpha = 0;
-  coupling::ImpactParameters p;
-  p.speed = 0.1 / scales.velocity();
-  p.dt = dt;
-  p.gap = 0.02;
-  p.window = 0.1;
-  p.stop_after_release = 0.5;
-  p.max_steps = static_cast<long>(20.0 / dt);
-  p.check_every = 10;
-  coupling::ImpactRun run(s, target, p, 1.0);
-  const auto r = run.run();
+  const auto r = grain_on_plate(pp, {1e-3, m, k}, 0.1, 0.002, 1, 0.1, 20.0, at);
   EXPECT_LT(r.ledger_max_error, 1e-3);
-  EXPECT_EQ(r.stop, coupling::StopReason::released);
-  EXPECT_NEAR(r.target_impulse / r.momentum_change, 1.0, 1e-9);
   return r.step_force;
 }
 
