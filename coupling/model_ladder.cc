@@ -126,7 +126,7 @@ std::string describe(const LadderCriteria& c, const LadderChoice& choice) {
         : c.small_mass() ? "small-mass: the point impedance answers"
                          : "dynamic")
     << "); bag stiffness " << c.bag_stiffness << " N/m against the plate's " << c.plate_stiffness
-    << " N/m (ratio " << c.stiffness_ratio()
+    << " N/m at the impact point (ratio " << c.stiffness_ratio()
     << ")\nauto: expected peak-force error against the full plate:";
   for (const RungEstimate& e : choice.estimates)
     o << " " << e.rung << " " << percent(e.error) << " (" << e.basis << ");";
