@@ -29,6 +29,15 @@ std::string margin_text() {
   return o.str();
 }
 
+// Where the bag falls, when not on the centre: ", (x, y) mm from the window's centre".
+std::string impact_point_text(std::array<double, 2> p) {
+  if (p[0] == 0 && p[1] == 0)
+    return "";
+  std::ostringstream o;
+  o << ", (" << p[0] * 1e3 << ", " << p[1] * 1e3 << ") mm from the window's centre";
+  return o.str();
+}
+
 std::string percent(double e) {
   std::ostringstream o;
   o.precision(2);
@@ -126,8 +135,8 @@ std::string describe(const LadderCriteria& c, const LadderChoice& choice) {
         : c.small_mass() ? "small-mass: the point impedance answers"
                          : "dynamic")
     << "); bag stiffness " << c.bag_stiffness << " N/m against the plate's " << c.plate_stiffness
-    << " N/m at the impact point (ratio " << c.stiffness_ratio()
-    << ")\nauto: expected peak-force error against the full plate:";
+    << " N/m at the impact point" << impact_point_text(c.impact_point) << " (ratio "
+    << c.stiffness_ratio() << ")\nauto: expected peak-force error against the full plate:";
   for (const RungEstimate& e : choice.estimates)
     o << " " << e.rung << " " << percent(e.error) << " (" << e.basis << ");";
   o << "\nauto: picks " << choice.rung << ": " << choice.why;

@@ -4,20 +4,22 @@
 // the bag's stiffness against the plate's static stiffness), the peak-force error each rung is
 // expected to make against the full plate, and the cheapest rung expected within the scene's
 // tolerance. The rule and the measurements behind it: docs/coupling.md ("auto").
+#include <array>
 #include <string>
 #include <vector>
 
 namespace softimpact::coupling {
 
 struct LadderCriteria {
-  double impactor_mass = 0;   // [kg]
-  double plate_mass = 0;      // the plate's free span [kg]
-  double contact_time = 0;    // expected on the rigid plane [s]
-  double first_period = 0;    // the plate's [s]
-  double bag_stiffness = 0;   // the bag as one spring, M (pi / t_c)^2 [N/m]
-  double plate_stiffness = 0; // static, at the centre [N/m]
-  double modal_cutoff = 50e3; // the modal rung's cut-off [Hz]
-  long rate = 1;              // DEM steps per target step
+  double impactor_mass = 0;                          // [kg]
+  double plate_mass = 0;                             // the plate's free span [kg]
+  double contact_time = 0;                           // expected on the rigid plane [s]
+  double first_period = 0;                           // the plate's [s]
+  double bag_stiffness = 0;                          // the bag as one spring, M (pi / t_c)^2 [N/m]
+  double plate_stiffness = 0;                        // static, at the impact point [N/m]
+  double modal_cutoff = 50e3;                        // the modal rung's cut-off [Hz]
+  long rate = 1;                                     // DEM steps per target step
+  std::array<double, 2> impact_point = {{0.0, 0.0}}; // from the window's centre [m]
 
   double mass_ratio() const { return impactor_mass / plate_mass; }
   double periods_in_contact() const { return contact_time / first_period; }

@@ -125,6 +125,7 @@ LadderCriteria ladder_criteria(const TargetChoice& c, const PhysicalScales& u,
   k.plate_stiffness = e.stiffness;
   k.modal_cutoff = e.cutoff;
   k.rate = c.rate;
+  k.impact_point = c.impact_point;
   return k;
 }
 

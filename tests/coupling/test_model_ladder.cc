@@ -155,3 +155,15 @@ TEST(ModelLadder, SmallMassImpactMeetsThePointImpedance) {
   EXPECT_EQ(coupling::choose_rung(c, 0.05).rung, "rigid plane");
   EXPECT_EQ(coupling::choose_rung(c, 1e-4).rung, "plate");
 }
+
+TEST(ModelLadder, CriteriaSayWhereThePlatesStiffnessWasTaken) {
+  coupling::LadderCriteria c = coupon();
+  const coupling::LadderChoice pick = coupling::choose_rung(c, 0.01);
+  const std::string centre = coupling::describe(c, pick);
+  EXPECT_NE(centre.find("N/m at the impact point (ratio"), std::string::npos) << centre;
+  c.impact_point = {{0.03, -0.01}};
+  const std::string off = coupling::describe(c, pick);
+  EXPECT_NE(off.find("at the impact point, (30, -10) mm from the window's centre"),
+            std::string::npos)
+      << off;
+}
