@@ -85,9 +85,14 @@ std::vector<RungEstimate> expected_errors(const LadderCriteria& c) {
     e.push_back({as_measured ? spring_error : unknown,
                  as_measured ? "measured, 8 to 48 bags on each of 4 plates at 13 and 20 m/s"
                              : "measured only at coupling rate 1"});
-    e.push_back({as_measured ? modal_error : unknown,
-                 as_measured ? "measured, 8 to 48 bags on each of 4 plates at 13 and 20 m/s"
-                             : "measured only at a 50 kHz cut-off or above, coupling rate 1"});
+    // Its face answers above the cut-off without inertia, which stiffer grains' contacts
+    // destabilise (docs/coupling.md): not carried past the study's grains.
+    const bool as_studied = c.contact_stiffness <= studied_contact_stiffness * (1 + 1e-9);
+    e.push_back({as_measured && as_studied ? modal_error : unknown,
+                 !as_measured ? "measured only at a 50 kHz cut-off or above, coupling rate 1"
+                 : as_studied ? "measured, 8 to 48 bags on each of 4 plates at 13 and 20 m/s"
+                              : "measured only with grains up to the paper's contact stiffness, "
+                                "1.05e7 N/m: with stiffer ones its exchange fails"});
   } else if (c.small_mass()) {
     // The bag as a mass on its spring against the plate's point impedance (oracles.md): the
     // dashpot Z in series damps the force by exp(-zeta omega t) up to its peak at a quarter

@@ -10,6 +10,11 @@
 
 namespace softimpact::coupling {
 
+// The grains' contact stiffness the stiffness study ran with (the paper's 1 mm glass beads,
+// K_moy [N/m]): the modal rung's measured error holds up to it (docs/coupling.md: with stiffer
+// grains its exchange fails).
+constexpr double studied_contact_stiffness = 1.0471975511966e7;
+
 struct LadderCriteria {
   double impactor_mass = 0;                          // [kg]
   double plate_mass = 0;                             // the plate's free span [kg]
@@ -20,6 +25,7 @@ struct LadderCriteria {
   double modal_cutoff = 50e3;                        // the modal rung's cut-off [Hz]
   long rate = 1;                                     // DEM steps per target step
   std::array<double, 2> impact_point = {{0.0, 0.0}}; // from the window's centre [m]
+  double contact_stiffness = studied_contact_stiffness; // the grains' K_moy [N/m]
 
   double mass_ratio() const { return impactor_mass / plate_mass; }
   double periods_in_contact() const { return contact_time / first_period; }

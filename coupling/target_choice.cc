@@ -126,6 +126,7 @@ LadderCriteria ladder_criteria(const TargetChoice& c, const PhysicalScales& u,
   k.modal_cutoff = e.cutoff;
   k.rate = c.rate;
   k.impact_point = c.impact_point;
+  k.contact_stiffness = u.stiffness;
   return k;
 }
 

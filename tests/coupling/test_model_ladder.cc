@@ -167,3 +167,17 @@ TEST(ModelLadder, CriteriaSayWhereThePlatesStiffnessWasTaken) {
             std::string::npos)
       << off;
 }
+
+TEST(ModelLadder, ModalRungIsNotTrustedWithStifferGrainsThanTheStudys) {
+  // The study ran the paper's glass beads; with grains 5 times stiffer the modal rung's ledger
+  // closed to only 1.8e-2 on the default coupon, and 10 times stiffer it diverged
+  // (docs/coupling.md), so its measured error is not carried to them.
+  coupling::LadderCriteria c = coupon();
+  EXPECT_EQ(c.contact_stiffness, coupling::studied_contact_stiffness);
+  EXPECT_EQ(coupling::choose_rung(c, 0.025).rung, "modal plate");
+  c.contact_stiffness = 3 * coupling::studied_contact_stiffness;
+  const auto e = coupling::expected_errors(c);
+  EXPECT_TRUE(std::isinf(e[2].error)) << e[2].basis;
+  EXPECT_NE(e[2].basis.find("contact stiffness"), std::string::npos) << e[2].basis;
+  EXPECT_EQ(coupling::choose_rung(c, 0.025).rung, "plate");
+}
