@@ -87,7 +87,7 @@ std::vector<RungEstimate> expected_errors(const LadderCriteria& c) {
                              : "measured only at coupling rate 1"});
     // Its face answers above the cut-off without inertia, which stiffer grains' contacts
     // destabilise (docs/coupling.md): not carried past the study's grains.
-    const bool as_studied = c.contact_stiffness <= studied_contact_stiffness * (1 + 1e-9);
+    const bool as_studied = !stiffer_than_studied(c.contact_stiffness);
     e.push_back({as_measured && as_studied ? modal_error : unknown,
                  !as_measured ? "measured only at a 50 kHz cut-off or above, coupling rate 1"
                  : as_studied ? "measured, 8 to 48 bags on each of 4 plates at 13 and 20 m/s"

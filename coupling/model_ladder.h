@@ -14,6 +14,9 @@ namespace softimpact::coupling {
 // K_moy [N/m]): the modal rung's measured error holds up to it (docs/coupling.md: with stiffer
 // grains its exchange fails).
 constexpr double studied_contact_stiffness = 1.0471975511966e7;
+inline bool stiffer_than_studied(double contact_stiffness) {
+  return contact_stiffness > studied_contact_stiffness * (1 + 1e-9);
+}
 
 struct LadderCriteria {
   double impactor_mass = 0;                          // [kg]

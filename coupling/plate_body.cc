@@ -5,10 +5,20 @@
 
 namespace softimpact::coupling {
 
+namespace {
+// The impact point in the face's own coordinates, from its offset from the face's centre.
+std::array<double, 2> impact_point_on_face(const std::vector<double>& x,
+                                           const std::vector<double>& y,
+                                           std::array<double, 2> impact_point) {
+  return {{0.5 * (x.front() + x.back()) + impact_point[0],
+           0.5 * (y.front() + y.back()) + impact_point[1]}};
+}
+} // namespace
+
 InterfaceMesh centred_face(const std::vector<double>& x, const std::vector<double>& y,
                            std::array<double, 2> impact_point) {
-  return InterfaceMesh(x, y).rescaled(0.5 * (x.front() + x.back()) + impact_point[0],
-                                      0.5 * (y.front() + y.back()) + impact_point[1], 1.0);
+  const std::array<double, 2> o = impact_point_on_face(x, y, impact_point);
+  return InterfaceMesh(x, y).rescaled(o[0], o[1], 1.0);
 }
 
 PlateBody::PlateBody(fem::PlateModel& plate, double dt, std::array<double, 2> impact_point)
@@ -43,9 +53,7 @@ double PlateBody::mass() const {
 }
 
 std::array<double, 2> PlateBody::face_origin() const {
-  const std::vector<double>&x = plate_.top_x_vertices(), &y = plate_.top_y_vertices();
-  return {{0.5 * (x.front() + x.back()) + impact_point_[0],
-           0.5 * (y.front() + y.back()) + impact_point_[1]}};
+  return impact_point_on_face(plate_.top_x_vertices(), plate_.top_y_vertices(), impact_point_);
 }
 
 std::string PlateBody::write_vtu(const std::string& dir, unsigned int counter,

@@ -53,7 +53,7 @@ public:
     if (contact_hz > p.frequency_cutoff)
       o << "; a grain's contact rings at " << contact_hz / 1e3
         << " kHz, above the cut-off: the face has no inertia there";
-    if (u.stiffness > studied_contact_stiffness * (1 + 1e-9))
+    if (stiffer_than_studied(u.stiffness))
       o << "; warning: the grains' contacts (" << u.stiffness
         << " N/m) are stiffer than the paper's, which the modal rung was measured with: on the "
            "default coupon its ledger closed to 1.8e-2 with them 5 times stiffer, and it diverged "
