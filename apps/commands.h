@@ -1,10 +1,20 @@
 #pragma once
 // The subcommands of `softimpact`. Each takes the arguments after its name and returns the
 // exit code; bad input throws UsageError (exit 2).
+#include "coupling/checkpoints.h"
+#include "coupling/resources.h"
+#include "coupling/scene.h"
+
 #include <string>
 #include <vector>
 
+namespace softimpact::studies {}
+
 namespace softimpact::app {
+
+// The commands are the top layer: they call the libraries by their names.
+using namespace softimpact::coupling;
+using namespace softimpact::studies;
 
 using Args = std::vector<std::string>;
 
@@ -38,5 +48,13 @@ private:
 
 // --seeds S1,S2,..: bag seeds, each a whole number >= 0, none twice; {fallback} without it.
 std::vector<int> distinct_seeds(const Options& o, int fallback);
+
+// --checkpoint-every N or Ns; off without it.
+CheckpointPolicy checkpoint_policy(const Options& o);
+
+// The resource check as the commands that run take it (coupling/resources.h): against
+// machine_limits(out, --max-hours H, default 48), or none with --no-limits.
+void check_fits_here(const Options& o, const std::vector<RunDemand>& runs, int jobs,
+                     const std::string& out);
 
 } // namespace softimpact::app

@@ -1,5 +1,4 @@
 #include "apps/commands.h"
-#include "apps/parameters.h"
 
 #include <algorithm>
 #include <cmath>
@@ -125,6 +124,18 @@ std::vector<int> distinct_seeds(const Options& o, int fallback) {
         throw UsageError("--seeds lists " + std::to_string(seeds[a]) +
                          " twice (allowed: distinct seeds, each a whole number >= 0)");
   return seeds;
+}
+
+CheckpointPolicy checkpoint_policy(const Options& o) {
+  return o.has("--checkpoint-every") ? coupling::checkpoint_policy(o.get("--checkpoint-every"))
+                                     : CheckpointPolicy{};
+}
+
+void check_fits_here(const Options& o, const std::vector<RunDemand>& runs, int jobs,
+                     const std::string& out) {
+  const double hours = o.get_double("--max-hours", 48, 1e-6, 1e6);
+  if (!o.has("--no-limits"))
+    check_fits(runs, jobs, machine_limits(out, hours));
 }
 
 } // namespace softimpact::app

@@ -1,13 +1,19 @@
 // `softimpact run` and `softimpact build`: one scene from a parameter file.
-#include "apps/checkpoint.h"
 #include "apps/commands.h"
-#include "apps/parameters.h"
-#include "apps/resources.h"
-#include "apps/result_folder.h"
-#include "apps/scene_file.h"
-#include "apps/study.h"
+#include "coupling/bags.h"
+#include "coupling/checkpoints.h"
 #include "coupling/job_ranks.h"
+#include "coupling/progress_line.h"
+#include "coupling/resources.h"
+#include "coupling/result_folder.h"
+#include "coupling/run_files.h"
+#include "coupling/scene.h"
+#include "coupling/scene_file.h"
+#include "coupling/scene_run.h"
 #include "dem/io.h"
+#include "studies/paper_tests.h"
+#include "studies/plots.h"
+#include "studies/side_by_side.h"
 
 #include <iostream>
 #include <limits>
@@ -75,7 +81,7 @@ int build_command(const Args& args) {
 }
 
 int run_command(const Args& given) {
-  // --resume OUT: the arguments it was started with (apps/checkpoint.h).
+  // --resume OUT: the arguments it was started with (coupling/checkpoints.h).
   const CommandLine line = command_line(
       "run", given, {"--threads", "--checkpoint-every", "--max-hours"}, {"--no-limits"});
   const Options o(line.args,
@@ -91,11 +97,11 @@ int run_command(const Args& given) {
   s.threads = static_cast<int>(o.get_whole("--threads", s.threads, 1, 256));
   // The same scene on another rung of the ladder, or exchanged at another rate.
   if (o.has("--target")) {
-    const std::string t = o.get("--target");
-    if (!coupling::is_target_type(t))
-      throw UsageError("--target '" + t +
-                       "' is not one of: " + coupling::target_types_joined(", "));
-    s.target.type = t;
+    try {
+      s.target.type = coupling::target_type(o.get("--target"), "--target");
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
   }
   s.target.rate = o.get_whole("--rate", s.target.rate, 1, 100000);
   // Another bag of the same scene (its grains' radii and the cube's jitter).
@@ -122,7 +128,7 @@ int run_command(const Args& given) {
   if (s.particles_file.empty())
     cube = obtain_cube(s, s.carve.radius, true);
   const dem::Impactor bag = obtain_impactor(s, s.particles_file.empty() ? &cube : nullptr);
-  // Everything goes into a stage that replaces `dir` once whole (apps/result_folder.h).
+  // Everything goes into a stage that replaces `dir` once whole (coupling/result_folder.h).
   // Under mpirun (a plate target) every rank runs the same impactor; rank 0 alone writes, the
   // others only their pieces of the plate's frames, into the same stage.
   const bool writer = coupling::writes_output(s.target);
@@ -161,7 +167,9 @@ int run_command(const Args& given) {
   saves.remove();
   print_summary(row, s.units);
   std::cout << "wrote " << dir << "/summary.csv, force.csv, energy.csv, rings.csv, grid.csv, "
-            << (s.target.type == "rigid plane" ? "" : "deflection.csv, target.csv, ") << "loads.png"
+            << (s.target.type == coupling::TargetType::rigid_plane ? ""
+                                                                   : "deflection.csv, target.csv, ")
+            << "loads.png"
             << (s.snapshots ? ", impact.pvd (ParaView: grains, load and target per window, vtk/)"
                             : "")
             << "\n";

@@ -1,12 +1,18 @@
 // softimpact: the command-line front end. Thin: it parses, dispatches and reports; the
 // physics lives in dem/ and coupling/, the plate in fem/.
-#include "apps/child_process.h"
 #include "apps/commands.h"
-#include "apps/parameters.h"
-#include "apps/stop_request.h"
-#include "apps/study.h"
+#include "coupling/bags.h"
 #include "coupling/impact_run.h"
+#include "coupling/progress_line.h"
+#include "coupling/run_files.h"
+#include "coupling/scene.h"
+#include "coupling/scene_run.h"
+#include "coupling/stop_request.h"
 #include "dem/io.h"
+#include "studies/child_process.h"
+#include "studies/paper_tests.h"
+#include "studies/plots.h"
+#include "studies/side_by_side.h"
 
 #ifdef SOFTIMPACT_HAVE_FEM
 #include "fem/library_messages.h"
@@ -89,7 +95,7 @@ int main(int argc, char** argv) {
   const std::string cmd = argv[1];
   if (cmd == "plate") {
 #ifdef SOFTIMPACT_HAVE_FEM
-    return softimpact::fem::plate_command(argc, argv);
+    return softimpact::fem::plate_command(argc, argv, softimpact::dem::write_text_atomically);
 #else
     std::cerr << "softimpact: this build has no deal.II plate (configure with "
                  "SOFTIMPACT_WITH_FEM=ON)\n";

@@ -2,11 +2,18 @@
 // error of the windowed force history against the finest step, the wall time, and where
 // velocity Verlet fails.
 #include "apps/commands.h"
-#include "apps/parameters.h"
-#include "apps/result_folder.h"
-#include "apps/study.h"
+#include "coupling/bags.h"
+#include "coupling/progress_line.h"
+#include "coupling/relative_error.h"
+#include "coupling/result_folder.h"
+#include "coupling/run_files.h"
+#include "coupling/scene.h"
+#include "coupling/scene_run.h"
 #include "dem/io.h"
 #include "dem/random.h"
+#include "studies/paper_tests.h"
+#include "studies/plots.h"
+#include "studies/side_by_side.h"
 
 #include <algorithm>
 #include <atomic>
@@ -19,19 +26,6 @@
 namespace softimpact::app {
 
 namespace {
-
-// Relative L2 distance of two windowed histories over their first `upto` windows (all: 0).
-double relative_l2(const std::vector<double>& f, const std::vector<double>& ref,
-                   std::size_t upto = 0) {
-  double num = 0, den = 0;
-  const std::size_t n = upto ? upto : std::max(f.size(), ref.size());
-  for (std::size_t k = 0; k < n; ++k) {
-    const double a = k < f.size() ? f[k] : 0.0, b = k < ref.size() ? ref[k] : 0.0;
-    num += (a - b) * (a - b);
-    den += b * b;
-  }
-  return std::sqrt(num / den);
-}
 
 struct Point {
   double dt;

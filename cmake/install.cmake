@@ -1,11 +1,14 @@
-# `cmake --install`: the libraries, their headers (include/softimpact/{dem,coupling,fem}) and
+# `cmake --install`: the libraries, their headers (include/softimpact/{dem,coupling,studies,fem}) and
 # SoftImpactConfig.cmake, so that another project can find_package(SoftImpact), implement its
 # own coupling::Target and run an impact (tests/consumer does).
 include(CMakePackageConfigHelpers)
-set(_softimpact_targets softimpact_dem softimpact_coupling softimpact_coupling_plate)
+set(_softimpact_targets softimpact_dem softimpact_coupling softimpact_coupling_plate
+    softimpact_scene softimpact_studies)
 set_target_properties(softimpact_dem PROPERTIES EXPORT_NAME dem)
 set_target_properties(softimpact_coupling PROPERTIES EXPORT_NAME coupling)
 set_target_properties(softimpact_coupling_plate PROPERTIES EXPORT_NAME coupling_plate)
+set_target_properties(softimpact_scene PROPERTIES EXPORT_NAME scene)
+set_target_properties(softimpact_studies PROPERTIES EXPORT_NAME studies)
 if(TARGET softimpact_fem)
   set_target_properties(softimpact_fem PROPERTIES EXPORT_NAME fem)
   list(APPEND _softimpact_targets softimpact_fem)
@@ -18,7 +21,7 @@ else()
 endif()
 install(TARGETS ${_softimpact_targets} EXPORT SoftImpactTargets ARCHIVE DESTINATION lib
         INCLUDES DESTINATION include/softimpact)
-install(DIRECTORY dem coupling DESTINATION include/softimpact FILES_MATCHING PATTERN "*.h")
+install(DIRECTORY dem coupling studies DESTINATION include/softimpact FILES_MATCHING PATTERN "*.h")
 install(EXPORT SoftImpactTargets NAMESPACE SoftImpact:: DESTINATION lib/cmake/SoftImpact)
 configure_package_config_file(cmake/SoftImpactConfig.cmake.in
                               ${CMAKE_BINARY_DIR}/SoftImpactConfig.cmake

@@ -42,9 +42,6 @@ public:
 
   // Downward deflection of the face at the impact point at the body's last step, in r_moy.
   double centre_deflection() const;
-  // The face's nodes and their displacement along z at the body's last step, in r_moy.
-  const InterfaceMesh& mesh() const { return mesh_; }
-  const std::vector<double>& nodal_displacement() const { return u_; }
   ElasticBody& body() { return body_; }
   // Grain-steps at which a grain near the face's plane was beyond its edge (and so missed it).
   long grains_past_edge() const { return passed_edge_; }

@@ -275,8 +275,7 @@ ImpactResult ImpactRun::run() {
       record(r, sample(t, l.dissipated.value()));
       check(n, t, l.e0, r);
       if (progress_)
-        progress_({n, t, f, r.first_contact >= 0 && t - r.last_contact < p_.stop_after_release,
-                   l.expected});
+        progress_({n, t, f, l.expected});
     }
     if (r.first_contact >= 0 && target_step_.contacts.empty() && t - r.last_contact < dt * 1.5)
       l.expected = std::min<double>(p_.max_steps, n + p_.stop_after_release / dt);

@@ -115,7 +115,6 @@ struct Progress {
   long step;
   double t;
   double force;
-  bool in_contact;
   double expected_steps; // estimate of the whole run, refined once the contact ends
 };
 

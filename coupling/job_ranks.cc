@@ -89,4 +89,12 @@ std::vector<std::string> gathered_at_first_job_rank(const std::string& text) {
 }
 #endif
 
+std::vector<std::size_t> this_ranks_share(std::size_t count) {
+  std::vector<std::size_t> mine;
+  for (auto k = static_cast<std::size_t>(job_rank()); k < count;
+       k += static_cast<std::size_t>(job_size()))
+    mine.push_back(k);
+  return mine;
+}
+
 } // namespace softimpact::coupling

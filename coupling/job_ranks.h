@@ -3,6 +3,7 @@
 // `paper --seeds`): MPI's ranks when mpirun started this process, else this process alone. A
 // process that no launcher started never initialises MPI for this. MPI comes with the plate:
 // a build without it refuses a launch on several ranks.
+#include <cstddef>
 #include <exception>
 #include <string>
 #include <vector>
@@ -20,6 +21,8 @@ bool is_launcher_entry(const char* entry);
 // several ranks in a build without MPI.
 int job_size();
 int job_rank();
+// This rank's share of `count` jobs: every job_size()-th index from job_rank(), in order.
+std::vector<std::size_t> this_ranks_share(std::size_t count);
 // The job's processes on this machine, this one included (collective).
 int job_ranks_here();
 // Whether `condition` holds on every rank (collective).

@@ -94,7 +94,7 @@ std::vector<RungEstimate> expected_errors(const LadderCriteria& c) {
                               : "measured only with grains up to the paper's contact stiffness, "
                                 "1.05e7 N/m: with stiffer ones its exchange fails"});
   } else if (c.small_mass()) {
-    // The bag as a mass on its spring against the plate's point impedance (oracles.md): the
+    // The bag as a mass on its spring against the plate's point impedance (docs/oracles.md): the
     // dashpot Z in series damps the force by exp(-zeta omega t) up to its peak at a quarter
     // period, zeta = sqrt(k M) / (2 Z); the rigid plane's peak over the plate's is the inverse.
     const double zeta = std::sqrt(c.bag_stiffness * c.impactor_mass) / (2.0 * c.plate_impedance());

@@ -8,29 +8,37 @@ namespace softimpact::coupling {
 
 namespace {
 [[noreturn]] void refuse(const TargetChoice& c, const std::string& what) {
-  throw std::invalid_argument("Target/Type = " + c.type + " needs " + what +
+  throw std::invalid_argument("Target/Type = " + name_of(c.type) + " needs " + what +
                               ", and this build has no deal.II plate (SOFTIMPACT_WITH_FEM=OFF)");
+}
+// No PlateFile can be had here, so the calls that take one are never reached.
+[[noreturn]] void unreachable() {
+  throw std::logic_error("a plate file in a build without the plate");
 }
 } // namespace
 
-PlateFigures plate_figures(const TargetChoice& c) {
-  refuse(c, "the plate's stiffness and first frequency (set Spring stiffness and Spring mass)");
+class PlateFile {};
+
+std::shared_ptr<const PlateFile> read_plate_file(const TargetChoice& c) {
+  if (c.type == TargetType::spring_mass)
+    refuse(c, "the plate's stiffness and first frequency (set Spring stiffness and Spring mass)");
+  refuse(c, c.plate_file.empty() ? std::string("the plate") : "the plate file " + c.plate_file);
 }
-std::array<double, 2> plate_free_span(const TargetChoice& c) {
-  refuse(c, "the plate's geometry");
+PlateFigures plate_figures(const PlateFile&, std::array<double, 2>) {
+  unreachable();
 }
-unsigned long plate_unknowns(const TargetChoice& c) {
-  refuse(c, "the plate's mesh");
+std::array<double, 2> plate_free_span(const PlateFile&) {
+  unreachable();
 }
-void check_plate_file(const TargetChoice& c) {
-  refuse(c, "the plate file " + c.plate_file);
+unsigned long plate_unknowns(const PlateFile&) {
+  unreachable();
 }
 int plate_rank() {
   return 0;
 }
-std::unique_ptr<BuiltTarget> build_plate_rung(const TargetChoice& c, const PhysicalScales&,
-                                              double) {
-  refuse(c, "the plate");
+std::unique_ptr<BuiltTarget> build_plate_rung(const PlateFile&, const TargetChoice&,
+                                              const PhysicalScales&, double) {
+  unreachable();
 }
 
 } // namespace softimpact::coupling

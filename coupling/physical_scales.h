@@ -15,7 +15,7 @@ struct PhysicalScales {
   double velocity() const; // r_moy / T_c [m/s]
 };
 
-// The default coupled scene (shared/spec/coupled-scene.md): glass beads of r_moy = 1 mm,
+// The default coupled scene (docs/coupled_scene.md): glass beads of r_moy = 1 mm,
 // 2500 kg/m^3, T_c = 1 us.
 PhysicalScales glass_bead_scales();
 

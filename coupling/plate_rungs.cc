@@ -12,28 +12,21 @@
 
 namespace softimpact::coupling {
 
+class PlateFile {
+public:
+  std::string text; // what the parameters were read from: the reduction cache's key
+  fem::PlateParameters parameters;
+};
+
 namespace {
-
-fem::PlateParameters plate_parameters(const TargetChoice& c) {
-  return c.plate_file.empty() ? fem::PlateParameters{} : fem::read_plate_parameters(c.plate_file);
-}
-
-// The text the plate's parameters were read from: the reduction cache's key.
-std::string plate_text(const TargetChoice& c) {
-  if (c.plate_file.empty())
-    return fem::default_plate_parameters_text();
-  std::ifstream in(c.plate_file);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // The modal rung: the plate reduced on its top face (coupling/modal_plate.h); the deal.II
 // plate is needed only to make the reduction.
 class BuiltModal final : public BuiltTarget {
 public:
-  BuiltModal(const fem::PlateParameters& p, const TargetChoice& c, const PhysicalScales& u)
-      : body_(reduce(p, c, note_)), target_(body_, u, c.rate) {
+  BuiltModal(const PlateFile& plate, const TargetChoice& c, const PhysicalScales& u)
+      : body_(reduce(plate, c, note_)), target_(body_, u, c.rate) {
+    const fem::PlateParameters& p = plate.parameters;
     std::ostringstream o;
     const double top_hz = body_.highest_frequency() / (2 * M_PI);
     o << "modal plate: " << body_.modes() << " modes up to " << top_hz / 1e3 << " kHz (cut-off "
@@ -66,9 +59,8 @@ public:
   unsigned long degrees_of_freedom() const override { return body_.modes(); }
 
 private:
-  static ModalPlate reduce(const fem::PlateParameters& p, const TargetChoice& c,
-                           std::string& note) {
-    fem::TopFaceModes m = obtain_reduction(p, plate_text(c), c.cache_directory, note);
+  static ModalPlate reduce(const PlateFile& plate, const TargetChoice& c, std::string& note) {
+    fem::TopFaceModes m = obtain_reduction(plate.parameters, plate.text, c.cache_directory, note);
     return ModalPlate(centred_face(m.x_vertices, m.y_vertices, c.impact_point), std::move(m.omega),
                       std::move(m.shape), std::move(m.flexibility), m.mass);
   }
@@ -103,41 +95,51 @@ private:
 
 } // namespace
 
-PlateFigures plate_figures(const TargetChoice& c) {
-  const fem::PlateParameters p = plate_parameters(c);
-  const fem::SpringEquivalent e = fem::spring_equivalent(p, c.impact_point[0], c.impact_point[1]);
+std::shared_ptr<const PlateFile> read_plate_file(const TargetChoice& c) {
+  auto plate = std::make_shared<PlateFile>();
+  if (c.plate_file.empty()) {
+    plate->text = fem::default_plate_parameters_text();
+    return plate;
+  }
+  try {
+    plate->parameters = fem::read_plate_parameters(c.plate_file);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument("Target/Plate file = " + c.plate_file + ": " + e.what());
+  }
+  std::ifstream in(c.plate_file);
+  std::ostringstream text;
+  text << in.rdbuf();
+  plate->text = text.str();
+  return plate;
+}
+
+PlateFigures plate_figures(const PlateFile& plate, std::array<double, 2> impact_point) {
+  const fem::PlateParameters& p = plate.parameters;
+  const fem::SpringEquivalent e = fem::spring_equivalent(p, impact_point[0], impact_point[1]);
   return {e.stiffness, e.frequency, e.free_mass, p.frequency_cutoff};
 }
 
-std::array<double, 2> plate_free_span(const TargetChoice& c) {
-  const fem::PlateParameters p = plate_parameters(c);
+std::array<double, 2> plate_free_span(const PlateFile& plate) {
+  const fem::PlateParameters& p = plate.parameters;
   if (p.support == fem::SupportType::clamped_window)
     return {{p.window_x, p.window_y}};
   return {{p.length_x, p.length_y}};
 }
 
-unsigned long plate_unknowns(const TargetChoice& c) {
-  return fem::degrees_of_freedom(plate_parameters(c));
-}
-
-void check_plate_file(const TargetChoice& c) {
-  try {
-    fem::read_plate_parameters(c.plate_file);
-  } catch (const std::exception& e) {
-    throw std::invalid_argument("Target/Plate file = " + c.plate_file + ": " + e.what());
-  }
+unsigned long plate_unknowns(const PlateFile& plate) {
+  return fem::degrees_of_freedom(plate.parameters);
 }
 
 int plate_rank() {
   return fem::process_rank();
 }
 
-std::unique_ptr<BuiltTarget> build_plate_rung(const TargetChoice& c, const PhysicalScales& u,
-                                              double dt) {
-  if (c.type == "modal plate")
-    return std::make_unique<BuiltModal>(plate_parameters(c), c, u);
+std::unique_ptr<BuiltTarget> build_plate_rung(const PlateFile& plate, const TargetChoice& c,
+                                              const PhysicalScales& u, double dt) {
+  if (c.type == TargetType::modal_plate)
+    return std::make_unique<BuiltModal>(plate, c, u);
   try {
-    return std::make_unique<BuiltPlate>(plate_parameters(c), c, u, dt);
+    return std::make_unique<BuiltPlate>(plate.parameters, c, u, dt);
   } catch (const fem::UnstableStep& e) {
     // The plate's step is the scene's: name the entries that make it.
     const long most = static_cast<long>(std::floor(e.critical_step / (dt * u.time())));

@@ -1,6 +1,9 @@
 #include "coupling/reduction_cache.h"
 
+#include "dem/checked_file.h"
 #include "dem/io.h"
+
+#include <cstring>
 
 #include <cstdint>
 #include <filesystem>
@@ -13,8 +16,8 @@ namespace softimpact::coupling {
 namespace {
 
 // Bumped whenever the plate's mesh, assembly, modes or the reduction change what a plate text
-// gives.
-constexpr const char* format = "softimpact modal reduction v2";
+// gives, or the layout of the numbers (3: the checked-file format, dem/checked_file.h).
+constexpr dem::FileFormat reduction_format{"modal reduction", 3};
 
 void put(std::string& bytes, const void* data, std::size_t size) {
   bytes.append(static_cast<const char*>(data), size);
@@ -35,42 +38,43 @@ std::string payload(const fem::TopFaceModes& m) {
   return b;
 }
 
-bool read_checked(const std::string& path, const std::string& key, fem::TopFaceModes& m) {
-  std::error_code ec;
-  const auto bytes = std::filesystem::file_size(path, ec);
-  if (ec)
-    return false;
-  std::ifstream in(path, std::ios::binary);
-  std::string line, sum;
-  if (!std::getline(in, line) || line != key || !std::getline(in, sum))
-    return false;
+// The numbers of a checked body (payload's layout), if their sizes account for the body.
+bool from_payload(const std::string& body, fem::TopFaceModes& m) {
   std::uint64_t sizes[4];
-  if (!in.read(reinterpret_cast<char*>(sizes), sizeof sizes))
+  if (body.size() < sizeof sizes)
     return false;
+  std::memcpy(sizes, body.data(), sizeof sizes);
   for (std::uint64_t s : sizes)
     if (s < 2 || s > 100000)
       return false;
-  // The sizes must account for the file's length before anything is allocated from them.
+  // The sizes must account for the body's length before anything is allocated from them.
   const std::uint64_t count =
       sizes[0] + sizes[1] + 1 + sizes[3] * (1 + sizes[2]) + sizes[2] * sizes[2];
   if (sizes[2] != (2 * sizes[0] - 1) * (2 * sizes[1] - 1) ||
-      bytes != line.size() + sum.size() + 2 + sizeof sizes + count * sizeof(double))
+      body.size() != sizeof sizes + count * sizeof(double))
     return false;
   m.nodes = sizes[2];
+  std::size_t at = sizeof sizes;
   auto doubles = [&](std::vector<double>& v, std::size_t n) {
     v.resize(n);
-    return static_cast<bool>(in.read(reinterpret_cast<char*>(v.data()), n * sizeof(double)));
+    std::memcpy(v.data(), body.data() + at, n * sizeof(double));
+    at += n * sizeof(double);
   };
-  if (!doubles(m.x_vertices, sizes[0]) || !doubles(m.y_vertices, sizes[1]) ||
-      !in.read(reinterpret_cast<char*>(&m.mass), sizeof m.mass) || !doubles(m.omega, sizes[3]))
-    return false;
+  doubles(m.x_vertices, sizes[0]);
+  doubles(m.y_vertices, sizes[1]);
+  std::memcpy(&m.mass, body.data() + at, sizeof m.mass);
+  at += sizeof m.mass;
+  doubles(m.omega, sizes[3]);
   m.shape.resize(sizes[3]);
   for (auto& s : m.shape)
-    if (!doubles(s, m.nodes))
-      return false;
-  if (!doubles(m.flexibility, m.nodes * m.nodes) || in.peek() != std::ifstream::traits_type::eof())
-    return false;
-  return sum == dem::fnv1a_hex(payload(m));
+    doubles(s, m.nodes);
+  doubles(m.flexibility, m.nodes * m.nodes);
+  return true;
+}
+
+bool read_checked(const std::string& path, const std::string& key, fem::TopFaceModes& m) {
+  const dem::CheckedBody file = dem::read_checked_file(path, reduction_format, key);
+  return file.ok() && from_payload(file.body, m);
 }
 
 // The reduction in path if it is whole and made from key; false otherwise. Never throws: a
@@ -88,8 +92,8 @@ bool read_reduction(const std::string& path, const std::string& key, fem::TopFac
 fem::TopFaceModes obtain_reduction(const fem::PlateParameters& p, const std::string& plate_text,
                                    const std::string& cache_directory, std::string& note) {
   // The defaults are part of the key: a file that leaves an entry unset takes its default.
-  const std::string key = std::string(format) + " | " + dem::fnv1a_hex(plate_text) + " " +
-                          dem::fnv1a_hex(fem::default_plate_parameters_text());
+  const std::string key =
+      dem::fnv1a_hex(plate_text) + " " + dem::fnv1a_hex(fem::default_plate_parameters_text());
   const std::string path =
       cache_directory.empty() ? "" : cache_directory + "/modal-" + dem::fnv1a_hex(key) + ".bin";
   fem::TopFaceModes m;
@@ -111,11 +115,7 @@ fem::TopFaceModes obtain_reduction(const fem::PlateParameters& p, const std::str
     return m;
   try {
     std::filesystem::create_directories(cache_directory);
-    const std::string bytes = payload(m);
-    dem::write_atomically(path, [&](std::ostream& o) {
-      o << key << '\n' << dem::fnv1a_hex(bytes) << '\n';
-      o.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    });
+    dem::write_checked_file(path, reduction_format, key, payload(m));
     note += " and cached in " + path;
   } catch (const std::exception& e) {
     std::cerr << "warning: could not cache the modal reduction: " << e.what() << "\n";

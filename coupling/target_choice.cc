@@ -25,11 +25,12 @@ private:
 
 class BuiltSpring final : public BuiltTarget {
 public:
-  BuiltSpring(const TargetChoice& c, const PhysicalScales& u) {
+  // plate: read when a constant comes from it (null when both are given).
+  BuiltSpring(const TargetChoice& c, const PhysicalScales& u, const PlateFile* plate) {
     double k = c.spring_stiffness, m = c.spring_mass;
     std::ostringstream o;
     if (k == 0 || m == 0) {
-      const PlateFigures e = plate_figures(c);
+      const PlateFigures e = plate_figures(*plate, c.impact_point);
       o << "from the plate: static stiffness at the impact point " << e.stiffness
         << " N/m, first mode " << e.frequency << " Hz; ";
       if (k == 0)
@@ -71,13 +72,28 @@ std::string target_types_joined(const std::string& separator) {
   return out;
 }
 
-bool is_target_type(const std::string& type) {
+bool is_target_type(const std::string& name) {
   const auto& t = target_types();
-  return std::find(t.begin(), t.end(), type) != t.end();
+  return std::find(t.begin(), t.end(), name) != t.end();
 }
 
-bool is_plate_type(const std::string& type) {
-  return type == "plate" || type == "modal plate" || type == "auto";
+// target_types() lists the names in the enum's order: the ladder's rungs, then auto.
+TargetType target_type(const std::string& name, const std::string& entry) {
+  const auto& t = target_types();
+  const auto at = std::find(t.begin(), t.end(), name);
+  if (at == t.end())
+    throw std::invalid_argument(entry + " '" + name +
+                                "' is not one of: " + target_types_joined(", "));
+  return static_cast<TargetType>(at - t.begin());
+}
+
+const std::string& name_of(TargetType type) {
+  return target_types().at(static_cast<std::size_t>(type));
+}
+
+bool needs_plate(TargetType type) {
+  return type == TargetType::modal_plate || type == TargetType::plate ||
+         type == TargetType::automatic;
 }
 
 std::string plate_file_entry(const TargetChoice& c) {
@@ -85,13 +101,13 @@ std::string plate_file_entry(const TargetChoice& c) {
 }
 
 bool writes_output(const TargetChoice& c) {
-  return !is_plate_type(c.type) || plate_rank() == 0;
+  return !needs_plate(c.type) || plate_rank() == 0;
 }
 
 void check_target(const TargetChoice& c) {
-  if (c.type == "rigid plane" || c.plate_file.empty())
+  if (c.type == TargetType::rigid_plane || c.plate_file.empty())
     return;
-  check_plate_file(c);
+  read_plate_file(c);
 }
 
 namespace {
@@ -115,7 +131,12 @@ private:
 
 LadderCriteria ladder_criteria(const TargetChoice& c, const PhysicalScales& u,
                                const BagScale& bag) {
-  const PlateFigures e = plate_figures(c);
+  return ladder_criteria(c, u, bag, *read_plate_file(c));
+}
+
+LadderCriteria ladder_criteria(const TargetChoice& c, const PhysicalScales& u, const BagScale& bag,
+                               const PlateFile& plate) {
+  const PlateFigures e = plate_figures(plate, c.impact_point);
   LadderCriteria k;
   k.impactor_mass = bag.mass * u.mass;
   k.plate_mass = e.free_mass;
@@ -134,8 +155,9 @@ namespace {
 // A bag wider than the plate's free span, or off its centre by more than the span leaves
 // room for, would land on the clamp (or past the edge), where the plate's answer is not the
 // one the scene asks about.
-void check_bag_fits(const TargetChoice& c, const PhysicalScales& u, const BagScale& bag) {
-  const std::array<double, 2> span = plate_free_span(c);
+void check_bag_fits(const TargetChoice& c, const PhysicalScales& u, const BagScale& bag,
+                    const PlateFile& plate) {
+  const std::array<double, 2> span = plate_free_span(plate);
   const double radius = bag.radius * u.length;
   auto refuse = [&](const std::string& what, const std::string& allowed) {
     std::ostringstream o;
@@ -168,33 +190,51 @@ void check_bag_fits(const TargetChoice& c, const PhysicalScales& u, const BagSca
 }
 } // namespace
 
+namespace {
+
+// The rung of a choice whose plate (null: none needed) was read once.
+std::unique_ptr<BuiltTarget> build_rung(const TargetChoice& c, const PhysicalScales& u, double dt,
+                                        const BagScale& bag, const PlateFile* plate) {
+  if (plate)
+    check_bag_fits(c, u, bag, *plate);
+  switch (c.type) {
+  case TargetType::automatic: {
+    const LadderCriteria k = ladder_criteria(c, u, bag, *plate);
+    const LadderChoice pick = choose_rung(k, c.tolerance);
+    TargetChoice rung = c;
+    rung.type = target_type(pick.rung, "auto's pick");
+    return std::make_unique<BuiltAuto>(build_rung(rung, u, dt, bag, plate), describe(k, pick));
+  }
+  case TargetType::spring_mass:
+    return std::make_unique<BuiltSpring>(c, u, plate);
+  case TargetType::modal_plate:
+  case TargetType::plate:
+    return build_plate_rung(*plate, c, u, dt);
+  case TargetType::rigid_plane:
+    break;
+  }
+  return std::make_unique<BuiltRigid>();
+}
+
+} // namespace
+
 std::unique_ptr<BuiltTarget> build_target(const TargetChoice& c, const PhysicalScales& u, double dt,
                                           const BagScale& bag) {
-  if (c.type == "rigid plane")
+  if (c.type == TargetType::rigid_plane)
     return std::make_unique<BuiltRigid>();
   if (!u.active())
-    throw std::invalid_argument("Target/Type = " + c.type +
+    throw std::invalid_argument("Target/Type = " + name_of(c.type) +
                                 " needs the scene's physical units (Units: Length, Mass and "
                                 "Stiffness > 0), which set the plate's scale");
   if (c.rate < 1)
     throw std::invalid_argument("Target/Coupling rate = " + std::to_string(c.rate) +
                                 " must be >= 1");
-  // The spring's constants may be given; any other target has the plate's geometry.
-  if (c.type != "spring mass" || c.spring_stiffness == 0 || c.spring_mass == 0)
-    check_bag_fits(c, u, bag);
-  if (c.type == "auto") {
-    const LadderCriteria k = ladder_criteria(c, u, bag);
-    const LadderChoice pick = choose_rung(k, c.tolerance);
-    TargetChoice rung = c;
-    rung.type = pick.rung;
-    return std::make_unique<BuiltAuto>(build_target(rung, u, dt, bag), describe(k, pick));
-  }
-  if (c.type == "spring mass")
-    return std::make_unique<BuiltSpring>(c, u);
-  if (c.type == "modal plate" || c.type == "plate")
-    return build_plate_rung(c, u, dt);
-  throw std::invalid_argument("Target/Type = " + c.type +
-                              " is not one of: " + target_types_joined(", "));
+  // The spring's constants may be given; any other target has the plate's geometry, read once
+  // for everything built from it.
+  const bool from_plate =
+      c.type != TargetType::spring_mass || c.spring_stiffness == 0 || c.spring_mass == 0;
+  const std::shared_ptr<const PlateFile> plate = from_plate ? read_plate_file(c) : nullptr;
+  return build_rung(c, u, dt, bag, plate.get());
 }
 
 } // namespace softimpact::coupling

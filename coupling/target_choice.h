@@ -14,13 +14,17 @@
 
 namespace softimpact::coupling {
 
+// The targets a scene may name: the ladder's rungs, then auto (the cheapest rung expected
+// within the tolerance). Each name is registered once, in target_types().
+enum class TargetType { rigid_plane, spring_mass, modal_plate, plate, automatic };
+
 struct TargetChoice {
-  std::string type = "rigid plane"; // rigid plane | spring mass | modal plate | plate | auto
-  std::string plate_file;           // the plate's parameter file; empty: the default coupon
-  double spring_stiffness = 0;      // [N/m]; 0: the plate's static stiffness at impact_point
-  double spring_mass = 0;           // [kg]; 0: the mass that gives the plate's first frequency
-  long rate = 1;                    // DEM steps per target step
-  double tolerance = 0.01;          // auto: the peak-force error the scene accepts
+  TargetType type = TargetType::rigid_plane;
+  std::string plate_file;      // the plate's parameter file; empty: the default coupon
+  double spring_stiffness = 0; // [N/m]; 0: the plate's static stiffness at impact_point
+  double spring_mass = 0;      // [kg]; 0: the mass that gives the plate's first frequency
+  long rate = 1;               // DEM steps per target step
+  double tolerance = 0.01;     // auto: the peak-force error the scene accepts
   // Where the bag's axis meets the plate: from the centre of its free span [m] (x, y).
   std::array<double, 2> impact_point = {{0.0, 0.0}};
   std::string cache_directory; // where the modal reduction is kept; empty: nowhere
@@ -35,9 +39,15 @@ struct BagScale {
 // messages and patterns ("rigid plane|spring mass|modal plate|plate|auto").
 const std::vector<std::string>& target_types();
 std::string target_types_joined(const std::string& separator);
-// Whether a type names a rung (and one that needs the deal.II plate, run on MPI).
-bool is_target_type(const std::string& type);
-bool is_plate_type(const std::string& type);
+// Whether a name is one of them.
+bool is_target_type(const std::string& name);
+// The type of a name; std::invalid_argument naming `entry` ("--target", "Target/Type") and
+// the names allowed otherwise.
+TargetType target_type(const std::string& name, const std::string& entry);
+// A type's name, as scenes and messages spell it.
+const std::string& name_of(TargetType type);
+// Whether a type needs the deal.II plate (and so runs on MPI).
+bool needs_plate(TargetType type);
 
 class BuiltTarget {
 public:
@@ -63,9 +73,14 @@ std::string plate_file_entry(const TargetChoice& choice);
 // mass; for a plate, the MPI rank 0 (under mpirun every rank runs the same DEM and exchange).
 bool writes_output(const TargetChoice& choice);
 
-// auto's criteria for a scene's bag and plate; needs the plate.
+// The plate a choice names, read once (coupling/plate_rungs.h).
+class PlateFile;
+
+// auto's criteria for a scene's bag and plate (read from the choice's plate file, or given).
 LadderCriteria ladder_criteria(const TargetChoice& choice, const PhysicalScales& units,
                                const BagScale& bag);
+LadderCriteria ladder_criteria(const TargetChoice& choice, const PhysicalScales& units,
+                               const BagScale& bag, const PlateFile& plate);
 
 // dt: the DEM step in T_c. auto picks its rung from the bag and the plate (model_ladder.h)
 // and describe() starts with its reasons. Throws std::invalid_argument naming the entry for a

@@ -43,7 +43,7 @@ inline double contact_force(double k, double c, double delta, double delta_dot, 
 }
 
 // Closed forms for one linear spring-dashpot contact, with contact while the overlap is
-// positive (oracles.md); used for checks and stability estimates.
+// positive (docs/oracles.md); used for checks and stability estimates.
 inline double damped_frequency(double k, double m, double alpha) {
   return std::sqrt(k / m) * std::sqrt(1.0 - alpha * alpha);
 }

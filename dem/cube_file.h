@@ -1,16 +1,16 @@
 #pragma once
-// The compacted cube's cache file: particles.csv behind a first comment line that holds the
-// cache key (everything the compaction depended on), the compaction report and the checksum of
-// the rest, so that a file of another key, an edited or truncated one is told apart.
+// The compacted cube's cache file, a checked file (dem/checked_file.h) under the cache key
+// (everything the compaction depended on): the compaction report, then particles.csv, so that
+// a file of another key or version, an edited or truncated one is told apart.
 #include "dem/impactor_builder.h"
 
 #include <string>
 
 namespace softimpact::dem {
 
-// The cube of a cache file, or why not (`why` not empty): another key (a hash collision), a
-// header that does not read, a body whose checksum or grain count (per_side^3) is not the
-// header's.
+// The cube of a cache file, or why not (`why` not empty): another format, version or key (a
+// hash collision), a report that does not read, a body whose checksum or grain count
+// (per_side^3) is not the header's.
 CompactedCube read_cube_file(const std::string& path, const std::string& key, int per_side,
                              std::string& why);
 

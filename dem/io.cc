@@ -71,6 +71,10 @@ void write_atomically(const std::string& path, const std::function<void(std::ost
   }
 }
 
+void write_text_atomically(const std::string& path, const std::string& text) {
+  write_atomically(path, [&](std::ostream& out) { out << text; });
+}
+
 std::string fnv1a_hex(const std::string& text) {
   std::uint64_t h = 1469598103934665603ULL;
   for (unsigned char c : text) {

@@ -22,6 +22,8 @@ struct InputError : std::runtime_error {
 // crash of the machine leaves the old file or the new one (checkpoints).
 void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& write,
                       bool durable = false);
+// The same for a text in hand.
+void write_text_atomically(const std::string& path, const std::string& text);
 
 // The bytes of a whole file; std::runtime_error naming the path if it cannot be read.
 std::string file_bytes(const std::string& path);

@@ -51,16 +51,12 @@ public:
 
   // What dashpots (here and in walls or targets) need, with the event-correction sink.
   StepContext step_context() {
-    StepContext v{vpx_.data(), vpy_.data(), vpz_.data(),
-                  dt_,         max_speed_,  correct_events ? &events_ : nullptr};
+    StepContext v{vpx_.data(), vpy_.data(), vpz_.data(), dt_, max_speed_, &events_};
     v.generation = neighbors.generation();
     v.band = neighbors.skin();
     v.moved = moved_;
     return v;
   }
-  // Impulse corrections of contacts that opened or closed inside the step (forces.h); on by
-  // default, off to study the plain scheme.
-  bool correct_events = true;
   // The pair filter tests 8 pairs at a time where the processor has AVX-512; false forces
   // the scalar test, which selects the same pairs (tested). The neighbour build has a switch
   // of its own (NeighborList::set_vector_scan).

@@ -16,14 +16,8 @@ add_library(softimpact_fem
 target_include_directories(softimpact_fem PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
                                                  $<INSTALL_INTERFACE:include/softimpact>)
 target_compile_options(softimpact_fem PRIVATE ${SOFTIMPACT_WARNINGS})
-target_link_libraries(softimpact_fem softimpact_dem) # dem/io.h: atomic file writes (deal.II takes the plain signature)
 deal_ii_setup_target(softimpact_fem)
 
-if(SOFTIMPACT_FEM_ONLY)
-  add_executable(softimpact_plate_dev plate_dev_main.cc)
-  target_link_libraries(softimpact_plate_dev softimpact_fem)
-  deal_ii_setup_target(softimpact_plate_dev)
-endif()
 
 # The sparse K u product against deal.II's MatrixFree (docs/coupling.md): a benchmark, off by
 # default (the matrix-free headers cost about a minute of compile).

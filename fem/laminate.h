@@ -8,7 +8,7 @@
 namespace softimpact::fem {
 
 // One ply group: consecutive plies of the same angle, meshed as a unit. Coordinates are
-// through the thickness, z in [-h, 0] (top face at z = 0, coupled-scene.md).
+// through the thickness, z in [-h, 0] (top face at z = 0, docs/coupled_scene.md).
 struct PlyGroup {
   double angle_deg = 0.0; // fibre angle about +z, measured from +x
   double z_bottom = 0.0;

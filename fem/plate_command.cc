@@ -1,7 +1,5 @@
 #include "fem/plate_command.h"
 
-#include "dem/io.h"
-
 #include <deal.II/base/data_out_base.h>
 #include <deal.II/base/mpi.h>
 
@@ -26,12 +24,6 @@ using dealii::Utilities::MPI::this_mpi_process;
 const char* usage = "usage: softimpact plate FILE.prm      run the analysis the file describes\n"
                     "       softimpact plate --print-parameters   print the documented defaults\n";
 
-// Files are written under a temporary name and renamed when complete (rank 0 only); a failed
-// write leaves no temporary behind.
-void write_atomically(const std::string& path, const std::string& text) {
-  dem::write_atomically(path, [&](std::ostream& out) { out << text; });
-}
-
 Point3 top_centre(const PlateParameters& p) {
   return Point3(0.5 * p.length_x, 0.5 * p.length_y, 0.0);
 }
@@ -41,7 +33,7 @@ double gaussian_pulse(const PlateParameters& p, double t) {
   return p.pulse_force * std::exp(-0.5 * s * s);
 }
 
-void run_static(PlateSolver& plate, bool root) {
+void run_static(PlateSolver& plate, bool root, const FileWriter& write_atomically) {
   const auto& p = plate.parameters();
   plate.set_load_pattern(plate.assemble_static_load());
   plate.set_pattern_scale(1.0);
@@ -64,7 +56,7 @@ void run_static(PlateSolver& plate, bool root) {
             << p.output_directory << "/static.csv and " << vtu << "\n";
 }
 
-void run_modal(PlateSolver& plate, bool root) {
+void run_modal(PlateSolver& plate, bool root, const FileWriter& write_atomically) {
   const auto& p = plate.parameters();
   const auto hz = plate.compute_modes(p.n_modes);
   if (!root)
@@ -78,7 +70,7 @@ void run_modal(PlateSolver& plate, bool root) {
   write_atomically(p.output_directory + "/modes.csv", csv.str());
 }
 
-void run_transient(PlateSolver& plate, bool root) {
+void run_transient(PlateSolver& plate, bool root, const FileWriter& write_atomically) {
   const auto& p = plate.parameters();
   const double dt_crit = plate.critical_time_step();
   const double dt = p.time_step > 0 ? p.time_step : 0.9 * dt_crit;
@@ -155,7 +147,7 @@ void run_transient(PlateSolver& plate, bool root) {
 
 } // namespace
 
-int plate_command(int argc, char** argv) {
+int plate_command(int argc, char** argv, const FileWriter& write_file) {
   // Initialise MPI (and PETSc/SLEPc) unless a caller, e.g. a test main, already did.
   int mpi_ready = 0;
   MPI_Initialized(&mpi_ready);
@@ -202,13 +194,13 @@ int plate_command(int argc, char** argv) {
     MPI_Barrier(MPI_COMM_WORLD);
     switch (p.analysis) {
     case AnalysisType::static_load:
-      run_static(plate, root);
+      run_static(plate, root, write_file);
       break;
     case AnalysisType::modal:
-      run_modal(plate, root);
+      run_modal(plate, root, write_file);
       break;
     case AnalysisType::transient:
-      run_transient(plate, root);
+      run_transient(plate, root, write_file);
       break;
     }
     return 0;

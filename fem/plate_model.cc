@@ -7,23 +7,24 @@
 
 namespace softimpact::fem {
 namespace {
-std::vector<Point3> to_points(const std::vector<dem::Vec3>& p, bool on_top) {
+using Vector = PlateModel::Vector;
+std::vector<Point3> to_points(const std::vector<Vector>& p, bool on_top) {
   std::vector<Point3> out;
   out.reserve(p.size());
   for (const auto& x : p)
-    out.emplace_back(x.x, x.y, on_top ? 0.0 : x.z);
+    out.emplace_back(x[0], x[1], on_top ? 0.0 : x[2]);
   return out;
 }
-std::vector<Tensor1> to_tensors(const std::vector<dem::Vec3>& f) {
+std::vector<Tensor1> to_tensors(const std::vector<Vector>& f) {
   std::vector<Tensor1> out(f.size());
   for (std::size_t i = 0; i < f.size(); ++i)
-    out[i] = Tensor1({f[i].x, f[i].y, f[i].z});
+    out[i] = Tensor1({f[i][0], f[i][1], f[i][2]});
   return out;
 }
-void to_vectors(const std::vector<Tensor1>& in, std::vector<dem::Vec3>& out) {
+void to_vectors(const std::vector<Tensor1>& in, std::vector<Vector>& out) {
   out.resize(in.size());
   for (std::size_t i = 0; i < in.size(); ++i)
-    out[i] = {in[i][0], in[i][1], in[i][2]};
+    out[i] = {{in[i][0], in[i][1], in[i][2]}};
 }
 } // namespace
 
@@ -59,8 +60,8 @@ PlateModel::PlateModel(const PlateParameters& parameters) {
 PlateModel::PlateModel(const std::string& prm_file) : PlateModel(read_plate_parameters(prm_file)) {}
 PlateModel::~PlateModel() = default;
 
-void PlateModel::set_point_forces(const std::vector<dem::Vec3>& points,
-                                  const std::vector<dem::Vec3>& forces) {
+void PlateModel::set_point_forces(const std::vector<Vector>& points,
+                                  const std::vector<Vector>& forces) {
   // Contact points lie on the top face up to the contact overlap: they are projected onto
   // z = 0 (a point a hair above the face would otherwise be outside the solid).
   solver_->set_point_forces(to_points(points, true), to_tensors(forces));
@@ -80,9 +81,9 @@ void PlateModel::advance(double dt) {
   solver_->advance();
 }
 
-void PlateModel::evaluate_top_surface(const std::vector<dem::Vec3>& points,
-                                      std::vector<dem::Vec3>& displacement,
-                                      std::vector<dem::Vec3>& velocity) const {
+void PlateModel::evaluate_top_surface(const std::vector<Vector>& points,
+                                      std::vector<Vector>& displacement,
+                                      std::vector<Vector>& velocity) const {
   const auto p = to_points(points, true);
   to_vectors(solver_->displacement_at(p), displacement);
   to_vectors(solver_->velocity_at(p), velocity);

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "dem/vec3.h"
 #include "fem/plate_parameters.h"
 #include "fem/ranks.h"
+#include <array>
 
 namespace softimpact::fem {
 
@@ -61,14 +61,14 @@ public:
   // Forces for the next advance(), replacing the previous ones. Each rank passes its own
   // points (possibly none); every force is counted exactly once, wherever it lies. Points are
   // projected onto the top face (z = 0); x, y outside the plate is an error.
-  void set_point_forces(const std::vector<dem::Vec3>& points, const std::vector<dem::Vec3>& forces);
+  using Vector = std::array<double, 3>; // x, y, z
+  void set_point_forces(const std::vector<Vector>& points, const std::vector<Vector>& forces);
   // One step of dt with the forces held constant. The method is the file's, or for 'auto'
   // explicit if dt <= critical_time_step() and Newmark otherwise; a change of dt restarts it.
   void advance(double dt);
   // Displacement and velocity of the top face at this rank's points (z is set to 0).
-  void evaluate_top_surface(const std::vector<dem::Vec3>& points,
-                            std::vector<dem::Vec3>& displacement,
-                            std::vector<dem::Vec3>& velocity) const;
+  void evaluate_top_surface(const std::vector<Vector>& points, std::vector<Vector>& displacement,
+                            std::vector<Vector>& velocity) const;
 
   // The top face as an interface mesh (plate_solver.h): its cell vertices along x and y, nodal
   // forces along z on its Q2 nodes (the same vector on every rank), and the nodes' motion.

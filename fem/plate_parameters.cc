@@ -4,8 +4,13 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
+#include <utility>
+#include <vector>
 
 #include "fem/laminate.h"
 #include "fem/library_messages.h"
@@ -22,177 +27,276 @@ std::string num(double v) {
   return s.str();
 }
 
-// Every entry carries its pattern: ParameterHandler then rejects an out-of-range value with a
-// message that names the entry, the value and the pattern.
+// One entry of a plate file bound to its field, so that each entry is named once: declared with
+// the field's default and its pattern (ParameterHandler then rejects an out-of-range value with
+// a message that names the entry, the value and the pattern), and read back into the field.
+struct Entry {
+  const char* section;
+  const char* name;
+  std::shared_ptr<const Patterns::PatternBase> pattern;
+  const char* documentation;
+  std::function<std::string(const PlateParameters&)> shown;
+  std::function<void(ParameterHandler&, PlateParameters&)> read;
+};
+
+template <class Field>
+Entry bound(const char* section, const char* name, Field field,
+            const Patterns::PatternBase& pattern, const char* documentation) {
+  using T = std::remove_reference_t<decltype(field(std::declval<PlateParameters&>()))>;
+  Entry e{section, name, pattern.clone(), documentation, nullptr, nullptr};
+  e.shown = [field](const PlateParameters& p) {
+    PlateParameters copy = p;
+    const T& v = field(copy);
+    if constexpr (std::is_same_v<T, double>)
+      return num(v);
+    else if constexpr (std::is_same_v<T, bool>)
+      return std::string(v ? "true" : "false");
+    else if constexpr (std::is_same_v<T, std::string>)
+      return v;
+    else
+      return std::to_string(v);
+  };
+  e.read = [field, name](ParameterHandler& prm, PlateParameters& p) {
+    if constexpr (std::is_same_v<T, double>)
+      field(p) = prm.get_double(name);
+    else if constexpr (std::is_same_v<T, bool>)
+      field(p) = prm.get_bool(name);
+    else if constexpr (std::is_same_v<T, std::string>)
+      field(p) = prm.get(name);
+    else
+      field(p) = static_cast<T>(prm.get_integer(name));
+  };
+  return e;
+}
+
+// An entry that names one of an enum's values, each with its name.
+template <class Field, class Value>
+Entry choice(const char* section, const char* name, Field field,
+             std::vector<std::pair<std::string, Value>> names, const char* documentation) {
+  std::string allowed;
+  for (const auto& [n, v] : names)
+    allowed += (allowed.empty() ? "" : "|") + n;
+  Entry e{section, name, Patterns::Selection(allowed).clone(), documentation, nullptr, nullptr};
+  e.shown = [field, names](const PlateParameters& p) {
+    PlateParameters copy = p;
+    for (const auto& [n, v] : names)
+      if (field(copy) == v)
+        return n;
+    return names.front().first;
+  };
+  e.read = [field, names, name](ParameterHandler& prm, PlateParameters& p) {
+    const std::string given = prm.get(name);
+    for (const auto& [n, v] : names)
+      if (given == n)
+        field(p) = v;
+  };
+  return e;
+}
+
+const Patterns::Double positive(1e-300);
+
+std::vector<Entry> geometry_and_material() {
+  const char* g = "Geometry";
+  const char* m = "Material";
+  const Patterns::Double poisson(-0.999, 0.999);
+  return {
+      bound(
+          g, "Length x", [](PlateParameters& p) -> double& { return p.length_x; }, positive,
+          "Plate length along x [m]"),
+      bound(
+          g, "Length y", [](PlateParameters& p) -> double& { return p.length_y; }, positive,
+          "Plate length along y [m]"),
+      bound(
+          g, "Thickness", [](PlateParameters& p) -> double& { return p.thickness; }, positive,
+          "Thickness [m]; top face at z = 0"),
+      choice(
+          m, "Type", [](PlateParameters& p) -> MaterialType& { return p.material; },
+          std::vector<std::pair<std::string, MaterialType>>{
+              {"isotropic", MaterialType::isotropic}, {"orthotropic", MaterialType::orthotropic}},
+          "isotropic: Young modulus/Poisson ratio/Density; orthotropic: ply constants "
+          "and Layup"),
+      bound(
+          m, "Young modulus", [](PlateParameters& p) -> double& { return p.young; }, positive,
+          "[Pa]"),
+      bound(
+          m, "Poisson ratio", [](PlateParameters& p) -> double& { return p.poisson; },
+          Patterns::Double(-0.999, 0.499), "[-]"),
+      bound(
+          m, "Density", [](PlateParameters& p) -> double& { return p.density_isotropic; }, positive,
+          "[kg/m^3] (isotropic)"),
+      bound(
+          m, "E11", [](PlateParameters& p) -> double& { return p.E11; }, positive,
+          "Ply modulus along the fibre [Pa]"),
+      bound(
+          m, "E22", [](PlateParameters& p) -> double& { return p.E22; }, positive,
+          "Ply in-plane transverse modulus [Pa]"),
+      bound(
+          m, "E33", [](PlateParameters& p) -> double& { return p.E33; }, positive,
+          "Ply through-thickness modulus [Pa]"),
+      bound(
+          m, "G12", [](PlateParameters& p) -> double& { return p.G12; }, positive, "[Pa]"),
+      bound(
+          m, "G13", [](PlateParameters& p) -> double& { return p.G13; }, positive, "[Pa]"),
+      bound(
+          m, "G23", [](PlateParameters& p) -> double& { return p.G23; }, positive, "[Pa]"),
+      bound(
+          m, "nu12", [](PlateParameters& p) -> double& { return p.nu12; }, poisson, "[-]"),
+      bound(
+          m, "nu13", [](PlateParameters& p) -> double& { return p.nu13; }, poisson, "[-]"),
+      bound(
+          m, "nu23", [](PlateParameters& p) -> double& { return p.nu23; }, poisson, "[-]"),
+      bound(
+          m, "Ply density", [](PlateParameters& p) -> double& { return p.density_ply; }, positive,
+          "[kg/m^3]"),
+      bound(
+          m, "Layup", [](PlateParameters& p) -> std::string& { return p.layup; },
+          Patterns::Anything(),
+          "Angles in degrees from the top ply down, e.g. [45/0/-45/90]_2s; equal ply "
+          "thicknesses"),
+  };
+}
+
+std::vector<Entry> mesh_and_support() {
+  const char* m = "Mesh";
+  const char* s = "Support";
+  return {
+      bound(
+          m, "Cells x", [](PlateParameters& p) -> unsigned int& { return p.cells_x; },
+          Patterns::Integer(1, 400),
+          "Q2 hexahedra along x (across the window for the clamped-window support; "
+          "the rims get cells of about the same width)"),
+      bound(
+          m, "Cells y", [](PlateParameters& p) -> unsigned int& { return p.cells_y; },
+          Patterns::Integer(1, 400), "Q2 hexahedra along y (across the window, as for x)"),
+      bound(
+          m, "Layers per ply group",
+          [](PlateParameters& p) -> unsigned int& { return p.layers_per_group; },
+          Patterns::Integer(1, 20),
+          "Element layers per group of consecutive equal-angle plies (orthotropic)"),
+      bound(
+          m, "Layers", [](PlateParameters& p) -> unsigned int& { return p.layers_isotropic; },
+          Patterns::Integer(1, 50), "Element layers through the thickness (isotropic)"),
+      bound(
+          m, "Element layers", [](PlateParameters& p) -> unsigned int& { return p.element_layers; },
+          Patterns::Integer(0, 50),
+          "Orthotropic: 0 = 'Layers per ply group' layers in every ply group; N > 0 = "
+          "N equal element layers through the thickness, each integrated ply by ply"),
+      choice(
+          s, "Type", [](PlateParameters& p) -> SupportType& { return p.support; },
+          std::vector<std::pair<std::string, SupportType>>{
+              {"clamped", SupportType::clamped},
+              {"simply supported", SupportType::simply_supported},
+              {"clamped window", SupportType::clamped_window}},
+          "clamped: side faces fixed; simply supported: side faces keep w = 0 and the "
+          "tangential displacement 0; clamped window: bottom face fixed outside a "
+          "centred window"),
+      bound(
+          s, "Window x", [](PlateParameters& p) -> double& { return p.window_x; }, positive,
+          "Window length along x [m]"),
+      bound(
+          s, "Window y", [](PlateParameters& p) -> double& { return p.window_y; }, positive,
+          "Window length along y [m]"),
+  };
+}
+
+std::vector<Entry> run_static_and_modal() {
+  return {
+      choice(
+          "Run", "Analysis", [](PlateParameters& p) -> AnalysisType& { return p.analysis; },
+          std::vector<std::pair<std::string, AnalysisType>>{{"static", AnalysisType::static_load},
+                                                            {"modal", AnalysisType::modal},
+                                                            {"transient", AnalysisType::transient}},
+          ""),
+      bound(
+          "Run", "Output directory",
+          [](PlateParameters& p) -> std::string& { return p.output_directory; },
+          Patterns::Anything(), ""),
+      bound(
+          "Run", "Output every", [](PlateParameters& p) -> unsigned int& { return p.output_every; },
+          Patterns::Integer(0), "Write VTU every N time steps (0: only the final state)"),
+      choice(
+          "Static load", "Type",
+          [](PlateParameters& p) -> StaticLoadType& { return p.static_load; },
+          std::vector<std::pair<std::string, StaticLoadType>>{
+              {"uniform", StaticLoadType::uniform},
+              {"sinusoidal", StaticLoadType::sinusoidal},
+              {"point", StaticLoadType::point}},
+          "uniform pressure q, sinusoidal q sin(pi x/a) sin(pi y/b), or a central "
+          "point force, all along -z on the top face"),
+      bound(
+          "Static load", "Magnitude",
+          [](PlateParameters& p) -> double& { return p.load_magnitude; }, Patterns::Double(),
+          "[Pa] or [N]"),
+      bound(
+          "Modal", "Number of modes", [](PlateParameters& p) -> unsigned int& { return p.n_modes; },
+          Patterns::Integer(1, 500), ""),
+      bound(
+          "Modal", "Frequency cut-off",
+          [](PlateParameters& p) -> double& { return p.frequency_cutoff; }, positive,
+          "[Hz] modal superposition keeps every mode below this"),
+  };
+}
+
+std::vector<Entry> transient() {
+  const char* t = "Transient";
+  return {
+      choice(
+          t, "Method", [](PlateParameters& p) -> TimeMethod& { return p.method; },
+          std::vector<std::pair<std::string, TimeMethod>>{
+              {"auto", TimeMethod::automatic},
+              {"explicit", TimeMethod::explicit_central_difference},
+              {"newmark", TimeMethod::newmark},
+              {"modal", TimeMethod::modal}},
+          ""),
+      bound(
+          t, "Time step", [](PlateParameters& p) -> double& { return p.time_step; },
+          Patterns::Double(0), "[s]; 0: 0.9 x the explicit critical step"),
+      bound(
+          t, "End time", [](PlateParameters& p) -> double& { return p.end_time; }, positive, "[s]"),
+      bound(
+          t, "Pulse force", [](PlateParameters& p) -> double& { return p.pulse_force; },
+          Patterns::Double(), "Peak of the Gaussian force at the top-face centre, along -z [N]"),
+      bound(
+          t, "Pulse centre", [](PlateParameters& p) -> double& { return p.pulse_centre; },
+          Patterns::Double(0), "[s]"),
+      bound(
+          t, "Pulse width", [](PlateParameters& p) -> double& { return p.pulse_width; }, positive,
+          "Standard deviation [s]"),
+      bound(
+          t, "Enforce critical step",
+          [](PlateParameters& p) -> bool& { return p.enforce_critical_step; }, Patterns::Bool(),
+          "Refuse explicit steps above the estimated critical step"),
+  };
+}
+
+// Every entry of a plate file, each bound once.
+const std::vector<Entry>& entries() {
+  static const std::vector<Entry> all = [] {
+    std::vector<Entry> e;
+    for (auto* section : {geometry_and_material, mesh_and_support, run_static_and_modal, transient})
+      for (Entry& x : section())
+        e.push_back(std::move(x));
+    return e;
+  }();
+  return all;
+}
+
 void declare(ParameterHandler& prm) {
   const PlateParameters d;
-  const auto positive = Patterns::Double(1e-300);
-  prm.enter_subsection("Geometry");
-  prm.declare_entry("Length x", num(d.length_x), positive, "Plate length along x [m]");
-  prm.declare_entry("Length y", num(d.length_y), positive, "Plate length along y [m]");
-  prm.declare_entry("Thickness", num(d.thickness), positive, "Thickness [m]; top face at z = 0");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Material");
-  prm.declare_entry("Type", "orthotropic", Patterns::Selection("isotropic|orthotropic"),
-                    "isotropic: Young modulus/Poisson ratio/Density; orthotropic: ply constants "
-                    "and Layup");
-  prm.declare_entry("Young modulus", num(d.young), positive, "[Pa]");
-  prm.declare_entry("Poisson ratio", num(d.poisson), Patterns::Double(-0.999, 0.499), "[-]");
-  prm.declare_entry("Density", num(d.density_isotropic), positive, "[kg/m^3] (isotropic)");
-  prm.declare_entry("E11", num(d.E11), positive, "Ply modulus along the fibre [Pa]");
-  prm.declare_entry("E22", num(d.E22), positive, "Ply in-plane transverse modulus [Pa]");
-  prm.declare_entry("E33", num(d.E33), positive, "Ply through-thickness modulus [Pa]");
-  prm.declare_entry("G12", num(d.G12), positive, "[Pa]");
-  prm.declare_entry("G13", num(d.G13), positive, "[Pa]");
-  prm.declare_entry("G23", num(d.G23), positive, "[Pa]");
-  prm.declare_entry("nu12", num(d.nu12), Patterns::Double(-0.999, 0.999), "[-]");
-  prm.declare_entry("nu13", num(d.nu13), Patterns::Double(-0.999, 0.999), "[-]");
-  prm.declare_entry("nu23", num(d.nu23), Patterns::Double(-0.999, 0.999), "[-]");
-  prm.declare_entry("Ply density", num(d.density_ply), positive, "[kg/m^3]");
-  prm.declare_entry("Layup", d.layup, Patterns::Anything(),
-                    "Angles in degrees from the top ply down, e.g. [45/0/-45/90]_2s; equal ply "
-                    "thicknesses");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Mesh");
-  prm.declare_entry("Cells x", std::to_string(d.cells_x), Patterns::Integer(1, 400),
-                    "Q2 hexahedra along x (across the window for the clamped-window support; "
-                    "the rims get cells of about the same width)");
-  prm.declare_entry("Cells y", std::to_string(d.cells_y), Patterns::Integer(1, 400),
-                    "Q2 hexahedra along y (across the window, as for x)");
-  prm.declare_entry("Layers per ply group", std::to_string(d.layers_per_group),
-                    Patterns::Integer(1, 20),
-                    "Element layers per group of consecutive equal-angle plies (orthotropic)");
-  prm.declare_entry("Layers", std::to_string(d.layers_isotropic), Patterns::Integer(1, 50),
-                    "Element layers through the thickness (isotropic)");
-  prm.declare_entry("Element layers", std::to_string(d.element_layers), Patterns::Integer(0, 50),
-                    "Orthotropic: 0 = 'Layers per ply group' layers in every ply group; N > 0 = "
-                    "N equal element layers through the thickness, each integrated ply by ply");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Support");
-  prm.declare_entry("Type", "clamped window",
-                    Patterns::Selection("clamped|simply supported|clamped window"),
-                    "clamped: side faces fixed; simply supported: side faces keep w = 0 and the "
-                    "tangential displacement 0; clamped window: bottom face fixed outside a "
-                    "centred window");
-  prm.declare_entry("Window x", num(d.window_x), positive, "Window length along x [m]");
-  prm.declare_entry("Window y", num(d.window_y), positive, "Window length along y [m]");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Run");
-  prm.declare_entry("Analysis", "static", Patterns::Selection("static|modal|transient"), "");
-  prm.declare_entry("Output directory", d.output_directory, Patterns::Anything(), "");
-  prm.declare_entry("Output every", std::to_string(d.output_every), Patterns::Integer(0),
-                    "Write VTU every N time steps (0: only the final state)");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Static load");
-  prm.declare_entry("Type", "uniform", Patterns::Selection("uniform|sinusoidal|point"),
-                    "uniform pressure q, sinusoidal q sin(pi x/a) sin(pi y/b), or a central "
-                    "point force, all along -z on the top face");
-  prm.declare_entry("Magnitude", num(d.load_magnitude), Patterns::Double(), "[Pa] or [N]");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Modal");
-  prm.declare_entry("Number of modes", std::to_string(d.n_modes), Patterns::Integer(1, 500), "");
-  prm.declare_entry("Frequency cut-off", num(d.frequency_cutoff), positive,
-                    "[Hz] modal superposition keeps every mode below this");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Transient");
-  prm.declare_entry("Method", "auto", Patterns::Selection("auto|explicit|newmark|modal"), "");
-  prm.declare_entry("Time step", num(d.time_step), Patterns::Double(0),
-                    "[s]; 0: 0.9 x the explicit critical step");
-  prm.declare_entry("End time", num(d.end_time), positive, "[s]");
-  prm.declare_entry("Pulse force", num(d.pulse_force), Patterns::Double(),
-                    "Peak of the Gaussian force at the top-face centre, along -z [N]");
-  prm.declare_entry("Pulse centre", num(d.pulse_centre), Patterns::Double(0), "[s]");
-  prm.declare_entry("Pulse width", num(d.pulse_width), positive, "Standard deviation [s]");
-  prm.declare_entry("Enforce critical step", "true", Patterns::Bool(),
-                    "Refuse explicit steps above the estimated critical step");
-  prm.leave_subsection();
+  for (const Entry& e : entries()) {
+    prm.enter_subsection(e.section);
+    prm.declare_entry(e.name, e.shown(d), *e.pattern, e.documentation);
+    prm.leave_subsection();
+  }
 }
 
 PlateParameters extract(ParameterHandler& prm) {
   PlateParameters p;
-  prm.enter_subsection("Geometry");
-  p.length_x = prm.get_double("Length x");
-  p.length_y = prm.get_double("Length y");
-  p.thickness = prm.get_double("Thickness");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Material");
-  p.material = prm.get("Type") == "isotropic" ? MaterialType::isotropic : MaterialType::orthotropic;
-  p.young = prm.get_double("Young modulus");
-  p.poisson = prm.get_double("Poisson ratio");
-  p.density_isotropic = prm.get_double("Density");
-  p.E11 = prm.get_double("E11");
-  p.E22 = prm.get_double("E22");
-  p.E33 = prm.get_double("E33");
-  p.G12 = prm.get_double("G12");
-  p.G13 = prm.get_double("G13");
-  p.G23 = prm.get_double("G23");
-  p.nu12 = prm.get_double("nu12");
-  p.nu13 = prm.get_double("nu13");
-  p.nu23 = prm.get_double("nu23");
-  p.density_ply = prm.get_double("Ply density");
-  p.layup = prm.get("Layup");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Mesh");
-  p.cells_x = prm.get_integer("Cells x");
-  p.cells_y = prm.get_integer("Cells y");
-  p.layers_per_group = prm.get_integer("Layers per ply group");
-  p.layers_isotropic = prm.get_integer("Layers");
-  p.element_layers = prm.get_integer("Element layers");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Support");
-  const std::string support = prm.get("Type");
-  p.support = support == "clamped"            ? SupportType::clamped
-              : support == "simply supported" ? SupportType::simply_supported
-                                              : SupportType::clamped_window;
-  p.window_x = prm.get_double("Window x");
-  p.window_y = prm.get_double("Window y");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Run");
-  const std::string analysis = prm.get("Analysis");
-  p.analysis = analysis == "static"  ? AnalysisType::static_load
-               : analysis == "modal" ? AnalysisType::modal
-                                     : AnalysisType::transient;
-  p.output_directory = prm.get("Output directory");
-  p.output_every = prm.get_integer("Output every");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Static load");
-  const std::string load = prm.get("Type");
-  p.static_load = load == "uniform"      ? StaticLoadType::uniform
-                  : load == "sinusoidal" ? StaticLoadType::sinusoidal
-                                         : StaticLoadType::point;
-  p.load_magnitude = prm.get_double("Magnitude");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Modal");
-  p.n_modes = prm.get_integer("Number of modes");
-  p.frequency_cutoff = prm.get_double("Frequency cut-off");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Transient");
-  const std::string method = prm.get("Method");
-  p.method = method == "explicit"  ? TimeMethod::explicit_central_difference
-             : method == "newmark" ? TimeMethod::newmark
-             : method == "modal"   ? TimeMethod::modal
-                                   : TimeMethod::automatic;
-  p.time_step = prm.get_double("Time step");
-  p.end_time = prm.get_double("End time");
-  p.pulse_force = prm.get_double("Pulse force");
-  p.pulse_centre = prm.get_double("Pulse centre");
-  p.pulse_width = prm.get_double("Pulse width");
-  p.enforce_critical_step = prm.get_bool("Enforce critical step");
-  prm.leave_subsection();
+  for (const Entry& e : entries()) {
+    prm.enter_subsection(e.section);
+    e.read(prm, p);
+    prm.leave_subsection();
+  }
   validate(p);
   return p;
 }

@@ -71,13 +71,31 @@ double milliseconds_since(std::chrono::steady_clock::time_point t0, unsigned int
 
 } // namespace
 
-PlateSolver::ProductTimes PlateSolver::time_stiffness_products(unsigned int repeats) {
+// Times K u with the assembled PETSc matrix, with deal.II's MatrixFree (sum factorisation,
+// QGauss(3), the cell's stiffness at its centre) and with the upper triangle in 3 x 3 blocks
+// that the stepping methods use (symmetric_block_matrix.h), over `repeats` products of the same
+// u; the largest difference of each to the first relative to its largest entry (the
+// matrix-free operator is the same when each cell holds one material and QGauss(3) is its
+// rule); and the time to make the upper copy.
+struct StiffnessProducts {
+  double sparse_ms, matrix_free_ms, difference;
+  double symmetric_ms, symmetric_difference, copy_ms; // the upper triangle in 3 x 3 blocks
+  static StiffnessProducts timed(PlateSolver& plate, unsigned int repeats);
+};
+
+StiffnessProducts StiffnessProducts::timed(PlateSolver& plate, unsigned int repeats) {
+  const auto& mapping_ = plate.mapping_;
+  const auto& dof_handler_ = plate.dof_handler_;
+  const auto& constraints_ = plate.constraints_;
+  const auto& owned_ = plate.owned_;
+  const auto& stiffness_ = plate.stiffness_;
+  const MPI_Comm comm_ = plate.comm_;
   MatrixFree<dim, double> mf;
   typename MatrixFree<dim, double>::AdditionalData data;
   data.tasks_parallel_scheme = MatrixFree<dim, double>::AdditionalData::none;
   data.mapping_update_flags = update_gradients | update_JxW_values;
   mf.reinit(mapping_, dof_handler_, constraints_, QGauss<1>(3), data);
-  const MatrixFreeStiffness op(mf, [this](double z) { return stiffness_at(z); });
+  const MatrixFreeStiffness op(mf, [&plate](double z) { return plate.stiffness_at(z); });
 
   // The same u on both sides, zero on the constrained dofs.
   Vector u(owned_, comm_), ku(owned_, comm_);
@@ -136,7 +154,7 @@ int main(int argc, char** argv) {
     if (repeats == 0)
       throw std::invalid_argument("REPEATS must be a whole number > 0");
     PlateSolver plate(p, MPI_COMM_WORLD);
-    const auto t = plate.time_stiffness_products(repeats);
+    const auto t = StiffnessProducts::timed(plate, repeats);
     if (process_rank() == 0)
       std::cout << plate.n_dofs() << " dofs, " << plate.n_cells() << " cells, " << repeats
                 << " products: sparse " << t.sparse_ms << " ms, matrix-free " << t.matrix_free_ms

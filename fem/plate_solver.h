@@ -138,19 +138,9 @@ public:
   // The modes below f_cut and the residual flexibility on the top face (plate_model.h).
   TopFaceModes top_face_modes(double f_cut);
 
-  // ---- the stiffness product: general sparse, matrix-free, upper triangle -----------------
-  // Times K u with the assembled PETSc matrix, with deal.II's MatrixFree (sum factorisation,
-  // QGauss(3), the cell's stiffness at its centre) and with the upper triangle in 3 x 3 blocks
-  // that the stepping methods use (symmetric_block_matrix.h), over `repeats` products of the
-  // same u; the largest difference of each to the first relative to its largest entry (the
-  // matrix-free operator is the same when each cell holds one material and QGauss(3) is its
-  // rule); and the time to make the upper copy. Defined in plate_products.cc, built with the
-  // benchmark only.
-  struct ProductTimes {
-    double sparse_ms, matrix_free_ms, difference;
-    double symmetric_ms, symmetric_difference, copy_ms; // the upper triangle in 3 x 3 blocks
-  };
-  ProductTimes time_stiffness_products(unsigned int repeats);
+  // The benchmark of the stiffness product (plate_products.cc, built with it only) reads the
+  // assembled operator.
+  friend struct StiffnessProducts;
 
   // ---- output -----------------------------------------------------------------------------
   // Writes dir/plate_NNNN.{vtu,pvtu} (displacement, velocity, applied load, stress) and

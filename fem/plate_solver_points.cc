@@ -40,7 +40,7 @@ Vector PlateSolver::assemble_point_forces(const std::vector<Point3>& points,
   if (points.size() != forces.size())
     throw std::invalid_argument("assemble_point_forces: points and forces differ in number");
   // enforce_unique_mapping: a point on a shared face/edge/vertex goes to one cell only, so its
-  // force is counted once (environment.md).
+  // force is counted once (docs/plate.md).
   Utilities::MPI::RemotePointEvaluation<dim, dim> rpe(1e-8, true);
   rpe.reinit(points, triangulation_, mapping_); // collective, also with no points
   require_all_found(rpe, points, comm_, "point force");

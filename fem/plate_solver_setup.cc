@@ -62,7 +62,7 @@ unsigned long degrees_of_freedom(const PlateParameters& p) {
 
 PlateSolver::PlateSolver(const PlateParameters& parameters, MPI_Comm communicator)
     : prm_(parameters), comm_(communicator), triangulation_(communicator),
-      // Q2 with full 3x3x3 Gauss does not lock on thin plates (environment.md); its nodes are
+      // Q2 with full 3x3x3 Gauss does not lock on thin plates (docs/plate.md); its nodes are
       // the Gauss-Lobatto points, so the Lobatto quadrature gives the diagonal mass.
       fe_(FE_Q<dim>(2), dim), dof_handler_(triangulation_) {
   validate(prm_);

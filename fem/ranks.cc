@@ -16,7 +16,7 @@ void ensure_mpi() {
   static char* args[] = {name, nullptr};
   static char** argv = args;
   // PETSc puts its own handlers on SIGINT and SIGTERM (an abort with a banner); the
-  // process's own (a clean stop, apps/stop_request.h) are put back.
+  // process's own (a clean stop, coupling/stop_request.h) are put back.
   struct sigaction interrupt {
   }, terminate{};
   sigaction(SIGINT, nullptr, &interrupt);

@@ -24,4 +24,4 @@ if ldd "$dir/bin/softimpact" | grep -E 'deal|petsc|libmpi'; then
 fi
 # Without the plate no library keeps its allocations to the end of the process (OpenMPI and PETSc
 # do), so a leak is an error too.
-ASAN_OPTIONS=detect_leaks=1 ctest --test-dir "$dir" -L "dem|coupling|apps" --output-on-failure -j2
+ASAN_OPTIONS=detect_leaks=1 ctest --test-dir "$dir" -L "dem|coupling|studies|apps|house" --output-on-failure -j2

@@ -19,21 +19,3 @@ target_compile_definitions(test_fuzz PRIVATE SOFTIMPACT_BIN="$<TARGET_FILE:softi
 add_dependencies(test_fuzz softimpact)
 # Its cost puts it first on a fresh clone (no timings yet), beside the other long tests.
 gtest_discover_tests(test_fuzz PROPERTIES LABELS apps TIMEOUT 1500 COST 400)
-
-# The statements' logic and the ensemble's statistics, on made-up measures.
-add_executable(test_statements test_statements.cc test_loading_phase.cc)
-target_link_libraries(test_statements softimpact_app GTest::gtest_main)
-softimpact_link_plate(test_statements)
-gtest_discover_tests(test_statements PROPERTIES LABELS apps)
-
-# Child processes from an argument vector, with hostile paths.
-add_executable(test_child_process test_child_process.cc)
-target_link_libraries(test_child_process softimpact_app GTest::gtest_main)
-softimpact_link_plate(test_child_process)
-gtest_discover_tests(test_child_process PROPERTIES LABELS apps)
-
-# The scene grammar: patterns, the .prm syntax and its refusals.
-add_executable(test_parameter_table test_parameter_table.cc)
-target_link_libraries(test_parameter_table softimpact_app GTest::gtest_main)
-softimpact_link_plate(test_parameter_table)
-gtest_discover_tests(test_parameter_table PROPERTIES LABELS apps)

@@ -242,7 +242,7 @@ TEST(Cli, ACubeCacheThatFailsItsChecksIsCompactedAgain) {
   std::vector<std::string> lines;
   for (std::string l; std::getline(in, l);)
     lines.push_back(l);
-  ASSERT_EQ(lines.size(), 2u + 729u); // header, column names, 9^3 grains
+  ASSERT_EQ(lines.size(), 5u + 729u); // format, key, sum, report, column names, 9^3 grains
   const std::string whole = bytes_of(cube), force = bytes_of(d + "/out/force.csv");
   auto join = [](const std::vector<std::string>& v) {
     std::string t;
@@ -252,12 +252,14 @@ TEST(Cli, ACubeCacheThatFailsItsChecksIsCompactedAgain) {
   };
   std::vector<std::string> moved = lines, unsummed = lines;
   const std::size_t comma = moved[100].find(',');
-  moved[100].insert(comma + 1, "1"); // the grain's x gains a leading digit
-  unsummed[0] = unsummed[0].substr(0, unsummed[0].rfind(" | sum "));
+  moved[100].insert(comma + 1, "1");    // the grain's x gains a leading digit
+  unsummed.erase(unsummed.begin() + 2); // the checksum's line
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"truncated", join({lines.begin(), lines.begin() + 400})},
       {"moved", join(moved)},
       {"header", "# garbage\n" + join({lines.begin() + 1, lines.end()})},
+      {"report", join({lines.begin(), lines.begin() + 3}) + "# report garbage\n" +
+                     join({lines.begin() + 4, lines.end()})},
       {"older", join(unsummed)}};
   for (const auto& [name, text] : cases) {
     write(cube, text);
@@ -546,6 +548,37 @@ std::vector<double> vtu_array(const std::string& path, const std::string& name) 
 
 } // namespace
 
+// A run's ParaView series (dir/impact.pvd): a frame per window, each file the pvd lists is
+// there, every frame holds every one of the bag's `grains`, and each window's load grid carries
+// the force history's window force (in N: the default coupled scene's force unit).
+static void expect_a_frame_per_window(const std::string& dir, std::size_t grains) {
+  const std::vector<std::string> frames = pvd_files(dir + "/impact.pvd");
+  std::ifstream force(dir + "/force.csv");
+  std::string line;
+  std::getline(force, line);
+  std::vector<double> window_force;
+  while (std::getline(force, line))
+    window_force.push_back(std::stod(line.substr(line.find(',') + 1)) * 10471.975511966);
+  int loads = 0;
+  for (const std::string& f : frames) {
+    ASSERT_TRUE(fs::exists(dir + "/" + f)) << f;
+    const std::vector<double> grid = vtu_array(dir + "/" + f, "force");
+    if (f.find("grains_") != std::string::npos) {
+      EXPECT_EQ(grid.size(), 3 * grains) << f; // a force vector per grain
+    }
+    if (f.find("load_") == std::string::npos)
+      continue;
+    const std::size_t k = std::stoul(f.substr(f.find("load_") + 5, 4));
+    ASSERT_LT(k, window_force.size());
+    double sum = 0;
+    for (double x : grid)
+      sum += x;
+    EXPECT_NEAR(sum, window_force[k], 1e-6 * window_force[k] + 1e-9) << f;
+    ++loads;
+  }
+  EXPECT_GE(loads, 3);
+}
+
 TEST(Cli, CoupledOverSeedsKeepsEachBagAndItsSerialRun) {
   NEEDS_THE_PLATE();
   // Two bags of the small scene: each seed's outputs in its own folder, one ensemble row per
@@ -605,32 +638,7 @@ TEST(Cli, CoupledOverSeedsKeepsEachBagAndItsSerialRun) {
     cells.push_back(c);
   ASSERT_GT(cells.size(), 9u) << line;
   EXPECT_NEAR(std::stod(cells[9]) * 10471.975511966 / rigid_peak["4"], 1.0, 2e-7) << line;
-  // Its ParaView series: a frame per window, each file the pvd lists is there, every frame
-  // holds every grain, and each window's load grid carries the force history's window force.
-  const std::vector<std::string> frames = pvd_files(d + "/alone/impact.pvd");
-  std::ifstream force(d + "/alone/force.csv");
-  std::getline(force, line);
-  std::vector<double> window_force;
-  while (std::getline(force, line))
-    window_force.push_back(std::stod(line.substr(line.find(',') + 1)) * 10471.975511966);
-  int loads = 0;
-  for (const std::string& f : frames) {
-    ASSERT_TRUE(fs::exists(d + "/alone/" + f)) << f;
-    const std::vector<double> grid = vtu_array(d + "/alone/" + f, "force");
-    if (f.find("grains_") != std::string::npos) {
-      EXPECT_EQ(grid.size(), 3 * std::stoul(cells[4])) << f; // a force vector per grain
-    }
-    if (f.find("load_") == std::string::npos)
-      continue;
-    const std::size_t k = std::stoul(f.substr(f.find("load_") + 5, 4));
-    ASSERT_LT(k, window_force.size());
-    double sum = 0;
-    for (double x : grid)
-      sum += x;
-    EXPECT_NEAR(sum, window_force[k], 1e-6 * window_force[k] + 1e-9) << f;
-    ++loads;
-  }
-  EXPECT_GE(loads, 3);
+  expect_a_frame_per_window(d + "/alone", std::stoul(cells[4]));
   // The plate's series names its meshes too; a scene can turn the series off.
   for (const std::string& f : pvd_files(d + "/out/seed4/plate/impact.pvd"))
     EXPECT_TRUE(fs::exists(d + "/out/seed4/plate/" + f)) << f;

@@ -1,7 +1,7 @@
 // A project of its own that finds the installed SoftImpact, implements a coupling::Target
 // (a floor at z = 0 made from the DEM core's wall law) and runs one grain's impact on it. The
 // rebound and the contact time are checked against the closed forms of a linear
-// spring-dashpot contact (oracles.md): rebound e v0, e = exp(-alpha pi / sqrt(1 - alpha^2)),
+// spring-dashpot contact (docs/oracles.md): rebound e v0, e = exp(-alpha pi / sqrt(1 - alpha^2)),
 // contact time pi / w_d.
 #include "coupling/impact_run.h"
 #include "coupling/target.h"
@@ -50,7 +50,8 @@ int main() {
   p.stop_after_release = 5.0;
   coupling::ImpactRun run(grain, floor, p, 1.0);
   const coupling::ImpactResult r = run.run();
-  const double rebound = dem::restitution(alpha) * v0, duration = dem::contact_duration(1, 1, alpha);
+  const double rebound = dem::restitution(alpha) * v0,
+               duration = dem::contact_duration(1, 1, alpha);
   std::printf("rebound %.6g (closed form %.6g), contact %.4g (closed form %.4g)\n",
               r.rebound_velocity, rebound, r.contact_time, duration);
   // Tolerances: 1e-3 of v0 for the rebound (the event corrections make it second order in dt),

@@ -1,8 +1,14 @@
 add_executable(test_coupling test_impact.cc test_run_state.cc test_interface_mesh.cc test_elastic_target.cc
-               test_modal_plate.cc test_model_ladder.cc)
+               test_modal_plate.cc test_model_ladder.cc test_loading_phase.cc)
 target_link_libraries(test_coupling PRIVATE softimpact_coupling GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(test_coupling PROPERTIES LABELS coupling)
+
+# The scene grammar: patterns, the .prm syntax and its refusals.
+add_executable(test_scene test_parameter_table.cc)
+target_link_libraries(test_scene softimpact_scene GTest::gtest_main)
+softimpact_link_plate(test_scene)
+gtest_discover_tests(test_scene PROPERTIES LABELS coupling)
 
 # The plate behind the exchange: needs MPI (the plate tests' main), 1 and 2 ranks.
 if(TARGET softimpact_fem)

@@ -1,5 +1,5 @@
 // A deformable target through the exchange, against closed forms and conservation laws
-// (oracles.md: the two-degree-of-freedom impact, the impulse and energy balances).
+// (docs/oracles.md: the two-degree-of-freedom impact, the impulse and energy balances).
 #include "coupling/elastic_target.h"
 #include "coupling/impact_run.h"
 #include "coupling/spring_mass.h"

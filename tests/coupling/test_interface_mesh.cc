@@ -1,6 +1,6 @@
 // The interface mesh against what its shape functions must do whatever the code: partition of
 // unity and linear reproduction (total force and moment of mapped point forces kept), and exact
-// interpolation of a biquadratic field (oracles.md, conservative mapping).
+// interpolation of a biquadratic field (docs/oracles.md, conservative mapping).
 #include "coupling/interface_mesh.h"
 
 #include <gtest/gtest.h>

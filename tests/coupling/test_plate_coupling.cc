@@ -1,6 +1,6 @@
 // The deal.II plate behind the exchange: the interface mesh is the plate's own top face (forces
 // mapped conservatively, motion interpolated consistently, on 1 and 2 ranks), and a grain on a
-// large thin plate meets the closed form of the infinite plate's point impedance (oracles.md).
+// large thin plate meets the closed form of the infinite plate's point impedance (docs/oracles.md).
 #include "coupling/elastic_target.h"
 #include "coupling/impact_run.h"
 #include "coupling/modal_plate.h"
@@ -404,11 +404,11 @@ TEST(PlateModal, CachedReductionIsReadBackExactlyAndAnEditedOneIsMadeAnew) {
   EXPECT_TRUE(same(coupling::obtain_reduction(pp, text, dir, note))); // replaced: read again
   EXPECT_NE(note.find("read"), std::string::npos) << note;
   {
-    // A size in the header edited to ask for 80 GB: refused before anything is allocated.
+    // A size in the body edited to ask for 80 GB: refused before anything is allocated.
     std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
     std::string line;
-    std::getline(f, line);
-    std::getline(f, line);
+    for (int header = 0; header < 3; ++header) // format, key, sum (dem/checked_file.h)
+      std::getline(f, line);
     const std::uint64_t nodes = 99999;
     f.seekp(f.tellg() + std::streamoff(2 * sizeof nodes));
     f.write(reinterpret_cast<const char*>(&nodes), sizeof nodes);

@@ -1,4 +1,4 @@
-// Contact laws against the closed forms of spec/oracles.md (linear spring-dashpot, contact
+// Contact laws against the closed forms of docs/oracles.md (linear spring-dashpot, contact
 // while the overlap is positive).
 #include "dem/contact_law.h"
 #include "dem/forces.h"
@@ -55,7 +55,7 @@ TEST(ContactLaw, SeriesStiffnessAndEquivalentMass) {
   EXPECT_DOUBLE_EQ(series_stiffness(1.0, 3.0), 0.75);
   EXPECT_DOUBLE_EQ(equivalent_mass(2.0, 6.0), 1.5);
   EXPECT_DOUBLE_EQ(damping_coefficient(0.5, 4.0, 1.0), 2.0);
-  EXPECT_NEAR(restitution(0.1), 0.7292, 1e-4); // oracles.md
+  EXPECT_NEAR(restitution(0.1), 0.7292, 1e-4); // docs/oracles.md
 }
 
 TEST(ContactLaw, PairForceUsesSeriesStiffness) {

@@ -537,7 +537,7 @@ TEST(WallContacts, SameForcesAsThePassOverAllGrains) {
 
 TEST(Conservation, EnergyErrorIsBoundedAndDoesNotDriftWithoutDamping) {
   // alpha = 0, no joints: kinetic + contact energy is conserved up to a bounded oscillating
-  // error of order (w dt)^2 (oracles.md). A dense gas in a box of six walls keeps colliding.
+  // error of order (w dt)^2 (docs/oracles.md). A dense gas in a box of six walls keeps colliding.
   DemSystem s = random_gas(250, 17, 0.05, 5);
   s.model.alpha = 0;
   const PlaneWall walls[6] = {{1, 0, 0, 0},    {-1, 0, 0, -17}, {0, 1, 0, 0},

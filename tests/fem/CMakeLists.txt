@@ -8,7 +8,7 @@ add_executable(fem_tests
   test_fem_dynamics.cc
   test_fem_command.cc
   test_fem_symmetric_block.cc)
-target_link_libraries(fem_tests softimpact_fem GTest::gtest)
+target_link_libraries(fem_tests softimpact_fem softimpact_dem GTest::gtest)
 target_include_directories(fem_tests PRIVATE ${CMAKE_SOURCE_DIR})
 deal_ii_setup_target(fem_tests)
 

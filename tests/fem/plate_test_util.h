@@ -1,4 +1,4 @@
-// Shared set-ups for the plate tests: the plates of oracles.md.
+// Shared set-ups for the plate tests: the plates of docs/oracles.md.
 #pragma once
 
 #include <cmath>
@@ -7,7 +7,7 @@
 
 namespace softimpact::fem::test {
 
-// Isotropic square plate a x a x h (aluminium 7075 constants of coupled-scene.md).
+// Isotropic square plate a x a x h (aluminium 7075 constants of docs/coupled_scene.md).
 inline PlateParameters isotropic_square(double a, double h, unsigned int cells, SupportType s) {
   PlateParameters p;
   p.length_x = p.length_y = a;
@@ -23,7 +23,7 @@ inline double flexural_rigidity(const PlateParameters& p) {
   return p.young * std::pow(p.thickness, 3) / (12.0 * (1.0 - p.poisson * p.poisson));
 }
 
-// The thick-laminate material of oracles.md: E1/E2 = 25, G12 = G13 = 0.5 E2, G23 = 0.2 E2,
+// The thick-laminate material of docs/oracles.md: E1/E2 = 25, G12 = G13 = 0.5 E2, G23 = 0.2 E2,
 // nu = 0.25, E2 = 1 GPa.
 inline PlateParameters pagano_laminate(double a_over_h, const char* layup, unsigned int cells) {
   PlateParameters p;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/io.h"
 #include "fem/plate_command.h"
 
 namespace fs = std::filesystem;
@@ -25,7 +26,7 @@ fs::path work_dir(const std::string& name) {
 int run_plate(const fs::path& prm) {
   std::string a0 = "softimpact", a1 = "plate", a2 = prm.string();
   std::vector<char*> argv = {a0.data(), a1.data(), a2.data(), nullptr};
-  return softimpact::fem::plate_command(3, argv.data());
+  return softimpact::fem::plate_command(3, argv.data(), softimpact::dem::write_text_atomically);
 }
 
 fs::path write_prm(const std::string& name, const std::string& body) {
@@ -107,7 +108,8 @@ TEST(Command, PrintsTheDocumentedDefaults) {
   std::string a0 = "softimpact", a1 = "plate", a2 = "--print-parameters";
   std::vector<char*> argv = {a0.data(), a1.data(), a2.data(), nullptr};
   testing::internal::CaptureStdout();
-  EXPECT_EQ(softimpact::fem::plate_command(3, argv.data()), 0);
+  EXPECT_EQ(softimpact::fem::plate_command(3, argv.data(), softimpact::dem::write_text_atomically),
+            0);
   const std::string out = testing::internal::GetCapturedStdout();
   if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0) {
     EXPECT_NE(out.find("[45/0/-45/90]_2s"), std::string::npos);

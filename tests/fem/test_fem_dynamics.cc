@@ -94,7 +94,7 @@ TEST(Dynamics, ExplicitIsStableBelowAndDivergesAboveTheCriticalStep) {
 TEST(Dynamics, ExplicitGuardRefusesAnUnstableStep) {
   PlateSolver plate(small_plate(), MPI_COMM_WORLD); // guard on by default
   const double dt_crit = plate.critical_time_step();
-  // Thickness-mode estimate of environment.md: about 0.41 h_z / c for Q2 + Lobatto.
+  // Thickness-mode estimate (docs/coupled_scene.md): about 0.41 h_z / c for Q2 + Lobatto.
   const double c = thickness_wave_speed(isotropic_stiffness(71.7e9, 0.33), 2810.0);
   std::printf("critical step %.4e s = %.3f h_z/c\n", dt_crit, dt_crit * c / 0.004);
   try {

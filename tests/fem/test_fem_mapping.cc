@@ -1,4 +1,4 @@
-// Conservative mapping (oracles.md): point forces to nodal loads keep total force and moment;
+// Conservative mapping (docs/oracles.md): point forces to nodal loads keep total force and moment;
 // fields the elements represent exactly are evaluated at arbitrary points without error.
 // Run on 1 and on 2 ranks.
 #include <gtest/gtest.h>
@@ -132,11 +132,11 @@ TEST(Mapping, PlateModelInterfaceCountsForcesOnceAndEvaluatesTheTopFace) {
   PlateParameters p = coupon_like();
   PlateModel model(p);
   const unsigned int rank = this_mpi_process(MPI_COMM_WORLD);
-  std::vector<softimpact::dem::Vec3> pts, forces;
+  std::vector<PlateModel::Vector> pts, forces;
   if (rank == 0) {
     // Mesh vertices shared by 4 cells; the second a hair above the face (contact overlap).
-    pts = {{0.075, 0.05, 0.0}, {0.05, 0.025, 2e-6}};
-    forces = {{0.0, 0.0, -100.0}, {1.0, 2.0, -50.0}};
+    pts = {{{0.075, 0.05, 0.0}}, {{0.05, 0.025, 2e-6}}};
+    forces = {{{0.0, 0.0, -100.0}}, {{1.0, 2.0, -50.0}}};
   }
   model.set_point_forces(pts, forces);
   const Tensor1 total = model.solver().total_force(model.solver().point_load());
@@ -146,18 +146,18 @@ TEST(Mapping, PlateModelInterfaceCountsForcesOnceAndEvaluatesTheTopFace) {
   for (int n = 0; n < 20; ++n)
     model.advance(dt);
   EXPECT_NE(model.method_used().find("explicit"), std::string::npos) << model.method_used();
-  std::vector<softimpact::dem::Vec3> u, v;
+  std::vector<PlateModel::Vector> u, v;
   model.evaluate_top_surface(pts, u, v);
   ASSERT_EQ(u.size(), pts.size());
   if (rank == 0) {
-    EXPECT_LT(u[0].z, 0.0); // pushed down
+    EXPECT_LT(u[0][2], 0.0); // pushed down
   }
   EXPECT_GT(model.work_received(), 0.0);
   // A point off the plate is refused on every rank (the check is collective).
-  std::vector<softimpact::dem::Vec3> off, push;
+  std::vector<PlateModel::Vector> off, push;
   if (rank == 0) {
-    off = {{0.2, 0.05, 0.0}};
-    push = {{0.0, 0.0, -1.0}};
+    off = {{{0.2, 0.05, 0.0}}};
+    push = {{{0.0, 0.0, -1.0}}};
   }
   EXPECT_THROW(model.set_point_forces(off, push), std::runtime_error);
   // Work in = energy stored, to the time-discretisation error of the explicit scheme.

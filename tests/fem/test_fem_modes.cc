@@ -1,4 +1,4 @@
-// Natural frequencies of simply supported plates (oracles.md).
+// Natural frequencies of simply supported plates (docs/oracles.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Static closed forms of oracles.md: Kirchhoff plates and the thick-laminate (FSDT) table.
+// Static closed forms of docs/oracles.md: Kirchhoff plates and the thick-laminate (FSDT) table.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -48,7 +48,7 @@ TEST(StaticPlate, ClampedUniformLoadMatchesKirchhoff) {
   EXPECT_NEAR(w / expected, 1.0, 0.01);
 }
 
-// Table of oracles.md (FSDT, Navier, sinusoidal load): the 3D solid sits above FSDT at small
+// Table of docs/oracles.md (FSDT, Navier, sinusoidal load): the 3D solid sits above FSDT at small
 // a/h (Pagano) and meets it in the thin limit.
 TEST(StaticPlate, ThickCrossPlyLaminatesFollowTheFsdtTable) {
   struct Row {

@@ -1,0 +1,305 @@
+#include "coupling/checkpoints.h"
+
+#include "coupling/stop_request.h"
+#include "coupling/usage_error.h"
+#include "dem/checked_file.h"
+#include "dem/io.h"
+#include "dem/state_stream.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <fcntl.h>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <sys/file.h>
+#include <unistd.h>
+
+namespace softimpact::coupling {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Version 3: the checked-file format (dem/checked_file.h).
+constexpr dem::FileFormat checkpoint_format{"checkpoint", 3};
+
+double seconds_now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// The body of a checkpoint file, or UsageError naming the file and its fault.
+std::string unchecked(const std::string& path, const std::string& key) {
+  const dem::CheckedBody file = dem::read_checked_file(path, checkpoint_format, key);
+  if (file.fault == dem::CheckedBody::Fault::unreadable)
+    throw UsageError("cannot read the checkpoint file '" + path + "'");
+  if (file.fault == dem::CheckedBody::Fault::key)
+    throw UsageError("the checkpoint file '" + path +
+                     "' belongs to another command than the one this folder resumes; remove its "
+                     "folder to start the command again");
+  if (!file.ok())
+    throw UsageError("the checkpoint file '" + path + "' " + file.why +
+                     "; remove its folder to start the command again");
+  return file.body;
+}
+
+struct StoredCommand {
+  std::string command, cwd;
+  Args args;
+};
+
+std::string command_body(const StoredCommand& c) {
+  dem::StateWriter w;
+  w.section("command");
+  w.put(c.command);
+  w.put(c.cwd);
+  w.put<std::uint64_t>(c.args.size());
+  for (const std::string& a : c.args)
+    w.put(a);
+  return w.bytes();
+}
+
+StoredCommand read_command(const std::string& path) {
+  const std::string body = unchecked(path, "command");
+  try {
+    dem::StateReader r(body);
+    r.section("command");
+    StoredCommand c;
+    r.get(c.command);
+    r.get(c.cwd);
+    const auto n = r.get<std::uint64_t>();
+    for (std::uint64_t k = 0; k < n; ++k) {
+      c.args.emplace_back();
+      r.get(c.args.back());
+    }
+    return c;
+  } catch (const dem::StateError& e) {
+    throw UsageError("the checkpoint file '" + path + "' does not read: " + e.what());
+  }
+}
+
+bool listed(const std::vector<std::string>& names, const std::string& a) {
+  return std::find(names.begin(), names.end(), a) != names.end();
+}
+
+} // namespace
+
+std::string checkpoint_folder(const std::string& out) {
+  std::string o = fs::path(out).lexically_normal().string(); // "out/." is "out/"
+  while (o.size() > 1 && o.back() == '/')
+    o.pop_back();
+  return o + ".checkpoint";
+}
+
+CheckpointPolicy checkpoint_policy(const std::string& v) {
+  CheckpointPolicy p;
+  const bool by_time = !v.empty() && v.back() == 's';
+  const std::string digits = by_time ? v.substr(0, v.size() - 1) : v;
+  const bool whole =
+      !digits.empty() && digits.size() <= 12 &&
+      std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; });
+  const long n = whole ? std::stol(digits) : 0;
+  if (n < 1)
+    throw UsageError("--checkpoint-every '" + v +
+                     "' is neither a number of steps (N) nor of wall seconds (Ns), N a whole "
+                     "number from 1");
+  if (by_time)
+    p.seconds = static_cast<double>(n);
+  else
+    p.steps = n;
+  return p;
+}
+
+CommandLine command_line(const std::string& command, const Args& given,
+                         const std::vector<std::string>& may_change_values,
+                         const std::vector<std::string>& may_change_flags) {
+  const auto at = std::find(given.begin(), given.end(), "--resume");
+  if (at == given.end())
+    return {given, false, ""};
+  if (at + 1 == given.end() || at[1].rfind("--", 0) == 0)
+    throw UsageError("--resume needs the output folder of the command to continue");
+  const std::string out = at[1];
+  Args changes;
+  for (std::size_t k = 0; k < given.size(); ++k) {
+    const std::string& a = given[k];
+    if (given.begin() + k == at) {
+      ++k;
+      continue;
+    }
+    if (listed(may_change_flags, a)) {
+      changes.push_back(a);
+    } else if (listed(may_change_values, a)) {
+      if (k + 1 == given.size())
+        throw UsageError("option " + a + " needs a value");
+      changes.push_back(a);
+      changes.push_back(given[++k]);
+    } else {
+      std::string allowed;
+      for (const auto* list : {&may_change_values, &may_change_flags})
+        for (const std::string& n : *list)
+          allowed += (allowed.empty() ? "" : ", ") + n;
+      throw UsageError("--resume continues the command as it was started: '" + a +
+                       "' cannot be given with it (allowed beside it: " + allowed + ")");
+    }
+  }
+  const std::string folder = checkpoint_folder(out);
+  if (!fs::is_regular_file(folder + "/command"))
+    throw UsageError("--resume " + out + ": there is no checkpoint to continue (no " + folder +
+                     "/command; a command saves one with --checkpoint-every)");
+  const StoredCommand c = read_command(folder + "/command");
+  if (c.command != command)
+    throw UsageError("--resume " + out + ": the checkpoint there is of `softimpact " + c.command +
+                     "`, not of `softimpact " + command + "`");
+  const std::string absolute = fs::absolute(folder).lexically_normal().string();
+  if (::chdir(c.cwd.c_str()) != 0)
+    throw UsageError("--resume " + out + ": the command was started in '" + c.cwd +
+                     "', which is no longer there");
+  // The stored arguments, less those the resumed call sets again.
+  Args args;
+  for (std::size_t k = 0; k < c.args.size(); ++k) {
+    const std::string& a = c.args[k];
+    const bool value = listed(may_change_values, a) && k + 1 < c.args.size();
+    if (listed(changes, a) && (value || listed(may_change_flags, a))) {
+      k += value ? 1 : 0;
+      continue;
+    }
+    args.push_back(a);
+  }
+  args.insert(args.end(), changes.begin(), changes.end());
+  return {args, true, absolute};
+}
+
+Checkpoints::Checkpoints(const CheckpointPolicy& policy, const std::string& command,
+                         const std::string& out, const CommandLine& line, const std::string& scene,
+                         const std::string& scene_copy, const std::string& scene_text)
+    : policy_(policy), command_(command), out_(out), folder_(checkpoint_folder(out)),
+      scene_copy_(scene_copy), scene_text_(scene_text), resumed_(line.resumed) {
+  if (resumed_) {
+    std::error_code ec;
+    if (!fs::equivalent(folder_, line.resumed_folder, ec))
+      throw UsageError("--resume: the checkpoint in " + line.resumed_folder +
+                       " was written for the output folder " + out);
+    lock();
+    command_file_ = unchecked(folder_ + "/command", "command");
+    key_ = dem::fnv1a_hex(command_file_);
+    // A save cut short leaves its temporary file.
+    for (const auto& e : fs::directory_iterator(folder_, ec))
+      if (e.path().filename().string().find(".tmp.") != std::string::npos)
+        fs::remove(e.path(), ec);
+    return;
+  }
+  if (!on()) {
+    if (fs::exists(folder_ + "/command"))
+      std::cerr << "warning: " << folder_ << " holds the checkpoint of an unfinished `softimpact "
+                << command << "`: `softimpact " << command << " --resume " << out
+                << "` would replace this command's result with that one's\n";
+    return;
+  }
+  if (fs::exists(folder_ + "/command"))
+    throw UsageError(folder_ + " holds the checkpoint of an unfinished `softimpact " + command +
+                     "`: continue it with `softimpact " + command + " --resume " + out +
+                     "`, or remove " + folder_ + " to start again");
+  if (fs::exists(folder_) && !fs::is_directory(folder_))
+    throw UsageError("the checkpoint folder " + folder_ + " is a file in the way");
+  std::error_code ec;
+  if (fs::exists(folder_)) { // a folder whose first save was cut short, unless one is under way
+    lock();
+    fs::remove_all(folder_, ec);
+    ::close(lock_fd_);
+    lock_fd_ = -1;
+  }
+  StoredCommand c{command, fs::current_path().string(), line.args};
+  if (!scene.empty())
+    for (std::string& a : c.args)
+      if (a == scene)
+        a = (fs::absolute(folder_) / scene_copy_).lexically_normal().string();
+  command_file_ = command_body(c);
+  key_ = dem::fnv1a_hex(command_file_);
+}
+
+Checkpoints::~Checkpoints() {
+  std::error_code ec;
+  if (on() && !resumed_ && fs::is_directory(folder_) && !fs::exists(folder_ + "/command"))
+    fs::remove_all(folder_, ec);
+  if (lock_fd_ >= 0)
+    ::close(lock_fd_);
+}
+
+void Checkpoints::lock() const {
+  std::error_code ec;
+  fs::create_directories(folder_, ec);
+  if (ec)
+    throw UsageError("cannot create the checkpoint folder " + folder_ + ": " + ec.message());
+  if (lock_fd_ < 0)
+    lock_fd_ = ::open((folder_ + "/lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_fd_ < 0 || ::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0)
+    throw UsageError(folder_ + " is in use by another softimpact process (or cannot be locked): "
+                               "wait for it to end, or stop it");
+}
+
+void Checkpoints::open() const {
+  if (!on())
+    return;
+  std::call_once(opened_, [&] {
+    if (resumed_)
+      return;
+    lock();
+    if (!scene_text_.empty())
+      dem::write_atomically(
+          folder_ + "/" + scene_copy_, [&](std::ostream& o) { o << scene_text_; }, true);
+    // Last: a folder with its command file is one that resumes.
+    dem::write_checked_file(folder_ + "/command", checkpoint_format, "command", command_file_,
+                            true);
+  });
+}
+
+void Checkpoints::save(const std::string& name, const std::string& bytes) const {
+  open();
+  dem::write_checked_file(path(name), checkpoint_format, key_, bytes, true);
+}
+
+bool Checkpoints::has(const std::string& name) const {
+  return resumed_ && fs::is_regular_file(path(name));
+}
+
+std::string Checkpoints::load(const std::string& name) const {
+  return unchecked(path(name), key_);
+}
+
+void Checkpoints::drop(const std::string& name) const {
+  std::error_code ec;
+  fs::remove(path(name), ec);
+}
+
+void Checkpoints::remove() const {
+  std::error_code ec;
+  if (on() || resumed_)
+    fs::remove_all(folder_, ec);
+}
+
+std::string Checkpoints::resume_hint() const {
+  return "softimpact " + command_ + " --resume " + out_;
+}
+
+void Checkpoints::stop_runs_if_asked() const {
+  if (const int signal = stop_signal())
+    throw Stopped(
+        signal, on() ? "; the runs' states are saved: continue with `" + resume_hint() + "`" : "");
+}
+
+SaveClock::SaveClock(const CheckpointPolicy& p) : p_(p), last_(seconds_now()) {}
+
+bool SaveClock::due(long step) {
+  bool due = p_.steps > 0 && step % p_.steps == 0;
+  if (p_.seconds > 0) {
+    const double now = seconds_now();
+    due = due || now - last_ >= p_.seconds;
+    if (due)
+      last_ = now;
+  }
+  return due;
+}
+
+} // namespace softimpact::coupling

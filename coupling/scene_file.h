@@ -1,0 +1,21 @@
+#pragma once
+// A scene file as one .prm text for the scene grammar (coupling/parameter_table.h): `include` lines
+// replaced by the files they name, and JSON turned into .prm, both with bounds (boost's JSON
+// reader recurses without one, and a file that includes itself would never end).
+#include <string>
+
+namespace softimpact::coupling {
+
+struct SceneText {
+  std::string text;  // .prm text
+  std::string label; // the file's name as messages give it
+};
+
+// A .prm file (the name must end in .prm or .json) with every `include` line replaced by the file
+// it names (relative to the working directory, as deal.II's ParameterHandler reads it), or a .json
+// file's tree as .prm text. Throws UsageError naming the file and what is allowed for: an include
+// cycle, includes nested past 8 levels, JSON nested past 32 levels, a JSON array, a JSON key or
+// value over several lines (it would smuggle lines into the scene), a directory.
+SceneText scene_text(const std::string& path);
+
+} // namespace softimpact::coupling

@@ -1,0 +1,120 @@
+#include "studies/rung_results.h"
+
+#include "coupling/loading_phase.h"
+#include "coupling/model_ladder.h"
+#include "coupling/pulse.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+namespace softimpact::studies {
+
+namespace fs = std::filesystem;
+using namespace coupling;
+
+std::vector<std::string> costliest_first() {
+  const std::vector<std::string>& r = coupling::ladder_rungs();
+  return {r.rbegin(), r.rend()};
+}
+
+std::string rung_folder(const std::string& rung) {
+  std::string f = rung;
+  std::replace(f.begin(), f.end(), ' ', '_');
+  return f;
+}
+
+namespace {
+
+// The first data row of a CSV file as column -> text.
+std::map<std::string, std::string> first_row(const std::string& path) {
+  std::ifstream in(path);
+  std::string header, row;
+  if (!std::getline(in, header) || !std::getline(in, row))
+    throw std::runtime_error("cannot read " + path);
+  std::map<std::string, std::string> out;
+  std::istringstream h(header), r(row);
+  for (std::string key, value; std::getline(h, key, ',') && std::getline(r, value, ',');)
+    out[key] = value;
+  return out;
+}
+
+// The column named `name` of every data row; a missing file, column or number, or no row at
+// all, is an error naming the file.
+std::vector<double> column(const std::string& path, const std::string& name) {
+  std::ifstream in(path);
+  std::string line;
+  if (!std::getline(in, line))
+    throw std::runtime_error("coupled: cannot read " + path);
+  std::istringstream h(line);
+  std::size_t c = 0;
+  for (std::string key; std::getline(h, key, ','); ++c)
+    if (key == name)
+      break;
+  std::vector<double> out;
+  for (long row = 2; std::getline(in, line); ++row) {
+    std::istringstream r(line);
+    std::string cell;
+    for (std::size_t k = 0; k <= c; ++k)
+      if (!std::getline(r, cell, ','))
+        throw std::runtime_error("coupled: " + path + " line " + std::to_string(row) +
+                                 " has no column '" + name + "'");
+    try {
+      out.push_back(std::stod(cell));
+    } catch (const std::exception&) {
+      throw std::runtime_error("coupled: " + path + " line " + std::to_string(row) + ": '" + cell +
+                               "' is not a number");
+    }
+  }
+  if (out.empty())
+    throw std::runtime_error("coupled: " + path + " has no rows");
+  return out;
+}
+
+} // namespace
+
+RungResult read_rung(const std::string& dir, const std::string& rung, const PhysicalScales& u) {
+  RungResult r;
+  r.rung = rung;
+  const auto row = first_row(dir + "/summary.csv");
+  auto s = [&](const std::string& key) {
+    const auto it = row.find(key);
+    try {
+      if (it != row.end())
+        return std::stod(it->second);
+    } catch (const std::exception&) {
+    }
+    throw std::runtime_error("coupled: " + dir + "/summary.csv has no number '" + key + "'");
+  };
+  r.peak = s("peak_force");
+  r.impulse = s("impulse");
+  r.peak_n = r.peak * u.force();
+  r.t_max_ms = s("t_max") * u.time() * 1e3;
+  r.impulse_ns = r.impulse * u.force() * u.time();
+  r.steps = static_cast<long>(s("steps"));
+  r.wall = s("wall_seconds");
+  // The pulse: the span of the windows above 2 % of the peak (window ends in force.csv).
+  r.t = column(dir + "/force.csv", "t");
+  r.force = column(dir + "/force.csv", "F");
+  const double window = r.t.size() > 1 ? r.t[1] - r.t[0] : r.t.empty() ? 0.0 : r.t[0];
+  r.pulse_ms = pulse_of(r.t, r.force, r.peak, window).span() * u.time() * 1e3;
+  if (fs::exists(dir + "/target.csv"))
+    r.dofs = static_cast<unsigned long>(column(dir + "/target.csv", "degrees_of_freedom").front());
+  if (fs::exists(dir + "/deflection.csv")) {
+    const std::vector<double> w = column(dir + "/deflection.csv", "w_m");
+    for (double x : w)
+      r.deflection_mm = std::max(r.deflection_mm, x * 1e3);
+    r.deflection = window_means(column(dir + "/deflection.csv", "t"), w, r.t, window);
+  }
+  const auto total = column(dir + "/energy.csv", "total");
+  const double incident = s("E_incident");
+  for (double e : total)
+    r.ledger = std::max(r.ledger, std::abs(e - total.front()) / incident);
+  return r;
+}
+
+} // namespace softimpact::studies
