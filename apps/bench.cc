@@ -58,6 +58,7 @@ ThroughputBench bench_options(const Args& args) {
 } // namespace
 
 int bench_command(const Args& args) {
+  one_rank_only("bench");
   std::cout << studies::run_throughput_bench(bench_options(args));
   return 0;
 }

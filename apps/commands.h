@@ -49,6 +49,10 @@ private:
 // --seeds S1,S2,..: bag seeds, each a whole number >= 0, none twice; {fallback} without it.
 std::vector<int> distinct_seeds(const Options& o, int fallback);
 
+// Refuses, before any work, a command that mpirun started on several ranks where every rank
+// would write the same output folder; `what` names it ("build", "run with Target/Type = ...").
+void one_rank_only(const std::string& what);
+
 // --checkpoint-every N or Ns; off without it.
 CheckpointPolicy checkpoint_policy(const Options& o);
 

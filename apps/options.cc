@@ -1,4 +1,5 @@
 #include "apps/commands.h"
+#include "coupling/job_ranks.h"
 
 #include <algorithm>
 #include <cmath>
@@ -136,6 +137,15 @@ void check_fits_here(const Options& o, const std::vector<RunDemand>& runs, int j
   const double hours = o.get_double("--max-hours", 48, 1e-6, 1e6);
   if (!o.has("--no-limits"))
     check_fits(runs, jobs, machine_limits(out, hours));
+}
+
+void one_rank_only(const std::string& what) {
+  const int ranks = coupling::launched_ranks();
+  if (ranks > 1)
+    throw UsageError(what + " under mpirun on " + std::to_string(ranks) +
+                     " ranks: each rank would write the same output (allowed: one rank; "
+                     "mpirun spreads the plate's dofs of a run with Target/Type = plate, modal "
+                     "plate or auto, and the bags of paper --seeds and coupled --seeds)");
 }
 
 } // namespace softimpact::app

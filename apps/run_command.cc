@@ -43,6 +43,7 @@ void check_scene_files(const Scene& s) {
 } // namespace
 
 int build_command(const Args& args) {
+  one_rank_only("build");
   const Options o(args, {"--out", "--cache-dir", "--threads", "--max-hours"}, {"--no-limits"}, 1);
   Scene s = scene_from(o);
   if (o.has("--cache-dir"))
@@ -107,6 +108,8 @@ int run_command(const Args& given) {
   // Another bag of the same scene (its grains' radii and the cube's jitter).
   s.grains.seed = static_cast<std::uint64_t>(
       o.get_whole("--seed", static_cast<long>(s.grains.seed), 0, std::numeric_limits<int>::max()));
+  if (!coupling::needs_plate(s.target.type))
+    one_rank_only("run with Target/Type = " + coupling::name_of(s.target.type));
   const std::string dir = o.get("--out", s.output_directory);
   check_output_directory(dir, o.has("--out") ? "--out" : "Run/Output directory");
   check_scene_files(s);
@@ -142,6 +145,7 @@ int run_command(const Args& given) {
   if (!writer) {
     std::cout.setstate(std::ios::failbit);
     run_impact(s, bag, stage, RunFiles{false, false, "", false, s.snapshots, false}, "impact");
+    std::cout.clear(); // silenced on purpose: not a failed write
     return 0;
   }
   SummaryRow row{0,

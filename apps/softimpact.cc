@@ -83,6 +83,32 @@ const char* usage =
     "DIR.checkpoint; after a kill or a stop (SIGINT, SIGTERM save it too), `softimpact run\n"
     "--resume DIR` (paper, coupled) continues to the same results, bit for bit.\n";
 
+// The command named `cmd`, run on its arguments; its exit code.
+int dispatch(const std::string& cmd, const softimpact::app::Args& args) {
+  using namespace softimpact::app;
+  if (cmd == "paper")
+    return paper_command(args);
+  if (cmd == "coupled")
+    return coupled_command(args);
+  if (cmd == "run")
+    return run_command(args);
+  if (cmd == "build")
+    return build_command(args);
+  if (cmd == "sweep")
+    return sweep_command(args);
+  if (cmd == "bench")
+    return bench_command(args);
+  if (cmd == "parameters") {
+    Options(args, {}, {}, 0);
+    std::cout << documented_parameters();
+    return 0;
+  }
+  std::cerr << "softimpact: unknown command '" << cmd
+            << "' (allowed: paper, run, coupled, build, sweep, bench, parameters, plate)\n"
+            << usage;
+  return 2;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -106,27 +132,14 @@ int main(int argc, char** argv) {
   catch_stop_signals();
   stop_with_parent();
   try {
-    if (cmd == "paper")
-      return paper_command(args);
-    if (cmd == "coupled")
-      return coupled_command(args);
-    if (cmd == "run")
-      return run_command(args);
-    if (cmd == "build")
-      return build_command(args);
-    if (cmd == "sweep")
-      return sweep_command(args);
-    if (cmd == "bench")
-      return bench_command(args);
-    if (cmd == "parameters") {
-      Options(args, {}, {}, 0);
-      std::cout << documented_parameters();
-      return 0;
+    const int code = dispatch(cmd, args);
+    // What a command printed is part of its result: a failed write to standard output (a full
+    // disk, a closed pipe) is an error, not a quiet exit 0.
+    if (code == 0 && !(std::cout << std::flush)) {
+      std::cerr << "softimpact " << cmd << ": cannot write to standard output\n";
+      return 1;
     }
-    std::cerr << "softimpact: unknown command '" << cmd
-              << "' (allowed: paper, run, coupled, build, sweep, bench, parameters, plate)\n"
-              << usage;
-    return 2;
+    return code;
   } catch (const Stopped& e) {
     std::cerr << "\nsoftimpact " << cmd << ": " << e.what() << "\n";
     return 128 + e.signal;

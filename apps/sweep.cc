@@ -74,6 +74,7 @@ void write_sweep(const std::string& path, int test, const std::vector<Point>& pt
 } // namespace
 
 int sweep_command(const Args& args) {
+  one_rank_only("sweep");
   const Options o(args, {"--out", "--test", "--dt", "--cache-dir", "--threads", "--jobs"}, {}, 0);
   if (!o.has("--out"))
     throw UsageError("--out DIR is required");

@@ -52,6 +52,10 @@ dem::CompactedCube obtain_cube(const Scene& s, double largest_radius, bool verbo
     }
     std::cerr << "warning: the cache file " << path << " " << why
               << ": compacting the cube again to replace it\n";
+    // What stands at the entry's name is the cache's, whatever it is (a folder, a link, a FIFO):
+    // it goes, so that the new cube can take its place.
+    std::error_code gone;
+    fs::remove_all(path, gone);
   }
   // Each message in one write: cubes may compact side by side (fill_cube_cache).
   if (verbose)

@@ -206,7 +206,7 @@ Checkpoints::Checkpoints(const CheckpointPolicy& policy, const std::string& comm
   std::error_code ec;
   if (fs::exists(folder_)) { // a folder whose first save was cut short, unless one is under way
     lock();
-    fs::remove_all(folder_, ec);
+    remove_own_entries(false);
     ::close(lock_fd_);
     lock_fd_ = -1;
   }
@@ -220,9 +220,8 @@ Checkpoints::Checkpoints(const CheckpointPolicy& policy, const std::string& comm
 }
 
 Checkpoints::~Checkpoints() {
-  std::error_code ec;
   if (on() && !resumed_ && fs::is_directory(folder_) && !fs::exists(folder_ + "/command"))
-    fs::remove_all(folder_, ec);
+    remove_own_entries(true);
   if (lock_fd_ >= 0)
     ::close(lock_fd_);
 }
@@ -274,9 +273,31 @@ void Checkpoints::drop(const std::string& name) const {
 }
 
 void Checkpoints::remove() const {
-  std::error_code ec;
   if (on() || resumed_)
-    fs::remove_all(folder_, ec);
+    remove_own_entries(true);
+}
+
+bool Checkpoints::own_entry(const std::string& name) const {
+  const std::string base = name.substr(0, name.find(".tmp.")); // an atomic write's temporary
+  auto ends_in = [&](const std::string& tail) {
+    return base.size() > tail.size() &&
+           base.compare(base.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  return base == "command" || base == "lock" || base == "runs" ||
+         (!scene_copy_.empty() && base == scene_copy_) || ends_in(".state") || ends_in(".done") ||
+         ends_in(".vtk");
+}
+
+void Checkpoints::remove_own_entries(bool say_what_stays) const {
+  std::error_code ec;
+  std::vector<fs::path> own;
+  for (const auto& e : fs::directory_iterator(folder_, ec))
+    if (own_entry(e.path().filename().string()))
+      own.push_back(e.path());
+  for (const fs::path& p : own)
+    fs::remove_all(p, ec);
+  if (!fs::remove(folder_, ec) && fs::exists(folder_) && say_what_stays)
+    std::cerr << "note: kept " << folder_ << ": it holds files softimpact did not write\n";
 }
 
 std::string Checkpoints::resume_hint() const {

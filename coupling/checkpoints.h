@@ -91,6 +91,11 @@ public:
 private:
   // The folder's lock, held to the end of the process: one command at a time uses it.
   void lock() const;
+  // Whether an entry of the folder is one softimpact writes (the command file, the lock, the
+  // scene's copy, runs' states, finished runs and frames, coupled's runs, their temporaries);
+  // anything else is the user's, which a removal keeps, and the folder with it.
+  bool own_entry(const std::string& name) const;
+  void remove_own_entries(bool say_what_stays) const;
   CheckpointPolicy policy_;
   std::string command_, out_, folder_, key_, command_file_, scene_copy_, scene_text_;
   bool resumed_ = false;

@@ -171,8 +171,15 @@ bool ParameterTable::flag(const std::string& name) const {
   return entry(name).value == "true";
 }
 
-void ParameterTable::parse(const std::string& text, const std::string& file) {
+void ParameterTable::parse(const std::string& text, const std::string& file,
+                           const std::vector<LineOrigin>& origins) {
   path_.clear();
+  auto scan = [&](const std::string& joined, int first) {
+    const bool known = first >= 1 && static_cast<std::size_t>(first) <= origins.size();
+    const LineOrigin o = known ? origins[first - 1] : LineOrigin{file, first, true};
+    quoted_ = o.quoted;
+    scan_line(joined, "Line <" + std::to_string(o.line) + "> of file <" + o.file + ">: ");
+  };
   std::istringstream in(text);
   std::string joined;
   int number = 0, first = 0;
@@ -187,44 +194,54 @@ void ParameterTable::parse(const std::string& text, const std::string& file) {
     const bool continued = !line.empty() && line.back() == '\\';
     joined += continued ? line.substr(0, line.size() - 1) : line;
     if (!continued) {
-      scan_line(joined, first, file);
+      scan(joined, first);
       joined.clear();
     }
   }
   if (!joined.empty())
-    scan_line(joined, first, file);
+    scan(joined, first);
   if (!path_.empty())
     throw ParameterError("file <" + file + ">: subsection " + path_.back() +
                          " is never closed (allowed: every 'subsection' closed by an 'end')");
 }
 
-void ParameterTable::scan_line(std::string line, int number, const std::string& file) {
+std::string ParameterTable::shown(const std::string& text) const {
+  if (!quoted_)
+    return "(a line of an included file, not quoted)";
+  constexpr std::size_t longest = 200;
+  std::string t = text.substr(0, longest);
+  for (char& c : t)
+    if (!std::isprint(static_cast<unsigned char>(c)))
+      c = '?';
+  return "<" + t + (text.size() > longest ? "...>" : ">");
+}
+
+void ParameterTable::scan_line(std::string line, const std::string& where) {
   const std::string original = line;
-  const std::string where = "Line <" + std::to_string(number) + "> of file <" + file + ">: ";
   line = trimmed(line.substr(0, line.find('#')));
   if (line.empty())
     return;
   if (starts_with(line, "subsection ")) {
     const std::string name = trimmed(line.substr(11));
     if (!path_.empty())
-      throw ParameterError(where + "subsection " + name + " inside " + path_.back() +
+      throw ParameterError(where + "subsection " + shown(name) + " inside " + path_.back() +
                            " (allowed: one level of subsections)");
     if (!sections_.count(name))
-      throw ParameterError(where + "there is no subsection <" + name +
-                           "> (allowed: " + keys_of(sections_) + ")");
+      throw ParameterError(where + "there is no subsection " + shown(name) +
+                           " (allowed: " + keys_of(sections_) + ")");
     path_.push_back(name);
   } else if (starts_with(line, "end")) {
     if (!trimmed(line.substr(3)).empty())
-      throw ParameterError(where + "<" + original +
-                           "> has text after 'end' (allowed: 'end' alone on its line)");
+      throw ParameterError(where + shown(original) +
+                           " has text after 'end' (allowed: 'end' alone on its line)");
     if (path_.empty())
       throw ParameterError(where + "'end' with no subsection to leave here");
     path_.pop_back();
   } else if (starts_with(line, "set ")) {
     set_entry(line.substr(4), where);
   } else {
-    throw ParameterError(where + "the line <" + original +
-                         "> could not be parsed (allowed: 'subsection NAME', "
+    throw ParameterError(where + "the line " + shown(original) +
+                         " could not be parsed (allowed: 'subsection NAME', "
                          "'set NAME = VALUE', 'end', 'include FILE' or a # comment)");
   }
 }
@@ -232,21 +249,21 @@ void ParameterTable::scan_line(std::string line, int number, const std::string& 
 void ParameterTable::set_entry(const std::string& statement, const std::string& where) {
   const std::size_t eq = statement.find('=');
   if (eq == std::string::npos)
-    throw ParameterError(where + "<set " + statement +
-                         "> has no '=' (allowed: 'set NAME = VALUE')");
+    throw ParameterError(where + shown("set " + statement) +
+                         " has no '=' (allowed: 'set NAME = VALUE')");
   const std::string name = trimmed(statement.substr(0, eq));
   const std::string value = trimmed(statement.substr(eq + 1));
   if (path_.empty())
-    throw ParameterError(where + "entry <" + name + "> outside a subsection (allowed: " +
+    throw ParameterError(where + "entry " + shown(name) + " outside a subsection (allowed: " +
                          keys_of(sections_) + ", each entered with 'subsection NAME')");
   Section& section = sections_.at(path_.back());
   const auto e = section.find(name);
   if (e == section.end())
-    throw ParameterError(where + "no entry with name <" + name + "> was declared in " +
+    throw ParameterError(where + "no entry with name " + shown(name) + " was declared in " +
                          path_.back() + " (allowed: " + keys_of(section) + ")");
   if (!e->second.pattern.matches(value))
-    throw ParameterError(where + path_.back() + "/" + name + " = <" + value +
-                         "> is not allowed (allowed: " + e->second.pattern.description() + ")");
+    throw ParameterError(where + path_.back() + "/" + name + " = " + shown(value) +
+                         " is not allowed (allowed: " + e->second.pattern.description() + ")");
   e->second.value = value;
 }
 

@@ -34,6 +34,14 @@ struct ParameterError : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+// Where a line of the text came from: its file and line, and whether messages may quote it (a
+// line of the user's own scene; never one of a file the scene only names).
+struct LineOrigin {
+  std::string file;
+  int line = 0;
+  bool quoted = true;
+};
+
 class ParameterTable {
 public:
   // Entries are declared inside a section (the scene has one level of them).
@@ -42,8 +50,10 @@ public:
   void declare(const std::string& name, const std::string& default_value, const Pattern& pattern,
                const std::string& documentation);
 
-  // Reads .prm text; every value set must match its entry's pattern. Throws ParameterError.
-  void parse(const std::string& text, const std::string& file);
+  // Reads .prm text; every value set must match its entry's pattern. Throws ParameterError,
+  // naming the line by its origin (origins[k] for line k + 1; none: line k + 1 of `file`).
+  void parse(const std::string& text, const std::string& file,
+             const std::vector<LineOrigin>& origins = {});
 
   // The entry's value in the entered section: as set, or its default.
   const std::string& text(const std::string& name) const;
@@ -61,8 +71,12 @@ private:
   };
   using Section = std::map<std::string, Entry>;
   const Entry& entry(const std::string& name) const;
-  void scan_line(std::string line, int number, const std::string& file);
+  void scan_line(std::string line, const std::string& where);
   void set_entry(const std::string& statement, const std::string& where);
+  // Text of the line in hand as messages show it: "<text>" (printable, cut short), or a
+  // note that it is not quoted.
+  std::string shown(const std::string& text) const;
+  bool quoted_ = true; // whether the line in hand may be quoted
   std::map<std::string, Section> sections_;
   std::vector<std::string> path_; // the sections entered, outermost first
 };

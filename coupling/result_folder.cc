@@ -19,15 +19,29 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Whether `name` is `base` + tag + the pid of a process that no longer runs.
-bool dead_commands_folder(const std::string& name, const std::string& base,
-                          const std::string& tag) {
-  const std::string prefix = base + tag;
+// The file a stage carries while it is one: the pid of the process that made it. A folder is
+// taken for a dead command's stage only with it, never by its name alone (a user's
+// `results.partial-77777/` stays).
+constexpr const char* stage_marker = ".softimpact-stage";
+
+std::string file_text(const fs::path& path) {
+  std::ifstream in(path);
+  std::string text;
+  std::getline(in, text);
+  return text;
+}
+
+// Whether `folder` is the stage of `out` that a process, now dead, made and recorded.
+bool dead_commands_stage(const fs::path& folder, const std::string& base) {
+  const std::string name = folder.filename().string(), prefix = base + ".partial-";
   if (name.rfind(prefix, 0) != 0)
     return false;
   const std::string digits = name.substr(prefix.size());
   if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos ||
       digits.size() > 9)
+    return false;
+  std::error_code ec;
+  if (!fs::is_regular_file(folder / stage_marker, ec) || file_text(folder / stage_marker) != digits)
     return false;
   const pid_t pid = static_cast<pid_t>(std::stol(digits));
   return ::kill(pid, 0) != 0 && errno == ESRCH;
@@ -37,11 +51,9 @@ void remove_dead_stages(const fs::path& out) {
   std::error_code ec;
   const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
   const std::string base = out.filename().string();
-  for (const auto& e : fs::directory_iterator(parent, ec)) {
-    const std::string name = e.path().filename().string();
-    if (dead_commands_folder(name, base, ".partial-") || dead_commands_folder(name, base, ".old-"))
+  for (const auto& e : fs::directory_iterator(parent, ec))
+    if (e.is_directory(ec) && !e.is_symlink(ec) && dead_commands_stage(e.path(), base))
       fs::remove_all(e.path(), ec);
-  }
 }
 
 bool replaceable(const fs::path& out) {
@@ -93,9 +105,18 @@ ResultFolder::ResultFolder(const std::string& out) {
     fs::create_directories(o.parent_path(), ec);
   remove_dead_stages(o);
   stage_ = out_ + ".partial-" + std::to_string(::getpid());
-  fs::remove_all(stage_, ec);
+  // A stage of this pid is an earlier process's that had the same pid; anything else of that
+  // name is the user's, and in the way.
+  if (fs::exists(stage_, ec)) {
+    if (!fs::is_regular_file(fs::path(stage_) / stage_marker, ec))
+      throw UsageError("'" + stage_ +
+                       "' is in the way of the output's stage and was not made by softimpact "
+                       "(allowed: move or remove it)");
+    fs::remove_all(stage_, ec);
+  }
   if (!fs::create_directory(stage_, ec))
     throw UsageError("cannot create the output directory '" + stage_ + "': " + ec.message());
+  dem::write_text_atomically(stage_ + "/" + stage_marker, std::to_string(::getpid()) + "\n");
   mark_as_result(stage_);
 }
 
@@ -107,6 +128,7 @@ ResultFolder::~ResultFolder() {
 
 void ResultFolder::commit() {
   std::error_code ec;
+  fs::remove(stage_ + "/" + stage_marker, ec); // a result now, no one's stage
   if (fs::exists(out_, ec)) {
     // One step: DIR is the old result or the new one at every instant.
     if (::renameat2(AT_FDCWD, stage_.c_str(), AT_FDCWD, out_.c_str(), RENAME_EXCHANGE) != 0)

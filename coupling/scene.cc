@@ -6,9 +6,11 @@
 
 #include "coupling/parameter_table.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <iterator>
 #include <limits>
 #include <sstream>
 #include <type_traits>
@@ -336,6 +338,18 @@ void cross_check(const Scene& s, const std::string& where) {
   const int set = (s.units.length > 0) + (s.units.mass > 0) + (s.units.stiffness > 0);
   if (set != 0 && set != 3)
     fail("Units: set all of Length, Mass and Stiffness (> 0) or none of them");
+  // Each entry in range can still give scales out of the range of doubles (a mass of 1e-320
+  // kg gives T_c = 0 and speeds of inf m/s): the scales the run uses must be finite and > 0.
+  const PhysicalScales& u = s.units;
+  const double scales[] = {u.time(), u.force(), u.energy(), u.velocity()};
+  if (set == 3 && !std::all_of(std::begin(scales), std::end(scales),
+                               [](double x) { return std::isfinite(x) && x > 0; })) {
+    std::ostringstream o;
+    o << "Units/Length = " << u.length << ", Mass = " << u.mass << ", Stiffness = " << u.stiffness
+      << " give T_c = " << u.time() << " s, K r = " << u.force() << " N, r / T_c = " << u.velocity()
+      << " m/s (allowed: units whose time, force, energy and speed scales are finite and > 0)";
+    fail(o.str());
+  }
   if (s.target.type != coupling::TargetType::rigid_plane && set != 3)
     fail("Target/Type = " + coupling::name_of(s.target.type) +
          " needs the physical units: set Units/Length, Mass and Stiffness (> 0)");
@@ -358,7 +372,7 @@ Scene read_scene(const std::string& path) {
   ParameterTable prm;
   declare(prm);
   try {
-    prm.parse(scene.text, scene.label);
+    prm.parse(scene.text, scene.label, scene.origins);
   } catch (const ParameterError& e) {
     throw UsageError("in parameter file '" + path + "': " + e.what() +
                      "\n(`softimpact parameters` lists every entry with its allowed values)");

@@ -5,6 +5,10 @@
 #include <boost/property_tree/json_parser.hpp>
 #include <boost/property_tree/ptree.hpp>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -25,19 +29,30 @@ std::string file_text(const std::string& path, const std::string& named_by) {
   std::error_code ec;
   if (fs::is_directory(path, ec))
     throw UsageError(named_by + "'" + path + "' is a directory (allowed: a .prm or .json file)");
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0)
+    throw UsageError(named_by + "cannot open the parameter file '" + path + "'");
+  struct stat st {};
   // A device or a pipe would be read without end (/dev/zero, /dev/stdin).
-  if (fs::exists(path, ec) && !fs::is_regular_file(path, ec))
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
     throw UsageError(named_by + "'" + path +
                      "' is not a regular file (allowed: a .prm or .json file)");
-  if (fs::exists(path, ec) && fs::file_size(path, ec) > largest_scene)
-    throw UsageError(named_by + "'" + path + "' has " + std::to_string(fs::file_size(path, ec)) +
-                     " bytes (allowed: a parameter file of at most 1 MiB)");
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw UsageError(named_by + "cannot open the parameter file '" + path + "'");
-  std::ostringstream o;
-  o << in.rdbuf();
-  return o.str();
+  }
+  std::string text;
+  char buffer[65536];
+  for (ssize_t n; (n = ::read(fd, buffer, sizeof buffer)) != 0;) {
+    // A file that errs when read (/proc/self/mem) is not read as empty.
+    if (n < 0 || text.size() + static_cast<std::size_t>(n) > largest_scene) {
+      ::close(fd);
+      throw UsageError(named_by + "'" + path + "' " +
+                       (n < 0 ? "cannot be read (allowed: a .prm or .json file)"
+                              : "has over 1 MiB (allowed: a parameter file of at most 1 MiB)"));
+    }
+    text.append(buffer, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  return text;
 }
 
 // The file named by an `include` line (deal.II's form: the word, then the file), or "".
@@ -52,7 +67,7 @@ std::string included_file(std::string line) {
   return b == std::string::npos ? "" : line.substr(b, e - b + 1);
 }
 
-void inline_includes(const std::string& path, std::vector<fs::path>& chain, std::string& out,
+void inline_includes(const std::string& path, std::vector<fs::path>& chain, SceneText& out,
                      int& included) {
   const std::string named_by =
       chain.empty() ? "" : "in parameter file '" + chain.back().string() + "': include ";
@@ -70,12 +85,16 @@ void inline_includes(const std::string& path, std::vector<fs::path>& chain, std:
     throw UsageError("parameter file '" + path + "': includes nested deeper than " +
                      std::to_string(include_depth) + " files (allowed: at most " +
                      std::to_string(include_depth) + ")");
+  const bool own = chain.empty(); // the scene file itself, whose lines messages may quote
   chain.push_back(me);
   std::istringstream in(text);
+  int number = 0;
   for (std::string line; std::getline(in, line);) {
+    ++number;
     const std::string inc = included_file(line);
     if (inc.empty()) {
-      out += line + '\n';
+      out.text += line + '\n';
+      out.origins.push_back({path, number, own});
     } else {
       inline_includes(inc, chain, out, included);
       ++included;
@@ -157,14 +176,14 @@ SceneText scene_text(const std::string& path) {
     }
     std::ostringstream prm;
     json_to_prm(path, tree, "", prm);
-    return {prm.str(), path + " (as .prm)"};
+    return {prm.str(), path + " (as .prm)", {}};
   }
   std::vector<fs::path> chain;
-  std::string text;
+  SceneText scene;
   int included = 0;
-  inline_includes(path, chain, text, included);
-  // deal.II's line numbers then count in the text with the included files in place.
-  return {text, included ? path + " (with its includes in place)" : path};
+  inline_includes(path, chain, scene, included);
+  scene.label = path;
+  return scene;
 }
 
 } // namespace softimpact::coupling

@@ -86,6 +86,12 @@ void Snapshots::finish(const coupling::LoadMap& map) {
     dem::write_atomically(frames_ + "/" + numbered("load", k),
                           [&](std::ostream& o) { map.write_grid_vtu(o, k, frame_); });
   namespace fs = std::filesystem;
+  // A frame whose write a kill cut short left its temporary (dem::write_atomically's name)
+  // beside the whole ones: the series takes whole frames only.
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(frames_, ec))
+    if (e.path().filename().string().find(".tmp.") != std::string::npos)
+      fs::remove(e.path(), ec);
   fs::remove(dir_ + "/impact.pvd");
   fs::remove_all(dir_ + "/vtk");
   if (owns_frames_)

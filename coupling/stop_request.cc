@@ -28,11 +28,25 @@ extern "C" void record_stop(int signal) {
   errno = interrupted;
 }
 
+// SIGHUP (the terminal closed) and SIGQUIT ask to stop as SIGTERM does: the state is saved and
+// the stage removed, rather than the process ending where it stands.
+const char* signal_name(int s) {
+  switch (s) {
+  case SIGINT:
+    return "SIGINT";
+  case SIGHUP:
+    return "SIGHUP";
+  case SIGQUIT:
+    return "SIGQUIT";
+  default:
+    return "SIGTERM";
+  }
+}
+
 } // namespace
 
 Stopped::Stopped(int s, const std::string& note, const std::string& kept)
-    : std::runtime_error(std::string("stopped by ") + (s == SIGINT ? "SIGINT" : "SIGTERM") + "; " +
-                         kept + note),
+    : std::runtime_error(std::string("stopped by ") + signal_name(s) + "; " + kept + note),
       signal(s), note(note) {}
 
 void catch_stop_signals() {
@@ -40,8 +54,8 @@ void catch_stop_signals() {
   a.sa_handler = record_stop;
   sigemptyset(&a.sa_mask);
   a.sa_flags = 0; // no SA_RESTART: a parent waiting for its child wakes up to pass it on
-  sigaction(SIGINT, &a, nullptr);
-  sigaction(SIGTERM, &a, nullptr);
+  for (int s : {SIGINT, SIGTERM, SIGHUP, SIGQUIT})
+    sigaction(s, &a, nullptr);
 }
 
 int stop_signal() {

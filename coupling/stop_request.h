@@ -1,7 +1,7 @@
 #pragma once
-// SIGINT and SIGTERM ask a command to stop. The handler only records the signal; the runs look
-// at it between steps (and a waiting parent passes it on to its child), then stop by throwing
-// Stopped, so that every result folder's stage is removed on the way out and the previous
+// SIGINT, SIGTERM, SIGHUP and SIGQUIT ask a command to stop. The handler only records the signal;
+// the runs look at it between steps (and a waiting parent passes it on to its child), then stop by
+// throwing Stopped, so that every result folder's stage is removed on the way out and the previous
 // result stays as it was.
 #include <stdexcept>
 #include <string>

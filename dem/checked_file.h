@@ -7,6 +7,7 @@
 //   # sum <digest of the body>
 // A file of another format, version or kind of machine (the body may hold raw numbers), of
 // another key, or whose body does not match its digest is told apart, and the reader says which.
+#include <cstdint>
 #include <string>
 
 namespace softimpact::dem {
@@ -32,7 +33,9 @@ struct CheckedBody {
   std::string body; // empty unless fault is none
   bool ok() const { return fault == Fault::none; }
 };
+// The file is read as a regular file only, of at most max_bytes: a link, a FIFO, a device or a
+// folder in its place is "unreadable" (and so remade by a cache), never followed or waited on.
 CheckedBody read_checked_file(const std::string& path, const FileFormat& format,
-                              const std::string& key);
+                              const std::string& key, std::uintmax_t max_bytes = 1ull << 36);
 
 } // namespace softimpact::dem

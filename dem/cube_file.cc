@@ -31,7 +31,9 @@ bool read_report(const std::string& body, CompactedCube& cube) {
 CompactedCube read_cube_file(const std::string& path, const std::string& key, int per_side,
                              std::string& why) {
   CompactedCube cube;
-  const CheckedBody file = read_checked_file(path, cube_format, key);
+  // A line of particles.csv holds eight numbers of at most 25 characters.
+  const std::uintmax_t largest = 65536 + 256ull * per_side * per_side * per_side;
+  const CheckedBody file = read_checked_file(path, cube_format, key, largest);
   if (!file.ok()) {
     why = file.why;
     return cube;

@@ -13,6 +13,7 @@
 #include <iterator>
 #include <sstream>
 #include <stdexcept>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <vector>
 
@@ -40,26 +41,88 @@ std::string file_bytes(const std::string& path) {
   return bytes;
 }
 
+namespace {
+
+// An output stream onto a file descriptor of our own.
+class DescriptorBuffer : public std::streambuf {
+public:
+  explicit DescriptorBuffer(int fd) : fd_(fd) { setp(buffer_, buffer_ + sizeof buffer_); }
+  ~DescriptorBuffer() override { sync(); }
+  bool failed() const { return failed_; }
+
+protected:
+  int overflow(int c) override {
+    if (!drain())
+      return traits_type::eof();
+    if (c != traits_type::eof())
+      sputc(static_cast<char>(c));
+    return traits_type::not_eof(c);
+  }
+  int sync() override { return drain() ? 0 : -1; }
+
+private:
+  bool drain() {
+    for (const char* p = pbase(); p < pptr();) {
+      const ssize_t n = ::write(fd_, p, static_cast<std::size_t>(pptr() - p));
+      if (n < 0 && errno == EINTR)
+        continue;
+      if (n <= 0) {
+        failed_ = true;
+        return false;
+      }
+      p += n;
+    }
+    setp(buffer_, buffer_ + sizeof buffer_);
+    return true;
+  }
+  int fd_;
+  bool failed_ = false;
+  char buffer_[1 << 16];
+};
+
+// The process's umask, read without changing it (umask(2) would change it for every thread).
+mode_t process_umask() {
+  static const mode_t mask = [] {
+    std::ifstream status("/proc/self/status");
+    for (std::string line; std::getline(status, line);)
+      if (line.rfind("Umask:", 0) == 0)
+        return static_cast<mode_t>(std::stoul(line.substr(6), nullptr, 8));
+    return static_cast<mode_t>(022);
+  }();
+  return mask;
+}
+
+} // namespace
+
 void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& write,
                       bool durable) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
-    try {
-      write(out);
-      out.flush();
-      if (!out)
-        throw std::runtime_error("write to '" + path + "' failed (disk full?)");
-    } catch (...) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw;
-    }
+  // A temporary of our own beside path: mkstemp's O_CREAT | O_EXCL neither follows a link that
+  // someone planted at a name we would use nor opens a file that is already there.
+  std::string tmp = path + ".tmp." + std::to_string(::getpid()) + ".XXXXXX";
+  const int fd = ::mkstemp(tmp.data());
+  if (fd < 0)
+    throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
+  ::fchmod(fd, 0666 & ~process_umask()); // as an ordinary new file, not mkstemp's 0600
+  bool ok = true;
+  try {
+    DescriptorBuffer buffer(fd);
+    std::ostream out(&buffer);
+    write(out);
+    out.flush();
+    ok = out && !buffer.failed();
+  } catch (...) {
+    ::close(fd);
+    std::remove(tmp.c_str());
+    throw;
   }
-  if (durable)
-    sync(tmp);
+  if (ok && durable)
+    ok = ::fsync(fd) == 0;
+  if (::close(fd) != 0)
+    ok = false;
+  if (!ok) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("write to '" + path + "' failed (disk full?)");
+  }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const std::string why = std::strerror(errno);
     std::remove(tmp.c_str());

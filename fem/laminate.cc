@@ -62,7 +62,8 @@ std::vector<double> parse_layup(const std::string& layup_in) {
       for (char c : suffix)
         if (!std::isdigit(static_cast<unsigned char>(c)))
           throw bad_layup(layup_in, "bad repeat count");
-      repeat = static_cast<unsigned int>(std::stoul(suffix));
+      // More digits than any allowed count: refused as out of range, not overflowed.
+      repeat = suffix.size() > 4 ? 0 : static_cast<unsigned int>(std::stoul(suffix));
       if (repeat == 0 || repeat > 1000)
         throw bad_layup(layup_in, "repeat count outside [1, 1000]");
     }

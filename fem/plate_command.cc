@@ -28,6 +28,17 @@ Point3 top_centre(const PlateParameters& p) {
   return Point3(0.5 * p.length_x, 0.5 * p.length_y, 0.0);
 }
 
+// A result that is not a finite number is an error, never a file (exit 3).
+struct NotFinite : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+void finite_or_throw(double value, const std::string& what) {
+  if (!std::isfinite(value))
+    throw NotFinite("the " + what + " came out as " + std::to_string(value) +
+                    ", not a finite number: the plate's parameters are out of the range its "
+                    "solver can take (nothing was written)");
+}
+
 double gaussian_pulse(const PlateParameters& p, double t) {
   const double s = (t - p.pulse_centre) / p.pulse_width;
   return p.pulse_force * std::exp(-0.5 * s * s);
@@ -42,10 +53,13 @@ void run_static(PlateSolver& plate, bool root, const FileWriter& write_atomicall
   if (root)
     pts = {top_centre(p), Point3(0.5 * p.length_x, 0.5 * p.length_y, -0.5 * p.thickness)};
   const auto w = plate.displacement_at(pts);
+  const double energy = plate.strain_energy(); // collective: every rank has it
+  finite_or_throw(energy, "strain energy");    // on every rank: before the collective write
   const std::string vtu = plate.write_vtu(p.output_directory, 0);
-  const double energy = plate.strain_energy(); // collective: before the root-only part
   if (!root)
     return;
+  for (const auto& x : w)
+    finite_or_throw(x[2], "centre deflection");
   std::ostringstream csv;
   csv << std::setprecision(10) << "quantity,value\n"
       << "centre_deflection_top," << w[0][2] << "\ncentre_deflection_mid," << w[1][2]
@@ -61,6 +75,8 @@ void run_modal(PlateSolver& plate, bool root, const FileWriter& write_atomically
   const auto hz = plate.compute_modes(p.n_modes);
   if (!root)
     return;
+  for (const double f : hz)
+    finite_or_throw(f, "natural frequency");
   std::ostringstream csv;
   csv << std::setprecision(10) << "mode,frequency_hz\n";
   for (unsigned int i = 0; i < hz.size(); ++i) {
@@ -126,7 +142,8 @@ void run_transient(PlateSolver& plate, bool root, const FileWriter& write_atomic
     plate.advance();
     record(force);
     if (!std::isfinite(plate.strain_energy()))
-      throw std::runtime_error("transient diverged at step " + std::to_string(n + 1));
+      throw NotFinite("transient diverged at step " + std::to_string(n + 1) +
+                      " (its strain energy is not finite); transient.csv was not written");
     if (p.output_every > 0 && (n + 1) % p.output_every == 0)
       output();
   }
@@ -203,7 +220,22 @@ int plate_command(int argc, char** argv, const FileWriter& write_file) {
       run_transient(plate, root, write_file);
       break;
     }
+    // Rank 0 writes the files after the collective work: every rank returns once they are
+    // whole, so that a caller on any rank may read them.
+    MPI_Barrier(MPI_COMM_WORLD);
     return 0;
+  } catch (const NotFinite& e) {
+    if (root)
+      std::cerr << "softimpact plate: " << e.what() << "\n";
+    return 3;
+  } catch (const UnstableStep& e) { // a step the file asks for that its method cannot take
+    if (root)
+      std::cerr << "softimpact plate: " << one_line(e.what()) << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) { // a plate that cannot be run: bad input
+    if (root)
+      std::cerr << "softimpact plate: " << one_line(e.what()) << "\n";
+    return 2;
   } catch (const std::exception& e) {
     if (root)
       std::cerr << "softimpact plate: error: " << one_line(e.what()) << "\n";

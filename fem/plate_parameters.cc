@@ -322,11 +322,16 @@ void validate(const PlateParameters& p) {
       fail("Support/Window y", p.window_y, "must be < Geometry/Length y");
   }
   if (p.material == MaterialType::orthotropic) {
+    std::size_t groups = 0;
     try {
-      parse_layup(p.layup);
+      groups = group_plies(parse_layup(p.layup), p.thickness).size();
     } catch (const std::exception& e) {
       throw std::runtime_error(std::string("Parameter 'Material/Layup': ") + e.what());
     }
+    // The mesh takes an element layer per group of equal plies at least.
+    if (groups > 250)
+      fail("Material/Layup (its groups of equal plies)", static_cast<double>(groups),
+           "at most 250 groups");
     // Positive definite ply compliance (nu_ij^2 < E_i/E_j and det > 0).
     const double nu21 = p.nu12 * p.E22 / p.E11, nu31 = p.nu13 * p.E33 / p.E11,
                  nu32 = p.nu23 * p.E33 / p.E22;

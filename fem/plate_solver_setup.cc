@@ -15,6 +15,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 
 #include "fem/laminate.h"
@@ -434,7 +435,25 @@ double PlateSolver::critical_time_step() {
     x.scale(inverse_lumped_mass_);
     x /= x.l2_norm();
   }
-  critical_dt_ = 2.0 / std::sqrt(lambda);
+  const double dt = 2.0 / std::sqrt(lambda);
+  // A plate whose moduli, density or thickness leave its stiffness or mass out of the range of
+  // doubles has no step to take: refused before it runs (a NaN step would pass every check).
+  if (!std::isfinite(dt) || !(dt > 0)) {
+    std::ostringstream o;
+    o << "the plate's explicit critical step is " << dt
+      << " s, not a finite positive time: its stiffness or mass is out of range (Geometry/"
+         "Thickness = "
+      << prm_.thickness << " m, ";
+    if (prm_.material == MaterialType::isotropic)
+      o << "Material/Young modulus = " << prm_.young << " Pa, Density = " << prm_.density_isotropic
+        << " kg/m^3";
+    else
+      o << "Material/E11 = " << prm_.E11 << " Pa, E22 = " << prm_.E22 << " Pa, E33 = " << prm_.E33
+        << " Pa, Ply density = " << prm_.density_ply << " kg/m^3";
+    o << "; allowed: moduli, densities and sizes whose wave speed and mass are finite and > 0)";
+    throw std::invalid_argument(o.str());
+  }
+  critical_dt_ = dt;
   return critical_dt_;
 }
 

@@ -12,6 +12,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <vector>
 
@@ -226,18 +227,26 @@ TEST(Cli, SmallSceneRunsEndToEnd) {
     EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
 }
 
+// The cache file of the cube that a first run of the scene `prm` (its cache in d/cache, its
+// output in d/out) compacted; empty if the run failed.
+static std::string cube_of_a_first_run(const std::string& d, const std::string& prm) {
+  const Outcome r = softimpact("run " + prm);
+  EXPECT_EQ(r.code, 0) << r.output;
+  std::string cube;
+  for (const auto& e : fs::directory_iterator(d + "/cache"))
+    cube = e.path().string();
+  return cube;
+}
+
 TEST(Cli, ACubeCacheThatFailsItsChecksIsCompactedAgain) {
   // A cached cube truncated, with a grain moved, with its header broken or without its
   // checksum (an older version's) is reported, compacted again and replaced: the run's results
   // are those of the first run (compaction is deterministic), and the cache file is whole again.
   const std::string d = temp_dir("cache_integrity");
   const std::string prm = write(d + "/s.prm", small_scene(d, "  set Snapshots = false\n"));
-  auto r = softimpact("run " + prm);
-  ASSERT_EQ(r.code, 0) << r.output;
-  std::string cube;
-  for (const auto& e : fs::directory_iterator(d + "/cache"))
-    cube = e.path().string();
+  const std::string cube = cube_of_a_first_run(d, prm);
   ASSERT_NE(cube.find("/cube-"), std::string::npos) << cube;
+  Outcome r{};
   std::ifstream in(cube);
   std::vector<std::string> lines;
   for (std::string l; std::getline(in, l);)
@@ -855,6 +864,10 @@ TEST(Cli, AKilledRunResumesToTheBitsOfTheUninterruptedRun) {
   ASSERT_NE(r.code, 0) << r.output;
   ASSERT_TRUE(fs::exists(out + ".checkpoint/run.state")) << r.output;
   EXPECT_FALSE(fs::exists(out));
+  // A frame whose write the kill cut short leaves its temporary beside the whole frames: the
+  // resumed series takes whole frames only (the file lists below are compared).
+  ASSERT_TRUE(fs::is_directory(out + ".checkpoint/run.vtk"));
+  write(out + ".checkpoint/run.vtk/grains_0001.vtu.tmp.99999", "");
   // A fresh start over an unfinished checkpoint is refused, and says how to go on.
   r = softimpact("run " + scene + " --out " + out + " --checkpoint-every 1000");
   EXPECT_EQ(r.code, 2) << r.output;
@@ -1228,4 +1241,193 @@ TEST(Cli, PlateStepPastTheExplicitLimitNamesTheRateBeforeAnyOutput) {
   EXPECT_NE(r.output.find("Target/Coupling rate = 3"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("allowed: a coupling rate up to"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d + "/out"));
+}
+
+// Reliability, second pass (issue 31): what used to end with exit 0 or take the user's files.
+
+TEST(Cli, FoldersBesideTheOutputAreTheUsersAndStay) {
+  // Only a stage that a softimpact process made and recorded (its pid in .softimpact-stage),
+  // and that process dead, is cleaned up; folders that merely look like one stay, and so do
+  // the user's files in the checkpoint folder.
+  const std::string d = temp_dir("beside");
+  const std::string scene = write(d + "/s.prm", small_scene(d, "  set Snapshots = false\n"));
+  const std::string out = d + "/out";
+  for (const std::string& f :
+       {out + ".partial-999999999", out + ".old-2023", out + ".checkpoint/notes"}) {
+    fs::create_directories(f);
+    write(f + "/user.txt", "the user's\n");
+  }
+  fs::create_directories(out + ".partial-999999998");
+  write(out + ".partial-999999998/.softimpact-stage", "999999998\n"); // a killed run's stage
+  const auto r = softimpact("run " + scene + " --out " + out + " --checkpoint-every 1000");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out + "/summary.csv"));
+  for (const std::string& f :
+       {out + ".partial-999999999", out + ".old-2023", out + ".checkpoint/notes"})
+    EXPECT_EQ(bytes_of(f + "/user.txt"), "the user's\n") << f;
+  EXPECT_FALSE(fs::exists(out + ".partial-999999998")) << "a dead command's own stage goes";
+  EXPECT_FALSE(fs::exists(out + ".checkpoint/command")) << "the finished run's checkpoint goes";
+  EXPECT_NE(r.output.find("kept " + out + ".checkpoint"), std::string::npos) << r.output;
+}
+
+TEST(Cli, ScalesThatAreNotFiniteAreRefusedBeforeAnyOutput) {
+  // Every entry in its range, yet T_c = sqrt(M / K) underflows to 0 and the speeds overflow.
+  const std::string d = temp_dir("scales");
+  const std::string scene =
+      write(d + "/s.prm", small_scene(d) + "subsection Units\n  set Length = 0.001\n  set Mass = "
+                                           "4.9e-324\n  set Stiffness = 10471975.511966\nend\n");
+  const auto r = softimpact("run " + scene + " --out " + d + "/out");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("Units/Length = 0.001, Mass = "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("finite and > 0"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/out"));
+}
+
+TEST(Cli, PlateResultsThatAreNotFiniteAreErrors) {
+  NEEDS_THE_PLATE();
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 0);
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 0);
+  const std::string d = temp_dir("plate_finite");
+  // A plate too thin for doubles: the static solution is not a number (exit 3, no file).
+  auto r = softimpact("plate " + write(d + "/thin.prm", "subsection Geometry\n  set Thickness = "
+                                                        "1e-300\nend\nsubsection Run\n  set "
+                                                        "Output directory = " +
+                                                            d + "/thin\nend\n"));
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("not a finite number"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/thin/static.csv"));
+  // A plate too soft for doubles has no critical step: refused before its transient (exit 2).
+  r = softimpact("plate " +
+                 write(d + "/soft.prm", "subsection Material\n  set Type = isotropic\n  set Young "
+                                        "modulus = 1e-300\nend\nsubsection Run\n  set Analysis = "
+                                        "transient\n  set Output directory = " +
+                                            d + "/soft\nend\n"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("Young modulus = 1e-300"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/soft/transient.csv"));
+}
+
+TEST(Cli, SighupAndSigquitStopARunAsSigtermDoes) {
+  // The terminal closing (SIGHUP) or SIGQUIT saves the run's state and removes its stage.
+  const std::string d = temp_dir("hangup");
+  const std::string slow = write(d + "/slow.prm", small_scene(d, "  set Impact speed = 0.00001\n"
+                                                                 "  set Max steps = 400000\n"
+                                                                 "  set Stop time after release = "
+                                                                 "1000000\n"
+                                                                 "  set Snapshots = false\n"));
+  for (const auto& [signal, code] :
+       {std::pair<std::string, std::string>{"HUP", "129"}, {"QUIT", "131"}}) {
+    const std::string out = d + "/out" + signal;
+    const auto r = run_shell(std::string(SOFTIMPACT_BIN) + " run " + slow + " --out " + out +
+                             " --checkpoint-every 1000 > " + d +
+                             "/log 2>&1 & pid=$!; for i in "
+                             "$(seq 2400); do test -f " +
+                             out + ".checkpoint/run.state && break; sleep 0.05; done; kill -" +
+                             signal + " $pid; wait $pid; echo \"exit $?\"; cat " + d + "/log");
+    EXPECT_NE(r.output.find("exit " + code), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("stopped by SIG" + signal), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("softimpact run --resume " + out), std::string::npos) << r.output;
+    EXPECT_TRUE(fs::exists(out + ".checkpoint/run.state"));
+    EXPECT_FALSE(fs::exists(out));
+    for (const auto& e : fs::directory_iterator(d))
+      EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
+  }
+}
+
+TEST(Cli, AFailedWriteToStandardOutputIsAnError) {
+  const auto r = run_shell("{ " + std::string(SOFTIMPACT_BIN) + " parameters > /dev/full; }");
+  EXPECT_NE(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("cannot write to standard output"), std::string::npos) << r.output;
+}
+
+#if defined(SOFTIMPACT_MPIEXEC)
+TEST(Cli, SeveralRanksWithoutAPlateAreRefusedBeforeAnyOutput) {
+  // Every rank would write and commit the same folder (a rank's empty stage could replace rank
+  // 0's full one): one rank only, said before any work.
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 0);
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 0);
+  const std::string d = temp_dir("ranks_rigid");
+  const std::string scene = write(d + "/s.prm", small_scene(d));
+  const std::string mpi =
+      std::string(SOFTIMPACT_MPIEXEC) + " -np 2 --oversubscribe " + SOFTIMPACT_BIN;
+  for (const std::string& command : {" run " + scene, " build " + scene}) {
+    const auto r = run_shell(mpi + command + " --out " + d + "/out");
+    EXPECT_EQ(r.code, 2) << command << ": " << r.output;
+    EXPECT_NE(r.output.find("under mpirun on 2 ranks"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(d + "/out")) << command;
+    for (const auto& e : fs::directory_iterator(d))
+      EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
+  }
+}
+#endif
+
+TEST(Cli, MessagesNameTheLinesOfIncludedFilesWithoutQuotingThem) {
+  // A scene that includes a file it only names (another user's, a system file): a line of that
+  // file that does not parse is named by its file and line, never printed; a file that errs
+  // when read is refused, not read as empty.
+  const std::string d = temp_dir("include_quote");
+  write(d + "/secret.txt", "# the user's notes\npassword = hunter2\n");
+  auto r =
+      softimpact("run " + write(d + "/s.prm", small_scene(d) + "include " + d + "/secret.txt\n"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_EQ(r.output.find("hunter2"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("Line <2> of file <" + d + "/secret.txt>"), std::string::npos)
+      << r.output;
+  // The scene's own lines are still quoted.
+  r = softimpact("run " + write(d + "/own.prm", small_scene(d) + "sett Radius = 4\n"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("<sett Radius = 4>"), std::string::npos) << r.output;
+  r = softimpact("run " + write(d + "/mem.prm", "include /proc/self/mem\n"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("/proc/self/mem' cannot be read"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/out"));
+}
+
+TEST(Cli, ACacheEntryThatIsNotAFileIsRemade) {
+  // A FIFO in the cube's place used to hang every run, a link to /dev/zero to read until memory
+  // ran out, a folder to fail every run: each is now reported, removed and compacted again, and
+  // the run's results are those of the first run.
+  const std::string d = temp_dir("cache_entries");
+  const std::string prm = write(d + "/s.prm", small_scene(d, "  set Snapshots = false\n"));
+  const std::string cube = cube_of_a_first_run(d, prm);
+  Outcome r{};
+  const std::string force = bytes_of(d + "/out/force.csv"), whole = bytes_of(cube);
+  for (const std::string what : {"fifo", "link", "folder"}) {
+    fs::remove_all(cube);
+    if (what == "fifo")
+      ASSERT_EQ(::mkfifo(cube.c_str(), 0600), 0);
+    else if (what == "link")
+      fs::create_symlink("/dev/zero", cube);
+    else
+      fs::create_directories(cube + "/inside");
+    r = run_shell("timeout 120 " + std::string(SOFTIMPACT_BIN) + " run " + prm);
+    ASSERT_EQ(r.code, 0) << what << ": " << r.output;
+    EXPECT_NE(r.output.find("warning: the cache file " + cube), std::string::npos) << r.output;
+    EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(cube))) << what;
+    EXPECT_EQ(bytes_of(cube), whole) << what;
+    EXPECT_EQ(bytes_of(d + "/out/force.csv"), force) << what;
+  }
+}
+
+TEST(Cli, BadPlateFilesAreBadInput) {
+  // Each refused with exit 2 and the entry named, as every other bad input (they used to exit 1,
+  // or say only `stoul`).
+  NEEDS_THE_PLATE();
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 0);
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 0);
+  const std::string d = temp_dir("bad_plates");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"subsection Material\n  set Layup = [45/0]_99999999999999999999\nend\n",
+       "repeat count outside [1, 1000]"},
+      {"subsection Material\n  set Layup = [0/90]_1000s\nend\n", "at most 250 groups"},
+      {"subsection Run\n  set Analysis = transient\n  set Output directory = " + d +
+           "/step\nend\nsubsection Transient\n  set Method = explicit\n  set Time step = "
+           "1e-5\nend\n",
+       "exceeds the estimated critical step"}};
+  for (const auto& [text, says] : cases) {
+    const auto r = softimpact("plate " + write(d + "/p.prm", text));
+    EXPECT_EQ(r.code, 2) << text << r.output;
+    EXPECT_NE(r.output.find(says), std::string::npos) << r.output;
+  }
+  EXPECT_FALSE(fs::exists(d + "/step/transient.csv"));
 }
