@@ -76,7 +76,20 @@ void check_output_directory(const std::string& dir, const std::string& named_by)
     if (part.string().size() > 255)
       refuse("has a name of " + std::to_string(part.string().size()) +
              " bytes (allowed: at most 255 per name)");
+  // The folder's own name takes the stage's suffix (.partial-<pid>) beside it.
+  const fs::path normal = fs::path(dir).lexically_normal();
+  const std::string last =
+      (normal.filename().empty() ? normal.parent_path() : normal).filename().string();
+  if (last.empty() || last == "." || last == "..")
+    refuse("names no folder of its own (allowed: a path that ends in a folder's name)");
+  constexpr std::size_t stage_suffix = 19; // ".partial-" and ten digits
+  if (last.size() > 255 - stage_suffix)
+    refuse("ends in a name of " + std::to_string(last.size()) + " bytes (allowed: at most " +
+           std::to_string(255 - stage_suffix) + ", so that its stage's name fits)");
   std::error_code ec;
+  if (fs::is_symlink(fs::symlink_status(dir, ec)))
+    refuse("is a symbolic link (allowed: a folder, or a path to make one; the result replaces "
+           "the folder at that path)");
   fs::path p = fs::absolute(dir, ec);
   if (fs::exists(p, ec) && !fs::is_directory(p, ec))
     refuse("exists and is not a directory (allowed: a directory, or a path to make one)");

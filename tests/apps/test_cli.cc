@@ -1431,3 +1431,24 @@ TEST(Cli, BadPlateFilesAreBadInput) {
   }
   EXPECT_FALSE(fs::exists(d + "/step/transient.csv"));
 }
+
+TEST(Cli, OutputPathsThatCannotTakeAResultAreRefusedBeforeAnyWork) {
+  // They used to pass the check and fail once the cube was compacted and the run done: a last
+  // name too long for its stage's suffix, a path with no folder of its own, a dangling link.
+  const std::string d = temp_dir("out_paths");
+  const std::string scene = write(d + "/s.prm", small_scene(d));
+  fs::create_directories(d + "/empty");
+  fs::create_symlink(d + "/nowhere", d + "/dangling");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--out " + d + "/" + std::string(240, 'x'), "so that its stage's name fits"},
+      {"--out .", "names no folder of its own"},
+      {"--out " + d + "/dangling", "is a symbolic link"}};
+  for (const auto& [out, says] : cases) {
+    const auto r =
+        run_shell("cd " + d + "/empty && " + SOFTIMPACT_BIN + " run " + scene + " " + out);
+    EXPECT_EQ(r.code, 2) << out << ": " << r.output;
+    EXPECT_NE(r.output.find(says), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(d + "/cache")) << "no work before the refusal: " << out;
+  }
+  EXPECT_TRUE(fs::is_empty(d + "/empty"));
+}
