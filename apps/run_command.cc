@@ -127,10 +127,7 @@ int run_command(const Args& given) {
   std::vector<RunDemand> demand = cube_demand(s, s.carve.radius);
   demand.push_back(run_demand(s, true));
   check_fits_here(o, demand, 1, dir);
-  dem::CompactedCube cube;
-  if (s.particles_file.empty())
-    cube = obtain_cube(s, s.carve.radius, true);
-  const dem::Impactor bag = obtain_impactor(s, s.particles_file.empty() ? &cube : nullptr);
+  const dem::Impactor bag = scene_bag(s);
   // Everything goes into a stage that replaces `dir` once whole (coupling/result_folder.h).
   // Under mpirun (a plate target) every rank runs the same impactor; rank 0 alone writes, the
   // others only their pieces of the plate's frames, into the same stage.

@@ -103,8 +103,7 @@ void check_output_directory(const std::string& dir, const std::string& named_by)
 }
 
 void mark_as_result(const std::string& dir) {
-  dem::write_atomically(dir + "/" + result_marker,
-                        [](std::ostream& o) { o << "written by softimpact\n"; });
+  dem::write_text_atomically(dir + "/" + result_marker, "written by softimpact\n");
 }
 
 ResultFolder::ResultFolder(const std::string& out) {

@@ -244,7 +244,7 @@ coupling::ImpactResult finished_run(const Checkpoints& saves, const std::string&
       r.get(text);
       if (file.empty() || file.find('/') != std::string::npos || file[0] == '.')
         throw dem::StateError("it names a file '" + file + "' outside its folder");
-      dem::write_atomically(dir + "/" + file, [&](std::ostream& o) { o << text; });
+      dem::write_text_atomically(dir + "/" + file, text);
     }
     return result;
   } catch (const dem::StateError& e) {

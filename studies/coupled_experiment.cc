@@ -32,10 +32,7 @@ namespace {
 // find in the cache).
 SeedRun prepare_seed(const Scene& base, int seed) {
   const Scene s = with_bag_seed(base, seed);
-  dem::CompactedCube cube;
-  if (s.particles_file.empty())
-    cube = obtain_cube(s, s.carve.radius, true);
-  const dem::Impactor bag = obtain_impactor(s, s.particles_file.empty() ? &cube : nullptr);
+  const dem::Impactor bag = scene_bag(s);
   const coupling::BagScale scale{dem::total_mass(bag.particles), s.carve.radius, s.impact.speed};
   SeedRun r;
   r.seed = seed;
