@@ -4,6 +4,7 @@
 #include "apps/commands.h"
 #include "coupling/job_ranks.h"
 #include "coupling/result_folder.h"
+#include "coupling/scene_file.h"
 #include "dem/io.h"
 #include "studies/coupled_experiment.h"
 
@@ -50,10 +51,10 @@ int coupled_command(const Args& arguments) {
   // command (its scene's own bytes too, when given: the stage gets the same copy on a resume).
   const std::string given = o.get("--scene");
   const CheckpointPolicy policy = checkpoint_policy(o);
-  const Checkpoints saves(policy, "coupled", x.out, line, given,
-                          "scene" + std::filesystem::path(given).extension().string(),
-                          given.empty() || line.resumed || !policy.on() ? ""
-                                                                        : dem::file_bytes(given));
+  const Checkpoints saves(
+      policy, "coupled", x.out, line, given, "scene.prm",
+      given.empty() || line.resumed || !policy.on() ? "" : coupling::scene_text(given).text,
+      coupling::named_files(x.scene));
   check_coupled_scene(x.scene, x.seeds_given);
   x.seeds = distinct_seeds(o, static_cast<int>(x.scene.grains.seed));
   coupling::on_every_job_rank_or_throw(coupling::caught([&] {

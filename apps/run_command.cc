@@ -116,7 +116,8 @@ int run_command(const Args& given) {
   // The scene is read again (includes expanded) only for a checkpoint folder's copy.
   const CheckpointPolicy policy = checkpoint_policy(o);
   const Checkpoints saves(policy, "run", dir, line, scene_file, "scene.prm",
-                          line.resumed || !policy.on() ? "" : scene_text(scene_file).text);
+                          line.resumed || !policy.on() ? "" : scene_text(scene_file).text,
+                          coupling::named_files(s));
   // Under mpirun every rank runs the whole bag, and a plate's dofs are spread over them: the
   // ranks would have to agree on each save and stop.
   if (saves.on() && coupling::job_size() > 1)

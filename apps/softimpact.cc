@@ -4,6 +4,7 @@
 #include "coupling/bags.h"
 #include "coupling/impact_run.h"
 #include "coupling/progress_line.h"
+#include "coupling/resources.h"
 #include "coupling/run_files.h"
 #include "coupling/scene.h"
 #include "coupling/scene_run.h"
@@ -24,6 +25,19 @@
 #include <string>
 
 namespace {
+
+#ifdef SOFTIMPACT_HAVE_FEM
+// `softimpact plate`'s resource check: the plate's memory, as `run` counts it for a plate rung.
+void plate_fits_here(const softimpact::fem::PlateParameters& p) {
+  softimpact::coupling::RunDemand d;
+  d.memory.push_back(softimpact::coupling::plate_memory(
+      static_cast<double>(softimpact::fem::degrees_of_freedom(p)),
+      "Mesh/Cells x = " + std::to_string(p.cells_x) + ", Cells y = " + std::to_string(p.cells_y) +
+          " with its element layers"));
+  softimpact::coupling::check_fits({d}, 1,
+                                   softimpact::coupling::machine_limits(p.output_directory, 1e6));
+}
+#endif
 
 std::string plain(const char* what) {
 #ifdef SOFTIMPACT_HAVE_FEM
@@ -121,7 +135,8 @@ int main(int argc, char** argv) {
   const std::string cmd = argv[1];
   if (cmd == "plate") {
 #ifdef SOFTIMPACT_HAVE_FEM
-    return softimpact::fem::plate_command(argc, argv, softimpact::dem::write_text_atomically);
+    return softimpact::fem::plate_command(argc, argv, softimpact::dem::write_text_atomically,
+                                          plate_fits_here);
 #else
     std::cerr << "softimpact: this build has no deal.II plate (configure with "
                  "SOFTIMPACT_WITH_FEM=ON)\n";

@@ -150,6 +150,15 @@ dem::Impactor obtain_impactor(const Scene& s, const dem::CompactedCube* cube) {
       imp.envelope_count += e;
     return imp;
   }
+  const double outer = s.carve.radius + s.carve.shell_half_width;
+  if (outer > 0.5 * cube->side) // the scene's check knows the side only roughly
+    throw UsageError(
+        "Impactor/Radius + Shell half width = " + std::to_string(outer) +
+        " does not fit in the compacted cube of Compaction/Grains per side = " +
+        std::to_string(s.compaction.grains_per_side) + " (half-side " +
+        std::to_string(0.5 * cube->side) + "); allowed: Grains per side of at least " +
+        std::to_string(dem::grains_per_side_for(s.carve.radius, s.carve.shell_half_width)) +
+        ", or 0 to size the cube for the radius");
   return dem::carve(*cube, s.carve);
 }
 

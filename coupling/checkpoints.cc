@@ -3,6 +3,7 @@
 #include "coupling/stop_request.h"
 #include "coupling/usage_error.h"
 #include "dem/checked_file.h"
+#include "dem/digest.h"
 #include "dem/io.h"
 #include "dem/state_stream.h"
 
@@ -14,6 +15,7 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <sstream>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -23,8 +25,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Version 3: the checked-file format (dem/checked_file.h).
-constexpr dem::FileFormat checkpoint_format{"checkpoint", 3};
+// Version 4: SHA-256 sums, the command bound to its inputs' digests, the list of saved states.
+constexpr dem::FileFormat checkpoint_format{"checkpoint", 4};
 
 double seconds_now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -37,17 +39,24 @@ std::string unchecked(const std::string& path, const std::string& key) {
     throw UsageError("cannot read the checkpoint file '" + path + "'");
   if (file.fault == dem::CheckedBody::Fault::key)
     throw UsageError("the checkpoint file '" + path +
-                     "' belongs to another command than the one this folder resumes; remove its "
-                     "folder to start the command again");
+                     "' was saved by another run (another command line, scene or input) than "
+                     "the one this folder resumes; remove its folder to start the command again");
   if (!file.ok())
     throw UsageError("the checkpoint file '" + path + "' " + file.why +
                      "; remove its folder to start the command again");
   return file.body;
 }
 
+// A file the command reads (its scene's copy, the files the scene names) and its digest when
+// the command started: a resume goes on only with the same bytes.
+struct Input {
+  std::string path, digest;
+};
+
 struct StoredCommand {
   std::string command, cwd;
   Args args;
+  std::vector<Input> inputs;
 };
 
 std::string command_body(const StoredCommand& c) {
@@ -58,11 +67,15 @@ std::string command_body(const StoredCommand& c) {
   w.put<std::uint64_t>(c.args.size());
   for (const std::string& a : c.args)
     w.put(a);
+  w.put<std::uint64_t>(c.inputs.size());
+  for (const Input& i : c.inputs) {
+    w.put(i.path);
+    w.put(i.digest);
+  }
   return w.bytes();
 }
 
-StoredCommand read_command(const std::string& path) {
-  const std::string body = unchecked(path, "command");
+StoredCommand parse_command(const std::string& path, const std::string& body) {
   try {
     dem::StateReader r(body);
     r.section("command");
@@ -74,9 +87,39 @@ StoredCommand read_command(const std::string& path) {
       c.args.emplace_back();
       r.get(c.args.back());
     }
+    const auto inputs = r.get<std::uint64_t>();
+    for (std::uint64_t k = 0; k < inputs; ++k) {
+      c.inputs.emplace_back();
+      r.get(c.inputs.back().path);
+      r.get(c.inputs.back().digest);
+    }
     return c;
   } catch (const dem::StateError& e) {
     throw UsageError("the checkpoint file '" + path + "' does not read: " + e.what());
+  }
+}
+
+StoredCommand read_command(const std::string& path) {
+  return parse_command(path, unchecked(path, "command"));
+}
+
+// Refuses a resume whose inputs are not the bytes the command started with.
+void check_inputs(const std::string& folder, const std::vector<Input>& inputs) {
+  for (const Input& i : inputs) {
+    std::string bytes;
+    try {
+      bytes = dem::file_bytes(i.path);
+    } catch (const std::exception&) {
+      throw UsageError("--resume: '" + i.path +
+                       "', which the checkpointed command reads, is gone or unreadable; restore "
+                       "it, or remove " +
+                       folder + " to start the command again");
+    }
+    if (dem::sha256_hex(bytes) != i.digest)
+      throw UsageError("--resume: '" + i.path +
+                       "' has changed since the command was checkpointed (its SHA-256 differs): "
+                       "it would continue with other input; restore it, or remove " +
+                       folder + " to start the command again");
   }
 }
 
@@ -173,7 +216,8 @@ CommandLine command_line(const std::string& command, const Args& given,
 
 Checkpoints::Checkpoints(const CheckpointPolicy& policy, const std::string& command,
                          const std::string& out, const CommandLine& line, const std::string& scene,
-                         const std::string& scene_copy, const std::string& scene_text)
+                         const std::string& scene_copy, const std::string& scene_text,
+                         const std::vector<std::string>& inputs)
     : policy_(policy), command_(command), out_(out), folder_(checkpoint_folder(out)),
       scene_copy_(scene_copy), scene_text_(scene_text), resumed_(line.resumed) {
   if (resumed_) {
@@ -183,7 +227,9 @@ Checkpoints::Checkpoints(const CheckpointPolicy& policy, const std::string& comm
                        " was written for the output folder " + out);
     lock();
     command_file_ = unchecked(folder_ + "/command", "command");
-    key_ = dem::fnv1a_hex(command_file_);
+    check_inputs(folder_, parse_command(folder_ + "/command", command_file_).inputs);
+    key_ = dem::sha256_hex(command_file_);
+    read_saved_list();
     // A save cut short leaves its temporary file.
     for (const auto& e : fs::directory_iterator(folder_, ec))
       if (e.path().filename().string().find(".tmp.") != std::string::npos)
@@ -210,13 +256,23 @@ Checkpoints::Checkpoints(const CheckpointPolicy& policy, const std::string& comm
     ::close(lock_fd_);
     lock_fd_ = -1;
   }
-  StoredCommand c{command, fs::current_path().string(), line.args};
+  StoredCommand c{command, fs::current_path().string(), line.args, {}};
+  const std::string copy = (fs::absolute(folder_) / scene_copy_).lexically_normal().string();
   if (!scene.empty())
     for (std::string& a : c.args)
       if (a == scene)
-        a = (fs::absolute(folder_) / scene_copy_).lexically_normal().string();
+        a = copy;
+  if (!scene_text_.empty())
+    c.inputs.push_back({copy, dem::sha256_hex(scene_text_)});
+  for (const std::string& f : inputs)
+    try {
+      c.inputs.push_back(
+          {fs::absolute(f).lexically_normal().string(), dem::sha256_hex(dem::file_bytes(f))});
+    } catch (const std::runtime_error&) {
+      throw UsageError("cannot read '" + f + "', which the scene names (allowed: a readable file)");
+    }
   command_file_ = command_body(c);
-  key_ = dem::fnv1a_hex(command_file_);
+  key_ = dem::sha256_hex(command_file_);
 }
 
 Checkpoints::~Checkpoints() {
@@ -257,10 +313,38 @@ void Checkpoints::open() const {
 void Checkpoints::save(const std::string& name, const std::string& bytes) const {
   open();
   dem::write_checked_file(path(name), checkpoint_format, key_, bytes, true);
+  const std::lock_guard<std::mutex> hold(saved_mutex_);
+  if (saved_.insert(name).second)
+    write_saved_list();
 }
 
 bool Checkpoints::has(const std::string& name) const {
-  return resumed_ && fs::is_regular_file(path(name));
+  if (!resumed_)
+    return false;
+  if (fs::is_regular_file(path(name)))
+    return true;
+  const std::lock_guard<std::mutex> hold(saved_mutex_);
+  if (saved_.count(name))
+    throw UsageError("--resume: the saved state " + path(name) +
+                     " is missing (it was saved, then removed): the command cannot go on as it "
+                     "was; remove " +
+                     folder_ + " to start it again");
+  return false;
+}
+
+void Checkpoints::write_saved_list() const {
+  std::string names;
+  for (const std::string& n : saved_)
+    names += n + '\n';
+  dem::write_checked_file(path("saved"), checkpoint_format, key_, names, true);
+}
+
+void Checkpoints::read_saved_list() {
+  if (!fs::exists(path("saved")))
+    return; // nothing was saved yet
+  std::istringstream names(unchecked(path("saved"), key_));
+  for (std::string n; std::getline(names, n);)
+    saved_.insert(n);
 }
 
 std::string Checkpoints::load(const std::string& name) const {
@@ -268,6 +352,11 @@ std::string Checkpoints::load(const std::string& name) const {
 }
 
 void Checkpoints::drop(const std::string& name) const {
+  {
+    const std::lock_guard<std::mutex> hold(saved_mutex_);
+    if (saved_.erase(name))
+      write_saved_list(); // first: a listed state that is gone would be refused
+  }
   std::error_code ec;
   fs::remove(path(name), ec);
 }
@@ -283,7 +372,7 @@ bool Checkpoints::own_entry(const std::string& name) const {
     return base.size() > tail.size() &&
            base.compare(base.size() - tail.size(), tail.size(), tail) == 0;
   };
-  return base == "command" || base == "lock" || base == "runs" ||
+  return base == "command" || base == "lock" || base == "runs" || base == "saved" ||
          (!scene_copy_.empty() && base == scene_copy_) || ends_in(".state") || ends_in(".done") ||
          ends_in(".vtk");
 }

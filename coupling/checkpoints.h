@@ -14,6 +14,7 @@
 
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -51,12 +52,14 @@ public:
   Checkpoints() = default;
   // The checkpoints of `command` writing `out`, run as `line` says. scene: the path of its scene
   // file in the arguments (empty: none), which the folder keeps as scene_copy (a file name)
-  // with the bytes scene_text. A fresh command is refused if OUT.checkpoint holds an
-  // unfinished one or is in use; a resumed one if `out` is not the folder it resumes, or if
-  // another process holds it.
+  // with the bytes scene_text; inputs: the other files the command reads. The command file
+  // holds the SHA-256 of each, and every saved file is keyed on the command file's digest. A
+  // fresh command is refused if OUT.checkpoint holds an unfinished one or is in use; a resumed
+  // one if `out` is not the folder it resumes, if another process holds it, or if the scene's
+  // copy or an input is not the bytes the command started with.
   Checkpoints(const CheckpointPolicy& policy, const std::string& command, const std::string& out,
               const CommandLine& line, const std::string& scene, const std::string& scene_copy,
-              const std::string& scene_text);
+              const std::string& scene_text, const std::vector<std::string>& inputs = {});
   // A folder made (for frames) but never given its command file goes: a command that failed
   // before its first save leaves none.
   ~Checkpoints();
@@ -70,8 +73,10 @@ public:
   std::string path(const std::string& name) const { return folder_ + "/" + name; }
 
   // Writes `bytes` as the folder's file `name` (made with its command file at the first save),
-  // atomically; reads one back, checked (UsageError naming it when it fails a check). Safe
-  // from several threads (side by side runs save their own files).
+  // atomically, and lists it as saved; reads one back, checked (UsageError naming it when it
+  // fails a check). has(): whether a resumed command has it; UsageError when it was saved and
+  // is gone (a removed state would quietly restart its run). drop(): no longer listed, then
+  // removed. Safe from several threads (side by side runs save their own files).
   void save(const std::string& name, const std::string& bytes) const;
   bool has(const std::string& name) const;
   std::string load(const std::string& name) const;
@@ -96,11 +101,16 @@ private:
   // anything else is the user's, which a removal keeps, and the folder with it.
   bool own_entry(const std::string& name) const;
   void remove_own_entries(bool say_what_stays) const;
+  // The folder's file `saved`: the names save() wrote and drop() did not take back.
+  void write_saved_list() const;
+  void read_saved_list();
   CheckpointPolicy policy_;
   std::string command_, out_, folder_, key_, command_file_, scene_copy_, scene_text_;
   bool resumed_ = false;
   mutable std::once_flag opened_;
   mutable int lock_fd_ = -1;
+  mutable std::mutex saved_mutex_;
+  mutable std::set<std::string> saved_;
 };
 
 // When one run saves: after the policy's number of steps or seconds since its last save.

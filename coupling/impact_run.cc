@@ -163,9 +163,12 @@ ImpactRun::StepLoad ImpactRun::step(long n) {
 }
 
 void ImpactRun::record(ImpactResult& r, const LedgerSample& s) {
+  // One reference for every command: the incident energy (docs/reliability.md); E0 itself for
+  // a bag at rest, which has none.
   const double e0 = r.ledger.front().total();
+  const double reference = r.incident_energy > 0 ? r.incident_energy : e0;
   r.ledger.push_back(s);
-  r.ledger_max_error = std::max(r.ledger_max_error, std::abs(s.total() - e0) / e0);
+  r.ledger_max_error = std::max(r.ledger_max_error, std::abs(s.total() - e0) / reference);
 }
 
 void ImpactRun::check(long n, double t, double e0, ImpactResult& r) const {

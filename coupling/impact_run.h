@@ -97,7 +97,7 @@ struct ImpactResult {
   long steps = 0;
   double wall_seconds = 0;
   double particle_steps_per_second = 0;
-  double ledger_max_error = 0; // max |total - E0| / E0 over the samples
+  double ledger_max_error = 0; // max |total - E0| / E_incident over the samples (E0 at rest)
   std::vector<LedgerSample> ledger;
   std::vector<double> step_force; // F_n of every step (n = 0..steps)
   dem::StabilityEstimate stability;

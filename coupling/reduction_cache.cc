@@ -1,6 +1,7 @@
 #include "coupling/reduction_cache.h"
 
 #include "dem/checked_file.h"
+#include "dem/digest.h"
 #include "dem/io.h"
 
 #include <cstring>
@@ -17,7 +18,7 @@ namespace {
 
 // Bumped whenever the plate's mesh, assembly, modes or the reduction change what a plate text
 // gives, or the layout of the numbers (3: the checked-file format, dem/checked_file.h).
-constexpr dem::FileFormat reduction_format{"modal reduction", 3};
+constexpr dem::FileFormat reduction_format{"modal reduction", 4};
 
 void put(std::string& bytes, const void* data, std::size_t size) {
   bytes.append(static_cast<const char*>(data), size);
@@ -93,9 +94,11 @@ fem::TopFaceModes obtain_reduction(const fem::PlateParameters& p, const std::str
                                    const std::string& cache_directory, std::string& note) {
   // The defaults are part of the key: a file that leaves an entry unset takes its default.
   const std::string key =
-      dem::fnv1a_hex(plate_text) + " " + dem::fnv1a_hex(fem::default_plate_parameters_text());
+      dem::sha256_hex(plate_text) + " " + dem::sha256_hex(fem::default_plate_parameters_text());
   const std::string path =
-      cache_directory.empty() ? "" : cache_directory + "/modal-" + dem::fnv1a_hex(key) + ".bin";
+      cache_directory.empty()
+          ? ""
+          : cache_directory + "/modal-" + dem::sha256_hex(key).substr(0, 16) + ".bin";
   fem::TopFaceModes m;
   std::error_code ec;
   const bool present = !path.empty() && std::filesystem::exists(path, ec);

@@ -23,13 +23,20 @@ namespace {
 // Lower bounds of what a grain, a step, an unknown cost, below what this machine has ever
 // measured (docs/performance.md: at most 41 million grain-steps per second on one thread, 51 on
 // two; the full plate's step about 1e-7 s per unknown), so that a refusal is never a false alarm.
-constexpr double bytes_per_grain = 300;        // measured: 440 in a compaction
+// Per phase (measured 2026-12-24 with /usr/bin/time, docs/reliability.md): a run holds its bag
+// at about 800 bytes a grain (R = 40, 44 147 grains, with its cube read: 36 MB over the
+// program's 156), a compaction its cube at 580 to 650 (27 000 to 729 000 grains at its start;
+// 125 000 and 357 911 compacted whole: 226 and 374 MB).
+constexpr double bytes_per_grain = 300;
+constexpr double bytes_per_compacted_grain = 450;
 constexpr double grain_steps_per_second = 1e8; // twice the fastest run here
 constexpr double bytes_per_unknown = 4000;     // a Q2 stiffness row alone: ~375 entries
 constexpr double seconds_per_unknown_step = 5e-8;
-constexpr double compaction_steps = 20000;  // converged cubes took 27500 (docs/paper_report.md)
-constexpr double csv_row_bytes = 25;        // the shortest row of rings.csv or grid.csv
-constexpr double frame_bytes_per_item = 24; // a grain's position, or a cell's corner
+constexpr double compaction_steps = 20000; // converged cubes took 27500 (docs/paper_report.md)
+constexpr double csv_row_bytes = 25;       // the shortest row of rings.csv or grid.csv
+// A ParaView frame (measured: 178 bytes a grain, 47 a load-map cell, in ASCII .vtu).
+constexpr double frame_bytes_per_grain = 150;
+constexpr double frame_bytes_per_cell = 40;
 
 std::string text(double x) {
   std::ostringstream o;
@@ -92,11 +99,13 @@ void add_load_map(const Scene& s, const Length& len, double grains, RunDemand& d
   d.output.push_back({csv_row_bytes * (cells * loaded + lp.rings * all_windows),
                       driver(all_windows),
                       per_window + text(all_windows) + " windows in rings.csv and grid.csv"});
+  // The grains' frames at every window, the load's at the loaded ones.
   if (s.snapshots)
-    d.output.push_back({frame_bytes_per_item * all_windows * (cells * 4 + grains),
-                        driver(all_windows),
-                        "the grains and " + per_window + text(all_windows) +
-                            " ParaView frames (Run/Snapshots = true)"});
+    d.output.push_back(
+        {frame_bytes_per_grain * grains * all_windows + frame_bytes_per_cell * cells * loaded,
+         driver(all_windows),
+         text(all_windows) + " frames of the grains and " + text(loaded) + " of " + text(cells) +
+             " load-map cells (Run/Snapshots = true)"});
 }
 
 void add_target(const Scene& s, const Length& len, RunDemand& d) {
@@ -109,7 +118,7 @@ void add_target(const Scene& s, const Length& len, RunDemand& d) {
     return; // the target's own check names what is wrong with it
   }
   const std::string plate = coupling::plate_file_entry(s.target);
-  d.memory.push_back({bytes_per_unknown * unknowns, plate, text(unknowns) + " unknowns"});
+  d.memory.push_back(plate_memory(unknowns, plate));
   if (s.target.type == coupling::TargetType::plate)
     d.time.push_back(
         {seconds_per_unknown_step * unknowns * len.steps / s.target.rate, plate,
@@ -117,6 +126,10 @@ void add_target(const Scene& s, const Length& len, RunDemand& d) {
 }
 
 } // namespace
+
+Demand plate_memory(double unknowns, const std::string& entry) {
+  return {bytes_per_unknown * unknowns, entry, text(unknowns) + " unknowns"};
+}
 
 RunDemand run_demand(const Scene& s, bool writes) {
   RunDemand d;
@@ -141,7 +154,8 @@ std::vector<RunDemand> cube_demand(const Scene& s, double largest_radius) {
                                                          : entry("Impactor/Radius", largest_radius);
   const double steps = std::min<double>(compaction_steps, s.compaction.max_steps);
   RunDemand d;
-  d.memory.push_back({bytes_per_grain * cube, e, "a cube of " + text(cube) + " grains"});
+  d.memory.push_back(
+      {bytes_per_compacted_grain * cube, e, "compacting a cube of " + text(cube) + " grains"});
   d.time.push_back({cube * steps / grain_steps_per_second, e,
                     "compacting " + text(cube) + " grains for " + text(steps) + " steps"});
   return {d};

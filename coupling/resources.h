@@ -23,6 +23,9 @@ struct RunDemand {
 // One impact run of the scene; `writes`: it writes the force, load and (if the scene asks)
 // snapshot files.
 RunDemand run_demand(const Scene& s, bool writes);
+// A plate of `unknowns` degrees of freedom held in memory (its matrices, vectors and mesh),
+// named by `entry` (the plate file), for `run` and `softimpact plate` alike.
+Demand plate_memory(double unknowns, const std::string& entry);
 // The compaction of the scene's cube (sized for largest_radius), if the cache lacks it.
 std::vector<RunDemand> cube_demand(const Scene& s, double largest_radius);
 

@@ -2,6 +2,7 @@
 
 #include "dem/io.h"
 
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -41,15 +42,20 @@ void write_deflection_csv(const std::string& path,
 void write_summary_csv(const std::string& path, const std::vector<SummaryRow>& rows) {
   dem::write_atomically(path, [&](std::ostream& o) {
     o << "test,R,v0,alpha,n_particles,n_envelope,n_joints,M_T,E_incident,peak_force,t_max,"
-         "contact_time,impulse,rebound_velocity,steps,wall_seconds\n"
+         "contact_time,impulse,target_impulse,momentum_change,rebound_velocity,ledger_error,steps,"
+         "wall_seconds\n"
       << std::setprecision(10);
     for (const SummaryRow& w : rows) {
       const auto& r = w.result;
       o << w.test << ',' << w.radius << ',' << w.speed << ',' << w.alpha << ',' << w.particles
         << ',' << w.envelope << ',' << w.joints << ',' << r.total_mass << ',' << r.incident_energy
-        << ',' << r.peak_force << ',' << r.t_max << ',' << r.contact_time << ',' << r.impulse << ','
-        << r.rebound_velocity << ',' << r.steps << ',' << std::setprecision(4) << r.wall_seconds
-        << std::setprecision(10) << '\n';
+        << ',' << r.peak_force << ',' << r.t_max << ',' << r.contact_time << ',' << r.impulse
+        << ',';
+      if (std::isfinite(r.target_impulse)) // the rigid plane keeps no account: left empty
+        o << r.target_impulse;
+      o << ',' << r.momentum_change << ',' << r.rebound_velocity << ',' << r.ledger_max_error << ','
+        << r.steps << ',' << std::setprecision(4) << r.wall_seconds << std::setprecision(10)
+        << '\n';
     }
   });
 }
@@ -66,7 +72,7 @@ void print_summary(const SummaryRow& w, const PhysicalScales& u) {
     << "\n";
   o << "  impulse " << r.impulse << " (momentum change " << r.momentum_change
     << "), rebound velocity " << r.rebound_velocity << ", energy ledger closes to "
-    << r.ledger_max_error << " of E0\n";
+    << r.ledger_max_error << " of E_incident\n";
   o << "  " << r.steps << " steps (" << to_string(r.stop) << ") in " << r.wall_seconds << " s, "
     << r.particle_steps_per_second / 1e6 << " million particle-steps/s, critical dt estimate "
     << r.stability.critical_dt << "\n";

@@ -331,6 +331,15 @@ void cross_check(const Scene& s, const std::string& where) {
   if (s.carve.shell_half_width >= s.carve.radius)
     fail("Impactor/Shell half width = " + std::to_string(s.carve.shell_half_width) +
          " must be smaller than Impactor/Radius = " + std::to_string(s.carve.radius));
+  const int n = s.compaction.grains_per_side;
+  const double outer = s.carve.radius + s.carve.shell_half_width;
+  if (s.particles_file.empty() && n > 0 && outer > 0.5 * dem::largest_cube_side(n))
+    fail("Impactor/Radius + Shell half width = " + std::to_string(outer) +
+         " cannot fit in the cube of Compaction/Grains per side = " + std::to_string(n) +
+         " (half-side at most " + std::to_string(0.5 * dem::largest_cube_side(n)) +
+         "); allowed: Grains per side of at least " +
+         std::to_string(dem::grains_per_side_for(s.carve.radius, s.carve.shell_half_width)) +
+         ", or 0 to size the cube for the radius");
   if (s.grains.radius_spread * s.grains.radius_truncation >= 0.9)
     fail("Impactor/Radius spread x Radius truncation = " +
          std::to_string(s.grains.radius_spread * s.grains.radius_truncation) +
@@ -386,7 +395,11 @@ Scene read_scene(const std::string& path) {
 std::string documented_parameters() {
   ParameterTable prm;
   declare(prm);
-  return "# Every entry of a scene file: its meaning, type and range, and its default.\n\n" +
+  return "# Every entry of a scene file: its meaning, type and range, and its default.\n"
+         "# A line 'include FILE' reads FILE in its place. A relative path, in an include line\n"
+         "# or in an entry that names a file (Particles file, Joints file, Plate file), is taken\n"
+         "# from the folder of the file it is written in; output folders from the working "
+         "one.\n\n" +
          prm.documented();
 }
 
@@ -396,6 +409,17 @@ void steps_per_window_or_throw(double window, double dt) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
+}
+
+std::vector<std::string> named_files(const Scene& s) {
+  std::vector<std::string> files;
+  for (const std::string* f : {&s.particles_file, &s.joints_file})
+    if (!f->empty())
+      files.push_back(*f);
+  // The rigid plane reads no plate file, whatever the scene names.
+  if (s.target.type != TargetType::rigid_plane && !s.target.plate_file.empty())
+    files.push_back(s.target.plate_file);
+  return files;
 }
 
 Scene with_bag_seed(const Scene& s, int seed) {

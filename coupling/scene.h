@@ -12,6 +12,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace softimpact::coupling {
 
@@ -42,6 +43,10 @@ Scene default_scene();
 Scene with_bag_seed(const Scene& s, int seed);
 // Throws UsageError unless the force window is a whole number of time steps.
 void steps_per_window_or_throw(double window, double dt);
+// The files a scene reads besides its own text (the bag's particles and joints, the plate
+// file of a target that reads one):
+// what a checkpoint of it is bound to as well.
+std::vector<std::string> named_files(const Scene& s);
 // Every entry with its type, range and documentation, in .prm form.
 std::string documented_parameters();
 

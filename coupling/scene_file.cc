@@ -67,6 +67,40 @@ std::string included_file(std::string line) {
   return b == std::string::npos ? "" : line.substr(b, e - b + 1);
 }
 
+// The entries that name files (Impactor/Particles file, Joints file, Target/Plate file).
+bool names_a_file(const std::string& entry) {
+  return entry == "Plate file" || entry == "Particles file" || entry == "Joints file";
+}
+
+// A line that sets an entry naming a file, with a relative path made absolute from `folder` (the
+// folder of the file the line is written in, as include lines are): the scene reads the same
+// wherever it is run from, and its copies (a checkpoint's, a result's) read as the scene did.
+std::string with_absolute_file(const std::string& line, const fs::path& folder) {
+  const std::size_t set = line.find_first_not_of(" \t");
+  if (set == std::string::npos || line.compare(set, 4, "set ") != 0)
+    return line;
+  const std::size_t equals = line.find('=', set);
+  if (equals == std::string::npos)
+    return line;
+  auto trimmed = [](const std::string& t) {
+    const std::size_t a = t.find_first_not_of(" \t\r");
+    return a == std::string::npos ? std::string()
+                                  : t.substr(a, t.find_last_not_of(" \t\r") - a + 1);
+  };
+  const std::size_t hash = line.find('#', equals);
+  const std::string value = trimmed(line.substr(equals + 1, hash - equals - 1));
+  if (!names_a_file(trimmed(line.substr(set + 4, equals - set - 4))) || value.empty() ||
+      fs::path(value).is_absolute())
+    return line;
+  const std::string comment = hash == std::string::npos ? "" : " " + line.substr(hash);
+  return line.substr(0, equals + 1) + " " +
+         fs::absolute(folder / value).lexically_normal().string() + comment;
+}
+
+fs::path folder_of(const std::string& path) {
+  return fs::path(path).parent_path();
+}
+
 void inline_includes(const std::string& path, std::vector<fs::path>& chain, SceneText& out,
                      int& included) {
   const std::string named_by =
@@ -91,9 +125,11 @@ void inline_includes(const std::string& path, std::vector<fs::path>& chain, Scen
   int number = 0;
   for (std::string line; std::getline(in, line);) {
     ++number;
-    const std::string inc = included_file(line);
+    std::string inc = included_file(line);
+    if (!inc.empty() && fs::path(inc).is_relative())
+      inc = (folder_of(path) / inc).lexically_normal().string(); // from the including file's folder
     if (inc.empty()) {
-      out.text += line + '\n';
+      out.text += with_absolute_file(line, folder_of(path)) + '\n';
       out.origins.push_back({path, number, own});
     } else {
       inline_includes(inc, chain, out, included);
@@ -147,7 +183,8 @@ void json_to_prm(const std::string& path, const boost::property_tree::ptree& nod
                        key.substr(0, key.find_first_of("\r\n")) +
                        "' spans several lines (allowed: a key and a value of one line each)");
     if (child.empty()) {
-      out << indent << "set " << key << " = " << child.data() << "\n";
+      out << with_absolute_file(indent + "set " + key + " = " + child.data(), folder_of(path))
+          << "\n";
     } else {
       out << indent << "subsection " << key << "\n";
       json_to_prm(path, child, indent + "  ", out);

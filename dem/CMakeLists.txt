@@ -1,7 +1,7 @@
 # The DEM core: plain C++, no deal.II, so it builds in seconds and can be reused alone.
 add_library(softimpact_dem STATIC
   particles.cc contact_search.cc pair_forces.cc joint_forces.cc wall_forces.cc system.cc thread_team.cc stability.cc
-  impactor_builder.cc io.cc system_state.cc cube_file.cc cube_cache.cc checked_file.cc)
+  impactor_builder.cc io.cc system_state.cc cube_file.cc cube_cache.cc checked_file.cc digest.cc)
 target_include_directories(softimpact_dem PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
                                                  $<INSTALL_INTERFACE:include/softimpact>)
 target_compile_options(softimpact_dem PRIVATE ${SOFTIMPACT_WARNINGS})

@@ -1,5 +1,6 @@
 #include "dem/checked_file.h"
 
+#include "dem/digest.h"
 #include "dem/io.h"
 
 #include <fcntl.h>
@@ -36,7 +37,7 @@ CheckedBody fault(CheckedBody::Fault f, std::string why) {
 } // namespace
 
 std::string checked_bytes(const FileFormat& f, const std::string& key, const std::string& body) {
-  return format_line(f) + "\n# key " + key + "\n# sum " + fnv1a_hex(body) + "\n" + body;
+  return format_line(f) + "\n# key " + key + "\n# sum " + sha256_hex(body) + "\n" + body;
 }
 
 void write_checked_file(const std::string& path, const FileFormat& f, const std::string& key,
@@ -97,7 +98,7 @@ CheckedBody read_checked_file(const std::string& path, const FileFormat& f, cons
   CheckedBody c;
   const auto start = static_cast<std::size_t>(in.tellg());
   c.body = start <= whole.size() ? whole.substr(start) : std::string();
-  if (sum_line != "# sum " + fnv1a_hex(c.body))
+  if (sum_line != "# sum " + sha256_hex(c.body))
     return fault(CheckedBody::Fault::sum, "does not match its checksum (truncated or edited)");
   return c;
 }

@@ -4,7 +4,7 @@
 // behind "# " so that a CSV body still reads as CSV, then the body:
 //   # softimpact <format> <version> <byte order> double64 long64
 //   # key <everything the body was made from>
-//   # sum <digest of the body>
+//   # sum <SHA-256 of the body (dem/digest.h)>
 // A file of another format, version or kind of machine (the body may hold raw numbers), of
 // another key, or whose body does not match its digest is told apart, and the reader says which.
 #include <cstdint>

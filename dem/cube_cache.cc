@@ -1,5 +1,6 @@
 #include "dem/cube_cache.h"
 
+#include "dem/digest.h"
 #include "dem/io.h"
 
 #include <cstdlib>
@@ -28,7 +29,7 @@ std::string cube_key(const GrainParameters& g, const CompactionParameters& c, in
 }
 
 std::string cube_cache_path(const std::string& directory, const std::string& key) {
-  return directory + "/cube-" + fnv1a_hex(key) + ".csv";
+  return directory + "/cube-" + sha256_hex(key).substr(0, 16) + ".csv";
 }
 
 } // namespace softimpact::dem

@@ -12,7 +12,7 @@ namespace {
 
 // Version 3: the checked-file format (dem/checked_file.h) with the compaction report as the
 // body's first line, behind "# report " (a CSV comment), then particles.csv.
-constexpr FileFormat cube_format{"cube", 3};
+constexpr FileFormat cube_format{"cube", 4};
 
 bool read_report(const std::string& body, CompactedCube& cube) {
   std::istringstream rep(body.substr(0, body.find('\n')));

@@ -81,6 +81,10 @@ Impactor carve(const CompactedCube& cube, const CarveParameters& p);
 // (their ordering reaches a few grains deep).
 int grains_per_side_for(double radius, double shell_half_width, double margin = 4.0);
 
+// An upper bound of the side a cube of n grains per side compacts to: a carve of R + e beyond
+// half of it cannot fit, whatever the compaction gives (checked before compacting).
+double largest_cube_side(int grains_per_side);
+
 // Grains of unit mean radius in a ball of radius r, packed at about the cube's solid fraction:
 // a bag carved at R with its envelope holds about expected_grains(R + e).
 double expected_grains(double r);

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 #include <vector>
 
@@ -49,6 +50,10 @@ public:
   explicit DescriptorBuffer(int fd) : fd_(fd) { setp(buffer_, buffer_ + sizeof buffer_); }
   ~DescriptorBuffer() override { sync(); }
   bool failed() const { return failed_; }
+  int error() const { return error_; }
+  // Every byte given, written or not: after a failure the rest is counted and dropped, so that
+  // the message can say how much the file needed.
+  std::uintmax_t bytes() const { return bytes_ + static_cast<std::uintmax_t>(pptr() - pbase()); }
 
 protected:
   int overflow(int c) override {
@@ -62,13 +67,15 @@ protected:
 
 private:
   bool drain() {
-    for (const char* p = pbase(); p < pptr();) {
+    bytes_ += static_cast<std::uintmax_t>(pptr() - pbase());
+    for (const char* p = failed_ ? pptr() : pbase(); p < pptr();) {
       const ssize_t n = ::write(fd_, p, static_cast<std::size_t>(pptr() - p));
       if (n < 0 && errno == EINTR)
         continue;
       if (n <= 0) {
         failed_ = true;
-        return false;
+        error_ = n < 0 ? errno : ENOSPC;
+        break;
       }
       p += n;
     }
@@ -77,8 +84,23 @@ private:
   }
   int fd_;
   bool failed_ = false;
+  int error_ = 0;
+  std::uintmax_t bytes_ = 0;
   char buffer_[1 << 16];
 };
+
+// Why a write failed, with what it needed and what the disk had, for the message.
+std::string write_failure(const std::string& path, int error, std::uintmax_t needed) {
+  std::string why = "cannot write '" + path + "': " + std::strerror(error ? error : EIO) +
+                    " (the file needed " + std::to_string(needed) + " bytes";
+  struct statvfs disk {};
+  const std::string folder = std::filesystem::path(path).parent_path().string();
+  if (::statvfs(folder.empty() ? "." : folder.c_str(), &disk) == 0)
+    why += "; its disk has " +
+           std::to_string(static_cast<std::uintmax_t>(disk.f_bavail) * disk.f_frsize) +
+           " bytes free";
+  return why + ")";
+}
 
 // The process's umask, read without changing it (umask(2) would change it for every thread).
 mode_t process_umask() {
@@ -104,24 +126,32 @@ void write_atomically(const std::string& path, const std::function<void(std::ost
     throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
   ::fchmod(fd, 0666 & ~process_umask()); // as an ordinary new file, not mkstemp's 0600
   bool ok = true;
+  int error = 0;
+  std::uintmax_t needed = 0;
   try {
     DescriptorBuffer buffer(fd);
     std::ostream out(&buffer);
     write(out);
     out.flush();
     ok = out && !buffer.failed();
+    error = buffer.error();
+    needed = buffer.bytes();
   } catch (...) {
     ::close(fd);
     std::remove(tmp.c_str());
     throw;
   }
-  if (ok && durable)
-    ok = ::fsync(fd) == 0;
-  if (::close(fd) != 0)
+  if (ok && durable && ::fsync(fd) != 0) {
     ok = false;
+    error = errno;
+  }
+  if (::close(fd) != 0 && ok) {
+    ok = false;
+    error = errno;
+  }
   if (!ok) {
     std::remove(tmp.c_str());
-    throw std::runtime_error("write to '" + path + "' failed (disk full?)");
+    throw std::runtime_error(write_failure(path, error, needed));
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const std::string why = std::strerror(errno);
@@ -136,17 +166,6 @@ void write_atomically(const std::string& path, const std::function<void(std::ost
 
 void write_text_atomically(const std::string& path, const std::string& text) {
   write_atomically(path, [&](std::ostream& out) { out << text; });
-}
-
-std::string fnv1a_hex(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  std::ostringstream o;
-  o << std::hex << std::setw(16) << std::setfill('0') << h;
-  return o.str();
 }
 
 void write_particles_csv(std::ostream& out, const ParticleSet& p) {

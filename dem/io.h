@@ -49,7 +49,4 @@ void write_vtu(std::ostream& out, const ParticleSet& p, const JointSet& joints,
 ParticleSet read_particles_csv(const std::string& path);
 JointSet read_joints_csv(const std::string& path, const ParticleSet& p);
 
-// FNV-1a of a text as 16 hex digits: the caches' keys and checksums (not cryptographic).
-std::string fnv1a_hex(const std::string& text);
-
 } // namespace softimpact::dem

@@ -1,6 +1,7 @@
 # The deal.II plate. Only this directory (and tests/fem) includes deal.II.
 add_library(softimpact_fem
   laminate.cc
+  failure_criteria.cc
   plate_parameters.cc
   library_messages.cc
   material_tensors.cc

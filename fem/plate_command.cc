@@ -1,4 +1,5 @@
 #include "fem/plate_command.h"
+#include "fem/ranks.h"
 
 #include <deal.II/base/data_out_base.h>
 #include <deal.II/base/mpi.h>
@@ -21,7 +22,10 @@ namespace {
 namespace fs = std::filesystem;
 using dealii::Utilities::MPI::this_mpi_process;
 
-const char* usage = "usage: softimpact plate FILE.prm      run the analysis the file describes\n"
+const char* usage = "usage: softimpact plate FILE.prm [--no-limits]\n"
+                    "                                     run the analysis the file describes\n"
+                    "                                     (refused first if it surely does not\n"
+                    "                                     fit the memory; --no-limits: run it)\n"
                     "       softimpact plate --print-parameters   print the documented defaults\n";
 
 Point3 top_centre(const PlateParameters& p) {
@@ -164,13 +168,32 @@ void run_transient(PlateSolver& plate, bool root, const FileWriter& write_atomic
 
 } // namespace
 
-int plate_command(int argc, char** argv, const FileWriter& write_file) {
+namespace {
+
+// The fit check's verdict on rank 0, for every rank: empty, or why the plate does not fit.
+std::string refusal_on_every_rank(const FitCheck& fits, const PlateParameters& p, bool root) {
+  std::string why;
+  if (root && fits)
+    try {
+      fits(p);
+    } catch (const std::exception& e) {
+      why = e.what();
+      if (why.empty())
+        why = "the plate does not fit this machine";
+    }
+  return dealii::Utilities::MPI::broadcast(MPI_COMM_WORLD, why, 0);
+}
+
+} // namespace
+
+int plate_command(int argc, char** argv, const FileWriter& write_file, const FitCheck& fits) {
   // Initialise MPI (and PETSc/SLEPc) unless a caller, e.g. a test main, already did.
   int mpi_ready = 0;
   MPI_Initialized(&mpi_ready);
   std::unique_ptr<dealii::Utilities::MPI::MPI_InitFinalize> mpi;
   if (!mpi_ready)
     mpi = std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(argc, argv, 1);
+  quiet_petsc_errors();
   const bool root = this_mpi_process(MPI_COMM_WORLD) == 0;
   try {
     if (argc < 3) {
@@ -196,6 +219,19 @@ int plate_command(int argc, char** argv, const FileWriter& write_file) {
     } catch (const std::exception& e) { // bad input: exit 2, as the other commands
       if (root)
         std::cerr << "softimpact plate: " << one_line(e.what()) << "\n";
+      return 2;
+    }
+    const bool limits = !(argc > 3 && std::string(argv[3]) == "--no-limits");
+    if (argc > 3 + !limits) {
+      if (root)
+        std::cerr << "softimpact plate: unknown argument '" << argv[3 + !limits]
+                  << "' (allowed: FILE.prm [--no-limits])\n";
+      return 2;
+    }
+    if (const std::string why = refusal_on_every_rank(limits ? fits : FitCheck{}, p, root);
+        !why.empty()) {
+      if (root)
+        std::cerr << "softimpact plate: " << one_line(why) << "\n";
       return 2;
     }
     PlateSolver plate(p, MPI_COMM_WORLD);

@@ -269,11 +269,43 @@ std::vector<Entry> transient() {
   };
 }
 
+// Strengths for the failure criteria (fem/failure_criteria.h), IM7/8552 and 7075-T6 defaults.
+std::vector<Entry> strength() {
+  const char* k = "Strength";
+  const Patterns::Double stress(1e3, 1e12); // Pa: from foams to the strongest fibres
+  auto ply = [&](const char* name, double PlyStrengths::*field, const char* documentation) {
+    return bound(
+        k, name, [field](PlateParameters& p) -> double& { return p.strengths.*field; }, stress,
+        documentation);
+  };
+  return {
+      ply("Xt", &PlyStrengths::Xt, "Ply tensile strength along the fibre [Pa]"),
+      ply("Xc", &PlyStrengths::Xc, "Ply compressive strength along the fibre [Pa], > 0"),
+      ply("Yt", &PlyStrengths::Yt, "Ply transverse tensile strength [Pa]"),
+      ply("Yc", &PlyStrengths::Yc, "Ply transverse compressive strength [Pa], > 0"),
+      ply("S12", &PlyStrengths::S12, "Ply in-plane (axial) shear strength [Pa]"),
+      ply("S23", &PlyStrengths::S23,
+          "Ply transverse shear strength [Pa]; default Yc / (2 tan 53 deg), the fracture angle"),
+      ply("Zt", &PlyStrengths::Zt, "Through-thickness tensile strength [Pa] (interfaces too)"),
+      ply("S13", &PlyStrengths::S13, "Interlaminar (axial) shear strength [Pa]"),
+      bound(
+          k, "G_IIc", [](PlateParameters& p) -> double& { return p.strengths.G_IIc; },
+          Patterns::Double(1e-3, 1e6), "Mode II interlaminar toughness [N/m]"),
+      bound(
+          k, "Yield strength", [](PlateParameters& p) -> double& { return p.yield_strength; },
+          stress, "Isotropic: von Mises onset [Pa]"),
+      bound(
+          k, "Tensile strength", [](PlateParameters& p) -> double& { return p.tensile_strength; },
+          stress, "Isotropic: largest principal stress at fracture [Pa], >= the yield strength"),
+  };
+}
+
 // Every entry of a plate file, each bound once.
 const std::vector<Entry>& entries() {
   static const std::vector<Entry> all = [] {
     std::vector<Entry> e;
-    for (auto* section : {geometry_and_material, mesh_and_support, run_static_and_modal, transient})
+    for (auto* section :
+         {geometry_and_material, mesh_and_support, run_static_and_modal, transient, strength})
       for (Entry& x : section())
         e.push_back(std::move(x));
     return e;
@@ -309,6 +341,10 @@ PlateParameters extract(ParameterHandler& prm) {
 
 } // namespace
 
+namespace {
+constexpr double flattest_cell = 1e4;
+} // namespace
+
 void validate(const PlateParameters& p) {
   auto fail = [](const std::string& name, double value, const std::string& range) {
     std::ostringstream s;
@@ -321,10 +357,17 @@ void validate(const PlateParameters& p) {
     if (!(p.window_y < p.length_y))
       fail("Support/Window y", p.window_y, "must be < Geometry/Length y");
   }
+  // The thinnest element layer, against which the in-plane cells are measured.
+  double layer = p.thickness / p.layers_isotropic;
   if (p.material == MaterialType::orthotropic) {
     std::size_t groups = 0;
     try {
-      groups = group_plies(parse_layup(p.layup), p.thickness).size();
+      const std::vector<PlyGroup> g = group_plies(parse_layup(p.layup), p.thickness);
+      groups = g.size();
+      layer = p.thickness / std::max(1u, p.element_layers);
+      if (p.element_layers == 0)
+        for (const PlyGroup& group : g)
+          layer = std::min(layer, (group.z_top - group.z_bottom) / p.layers_per_group);
     } catch (const std::exception& e) {
       throw std::runtime_error(std::string("Parameter 'Material/Layup': ") + e.what());
     }
@@ -339,6 +382,17 @@ void validate(const PlateParameters& p) {
     if (!(det > 0))
       fail("Material/nu12, nu13, nu23", det, "ply compliance must be positive definite");
   }
+  // Q2 bricks flatter than this make a stiffness whose conditioning (the square of the ratio)
+  // leaves no digits to solve with: modes of 0 Hz and garbage, quietly. The study's plates
+  // have ratios of 3 to 200.
+  const double cell = std::min(p.length_x / p.cells_x, p.length_y / p.cells_y);
+  if (cell / layer > flattest_cell)
+    fail("Geometry/Thickness (over its element layers, against Mesh/Cells x and y)", cell / layer,
+         "the in-plane cell size over the thinnest element layer; allowed: at most " +
+             std::to_string(static_cast<int>(flattest_cell)));
+  if (p.tensile_strength < p.yield_strength)
+    fail("Strength/Tensile strength", p.tensile_strength,
+         "must be >= Strength/Yield strength = " + num(p.yield_strength));
   if (p.analysis == AnalysisType::transient && p.time_step > p.end_time)
     fail("Transient/Time step", p.time_step, "must be <= Transient/End time");
 }

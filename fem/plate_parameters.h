@@ -2,6 +2,8 @@
 // deal.II. Reading from a .prm file (deal.II ParameterHandler) lives in plate_parameters.cc.
 #pragma once
 
+#include "fem/failure_criteria.h"
+
 #include <stdexcept>
 #include <string>
 
@@ -36,6 +38,10 @@ struct PlateParameters {
   double nu12 = 0.32, nu13 = 0.32, nu23 = 0.5;
   double density_ply = 1590.0;
   std::string layup = "[45/0/-45/90]_2s";
+  // Strengths for damage onset (fem/failure_criteria.h): the ply's, and the isotropic
+  // material's (aluminium 7075-T6, ASM handbook: yield 503 MPa, ultimate 572 MPa).
+  PlyStrengths strengths;
+  double yield_strength = 503e6, tensile_strength = 572e6;
 
   // Mesh: Q2 hexahedra. In-plane cells; through the thickness, element layers per ply group
   // (orthotropic) or in total (isotropic).

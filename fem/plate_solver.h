@@ -86,6 +86,11 @@ public:
   // ---- evaluation (collective) ------------------------------------------------------------
   // Values at this rank's points (points anywhere in the solid, typically z = 0).
   std::vector<Tensor1> displacement_at(const std::vector<Point3>& points) const;
+  // The stress [Pa] in the laminate's axes at points inside the plate: the ply stiffness at
+  // each point's z times the displacement's symmetric gradient (displacement-based; the
+  // transverse stresses are the elements', not recovered). A point on a ply interface takes
+  // the ply its z falls in: nudge it into the one wanted. Collective.
+  std::vector<dealii::SymmetricTensor<2, dim>> stress_at(const std::vector<Point3>& points) const;
   std::vector<Tensor1> velocity_at(const std::vector<Point3>& points) const;
   // Sets the displacement to the interpolant of f (3 components) and the velocity to zero.
   void interpolate_displacement(const std::function<Tensor1(const Point3&)>& f);

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "fem/library_messages.h"
 #include "fem/plate_solver.h"
 #include "fem/symmetric_block_matrix.h"
 
@@ -248,7 +249,17 @@ std::vector<double> PlateSolver::compute_modes(unsigned int n) {
 
   std::vector<PetscScalar> lambda;
   std::vector<Vector> x(n, Vector(owned_, comm_));
-  eigensolver.solve(stiffness_, mass_, lambda, x, n);
+  try {
+    eigensolver.solve(stiffness_, mass_, lambda, x, n);
+  } catch (const std::exception& e) {
+    // SLEPc says only its error number: say which solve failed and on what.
+    throw std::invalid_argument(
+        "the modal solver (SLEPc's Krylov-Schur, shift-invert about 0) could not find the "
+        "plate's " +
+        std::to_string(n) + " lowest modes (" + one_line(e.what()) +
+        "): its stiffness and mass are out of the range it solves; check the Material and "
+        "Geometry entries");
+  }
 
   std::vector<unsigned int> order(lambda.size());
   for (unsigned int i = 0; i < order.size(); ++i)

@@ -137,6 +137,17 @@ std::vector<Tensor1> PlateSolver::displacement_at(const std::vector<Point3>& poi
   return values_at(u_ghost_, points);
 }
 
+std::vector<SymmetricTensor<2, dim>>
+PlateSolver::stress_at(const std::vector<Point3>& points) const {
+  u_ghost_ = u_;
+  auto& cache = evaluation_cache(points);
+  const auto gradients = VectorTools::point_gradients<dim>(cache, dof_handler_, u_ghost_);
+  std::vector<SymmetricTensor<2, dim>> stress(points.size());
+  for (std::size_t k = 0; k < points.size(); ++k)
+    stress[k] = stiffness_at(points[k][2]) * symmetrize(gradients[k]);
+  return stress;
+}
+
 std::vector<Tensor1> PlateSolver::velocity_at(const std::vector<Point3>& points) const {
   v_ghost_ = v_;
   return values_at(v_ghost_, points);

@@ -2,6 +2,8 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <petscsys.h>
+
 #include <signal.h>
 
 namespace softimpact::fem {
@@ -23,8 +25,13 @@ void ensure_mpi() {
   sigaction(SIGTERM, nullptr, &terminate);
   // Finalised at exit, after every plate (local objects) is gone.
   static dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  quiet_petsc_errors();
   sigaction(SIGINT, &interrupt, nullptr);
   sigaction(SIGTERM, &terminate, nullptr);
+}
+
+void quiet_petsc_errors() {
+  PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
 }
 
 int process_rank() {

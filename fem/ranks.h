@@ -10,6 +10,10 @@ namespace softimpact::fem {
 // Initialises MPI (and PETSc) for the rest of the process unless the caller already did: a
 // program that builds a plate need not know about MPI. Idempotent.
 void ensure_mpi();
+// PETSc and SLEPc report an error by printing a trace of their calls to standard error before
+// it reaches us as an exception; after this they only return it, and our one-line message is
+// all a user sees. Called where MPI (and PETSc) is initialised.
+void quiet_petsc_errors();
 // This process's rank in MPI_COMM_WORLD (initialising MPI if need be): under mpirun every rank
 // runs the same DEM, and only rank 0 writes.
 int process_rank();

@@ -5,6 +5,7 @@
 #include "coupling/model_ladder.h"
 #include "coupling/progress_line.h"
 #include "coupling/result_folder.h"
+#include "coupling/scene_file.h"
 #include "dem/io.h"
 #include "studies/child_process.h"
 #include "studies/coupled_ensemble.h"
@@ -177,9 +178,8 @@ std::string make_stage(std::optional<ResultFolder>& folder, const std::string& o
       return;
     folder.emplace(out);
     const std::string& stage = folder->path();
-    std::ifstream in(scene_path);
-    dem::write_atomically(stage + "/scene" + fs::path(scene_path).extension().string(),
-                          [&](std::ostream& f) { f << in.rdbuf(); });
+    // As .prm text, includes in place and paths absolute: the copy reads as the scene did.
+    dem::write_text_atomically(stage + "/scene.prm", coupling::scene_text(scene_path).text);
     if (ensemble)
       for (const SeedRun& r : seeds)
         make_directory(stage + "/seed" + std::to_string(r.seed));
@@ -194,11 +194,8 @@ std::string rung_program() {
 
 // The children's command, but for the target and the folder: the stage's copy of the scene.
 // Their resources were checked here, all of them together (--no-limits).
-std::vector<std::string> child_command(const std::string& stage, const std::string& scene_path,
-                                       const Scene& s) {
-  std::vector<std::string> base = {rung_program(), "run",
-                                   stage + "/scene" + fs::path(scene_path).extension().string(),
-                                   "--no-limits"};
+std::vector<std::string> child_command(const std::string& stage, const Scene& s) {
+  std::vector<std::string> base = {rung_program(), "run", stage + "/scene.prm", "--no-limits"};
   if (!s.cache_directory.empty())
     base.insert(base.end(), {"--cache-dir", s.cache_directory});
   return base;
@@ -225,7 +222,7 @@ void keeping_saves_only_on_resume(const Checkpoints& saves, bool resumed, Run&& 
 void run_all(const CoupledExperiment& x, const std::vector<SeedRun>& seeds,
              const std::vector<std::string>& dirs, const std::string& stage,
              const Checkpoints& saves, bool resumed) {
-  const std::vector<std::string> base = child_command(stage, x.scene_path, x.scene);
+  const std::vector<std::string> base = child_command(stage, x.scene);
   keeping_saves_only_on_resume(saves, resumed, [&] {
     coupling::on_every_job_rank_or_throw(coupling::caught([&] {
                                            if (saves.on()) { // the children's folders go inside

@@ -110,10 +110,7 @@ RungResult read_rung(const std::string& dir, const std::string& rung, const Phys
       r.deflection_mm = std::max(r.deflection_mm, x * 1e3);
     r.deflection = window_means(column(dir + "/deflection.csv", "t"), w, r.t, window);
   }
-  const auto total = column(dir + "/energy.csv", "total");
-  const double incident = s("E_incident");
-  for (double e : total)
-    r.ledger = std::max(r.ledger, std::abs(e - total.front()) / incident);
+  r.ledger = s("ledger_error"); // the run's own, of the incident energy as every command's
   return r;
 }
 

@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <random>
 #include <sstream>
 #include <string>
 #include <sys/stat.h>
@@ -217,8 +219,9 @@ TEST(Cli, SmallSceneRunsEndToEnd) {
   std::getline(in, header);
   std::getline(in, row);
   EXPECT_EQ(header, "test,R,v0,alpha,n_particles,n_envelope,n_joints,M_T,E_incident,peak_force,"
-                    "t_max,contact_time,impulse,rebound_velocity,steps,wall_seconds");
-  EXPECT_EQ(std::count(row.begin(), row.end(), ','), 15);
+                    "t_max,contact_time,impulse,target_impulse,momentum_change,rebound_velocity,"
+                    "ledger_error,steps,wall_seconds");
+  EXPECT_EQ(std::count(row.begin(), row.end(), ','), 18);
   // The cube was cached: a second build reads it instead of compacting again.
   const auto again = softimpact("build " + prm + " --out " + d + "/bag2");
   EXPECT_NE(again.output.find("from cache"), std::string::npos) << again.output;
@@ -303,6 +306,82 @@ std::string target_scene(const std::string& dir, const std::string& target) {
 }
 
 } // namespace
+
+namespace {
+
+// A csv file's columns by name (numbers; an empty cell is NaN).
+std::map<std::string, std::vector<double>> csv_columns(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::istringstream head(line);
+  for (std::string n; std::getline(head, n, ',');)
+    names.push_back(n);
+  std::map<std::string, std::vector<double>> columns;
+  while (std::getline(in, line)) {
+    std::istringstream cells(line + ",");
+    std::string cell;
+    for (const std::string& n : names) {
+      std::getline(cells, cell, ',');
+      columns[n].push_back(cell.empty() ? std::nan("") : std::stod(cell));
+    }
+  }
+  return columns;
+}
+
+} // namespace
+
+TEST(Cli, SummaryHoldsTheTargetsImpulseAndTheLedgerOfTheIncidentEnergy) {
+  // summary.csv: the spring mass's own impulse equals the bag's momentum change (momentum is
+  // conserved through the exchange; 1e-6 of it, the file's 10 digits), the rigid plane keeps
+  // none (empty); ledger_error is max |E(t) - E(0)| / E_incident over energy.csv, the one
+  // reference of run and coupled (recomputed here from the ledger's columns).
+  const std::string d = temp_dir("summary_impulse");
+  for (const std::string& target :
+       {std::string("  set Type = spring mass\n  set Spring stiffness = "
+                    "2e5\n  set Spring mass = 0.002\n"),
+        std::string("  set Type = rigid plane\n")}) {
+    const auto r =
+        softimpact("run " + write(d + "/s.prm", target_scene(d, target)) + " --out " + d + "/out");
+    ASSERT_EQ(r.code, 0) << r.output;
+    auto summary = csv_columns(d + "/out/summary.csv");
+    const double change = summary["momentum_change"].at(0), taken = summary["target_impulse"].at(0);
+    if (target.find("spring") != std::string::npos)
+      EXPECT_NEAR(taken, change, 1e-6 * std::abs(change));
+    else
+      EXPECT_TRUE(std::isnan(taken)) << "the rigid plane's cell should be empty";
+    auto energy = csv_columns(d + "/out/energy.csv");
+    double largest = 0;
+    for (double e : energy["total"])
+      largest = std::max(largest, std::abs(e - energy["total"].front()));
+    EXPECT_NEAR(summary["ledger_error"].at(0), largest / summary["E_incident"].at(0),
+                1e-9 + 1e-6 * largest / summary["E_incident"].at(0));
+  }
+}
+
+TEST(Cli, APlateThatCannotFitIsRefusedByThePlateCommandBeforeAnyWork) {
+  NEEDS_THE_PLATE();
+  // 400 x 400 cells, 4 element layers per ply group: Q2 nodes (801 x 801 x (2 L + 1)) x 3
+  // components, tens of millions of unknowns at thousands of bytes each (run's estimate for a
+  // plate rung): refused at once, by entry, with nothing written; before, it was built until
+  // the memory ran out.
+  const std::string d = temp_dir("plate_limits");
+  const std::string plate =
+      write(d + "/p.prm", "subsection Mesh\n  set Cells x = 400\n  set Cells y = "
+                          "400\n  set Layers per ply group = 4\nend\n"
+                          "subsection Run\n  set Output directory = " +
+                              d + "/out\nend\n");
+  auto r = softimpact("plate " + plate);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("of memory, and this machine has"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("Mesh/Cells x = 400, Cells y = 400"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--no-limits"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/out"));
+  r = softimpact("plate " + plate + " --no-limit");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("unknown argument '--no-limit'"), std::string::npos) << r.output;
+}
 
 TEST(Cli, DeformableTargetWithoutUnitsIsRefusedBeforeAnyOutput) {
   const std::string d = temp_dir("target_units");
@@ -689,6 +768,26 @@ TEST(Cli, ScenesThatCannotFitThisMachineAreRefusedBeforeAnyOutput) {
     EXPECT_NE(r.output.find("--no-limits"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(d + "/out")) << r.output;
   }
+  // Compaction holds its cube at 580 to 630 bytes a grain (measured, docs/reliability.md):
+  // 400^3 grains need over 28 GB, which a machine of 24 GiB has not (the estimate once took
+  // 300 bytes a grain, 19 GB, and let it start).
+  double available_kib = 0;
+  std::ifstream meminfo("/proc/meminfo");
+  for (std::string key; meminfo >> key >> available_kib && key != "MemAvailable:";)
+    meminfo.ignore(1 << 10, '\n');
+  if (available_kib * 1024 < 28e9) {
+    const auto r = softimpact("run " +
+                              write(d + "/c.prm", "subsection Compaction\n  set Grains per "
+                                                  "side = 400\n  set Cache directory = " +
+                                                      d + "/cache\nend\n") +
+                              " --out " + d + "/out");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(
+        r.output.find("Compaction/Grains per side = 400 (compacting a cube of 6.4e+07 grains"),
+        std::string::npos)
+        << r.output;
+    EXPECT_FALSE(fs::exists(d + "/cache"));
+  }
   // The small scene takes seconds: more than a millionth of an hour, which --no-limits lifts.
   const std::string small = write(d + "/small.prm", small_scene(d));
   auto r = softimpact("run " + small + " --max-hours 1e-6");
@@ -954,6 +1053,137 @@ TEST(Cli, ResumesThatCannotContinueAreRefusedByName) {
   EXPECT_TRUE(fs::exists(out + ".checkpoint/run.state"));
 }
 
+TEST(Cli, AWriteThatFailsNamesItsFileAndTheBytesItNeeded) {
+  // A checkpoint that cannot be written (here a file-size limit, EFBIG, as a full disk gives
+  // ENOSPC on the same path) stops the run, naming the file and the bytes it needed: those of
+  // the same state saved whole by a run killed later (its save at step 2000; the limit lets
+  // the smaller one at step 1000 through).
+  const std::string d = temp_dir("write_fails");
+  const std::string scene = write(d + "/s.prm", small_scene(d, "  set Snapshots = false\n"));
+  auto saved_size = [&](const std::string& kill_at, const std::string& out) {
+    const auto k =
+        run_shell("SOFTIMPACT_TEST_KILL_AT_STEP=" + kill_at + " " + std::string(SOFTIMPACT_BIN) +
+                  " run " + scene + " --out " + out + " --checkpoint-every 1000");
+    EXPECT_TRUE(fs::exists(out + ".checkpoint/run.state")) << k.output;
+    return fs::exists(out + ".checkpoint/run.state") ? fs::file_size(out + ".checkpoint/run.state")
+                                                     : 0;
+  };
+  const auto first = saved_size("1500", d + "/a"), needed = saved_size("2500", d + "/b");
+  const auto blocks = (first + needed) / 2 / 512; // ulimit -f counts blocks of 512 bytes
+  ASSERT_LT(first, blocks * 512);
+  ASSERT_GT(needed, blocks * 512);
+  // SIGXFSZ ignored, so that the write fails instead of killing the process.
+  const auto r = run_shell("trap '' XFSZ; ulimit -f " + std::to_string(blocks) + "; " +
+                           std::string(SOFTIMPACT_BIN) + " run " + scene + " --out " + d +
+                           "/out --checkpoint-every 1000");
+  EXPECT_NE(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("cannot write '" + d +
+                          "/out.checkpoint/run.state': File too large "
+                          "(the file needed " +
+                          std::to_string(needed) + " bytes; its disk has "),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(d + "/out"));
+}
+
+TEST(Cli, ATamperedCheckpointIsRefusedByNameAndTheWholeOneResumes) {
+  // A checkpoint is bound to the bytes of what its command reads: the scene's copy in the
+  // folder, the files the scene names (here the bag's particles and joints), each state keyed
+  // on the SHA-256 of all that. An edited copy, an edited input, a state of another run and a
+  // removed state are each refused by name; put back, the folder resumes to the bits of the run
+  // that was never interrupted.
+  const std::string d = temp_dir("tamper");
+  auto r = softimpact("build " + write(d + "/b.prm", small_scene(d)) + " --out " + d + "/bag");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string loads = "subsection Impactor\n  set Particles file = " + d +
+                            "/bag/particles.csv\n  set Joints file = " + d +
+                            "/bag/joints.csv\nend\nsubsection Run\n  set Snapshots = false\n";
+  const std::string scene = write(d + "/s.prm", loads + "end\n");
+  const std::string other = write(d + "/o.prm", loads + "  set Output directory = " + d +
+                                                    "/o\n  set Impact speed = 1.01\nend\n");
+  r = softimpact("run " + scene + " --out " + d + "/whole");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string out = d + "/out", saved = out + ".checkpoint";
+  auto killed = [&](const std::string& prm, const std::string& into) {
+    return run_shell("SOFTIMPACT_TEST_KILL_AT_STEP=1500 " + std::string(SOFTIMPACT_BIN) + " run " +
+                     prm + " --out " + into + " --checkpoint-every 1000");
+  };
+  killed(scene, out);
+  killed(other, d + "/o");
+  ASSERT_TRUE(fs::exists(saved + "/run.state"));
+  ASSERT_TRUE(fs::exists(d + "/o.checkpoint/run.state"));
+  const std::string copy = bytes_of(saved + "/scene.prm"), state = bytes_of(saved + "/run.state"),
+                    grains = bytes_of(d + "/bag/particles.csv");
+  auto refused = [&](const std::string& says) {
+    const auto x = softimpact("run --resume " + out);
+    EXPECT_EQ(x.code, 2) << says << ": " << x.output;
+    EXPECT_NE(x.output.find(says), std::string::npos) << x.output;
+    EXPECT_FALSE(fs::exists(out));
+  };
+  write(saved + "/scene.prm", copy + "subsection Run\n  set Impact speed = 2\nend\n");
+  refused("'" + saved + "/scene.prm' has changed since the command was checkpointed");
+  write(saved + "/scene.prm", copy);
+  write(d + "/bag/particles.csv", grains + "# edited\n");
+  refused("'" + d + "/bag/particles.csv' has changed since the command was checkpointed");
+  write(d + "/bag/particles.csv", grains);
+  fs::copy_file(d + "/o.checkpoint/run.state", saved + "/run.state",
+                fs::copy_options::overwrite_existing);
+  refused("'" + saved + "/run.state' was saved by another run");
+  fs::remove(saved + "/run.state");
+  refused("the saved state " + saved + "/run.state is missing");
+  write(saved + "/run.state", state);
+  r = softimpact("run --resume " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(differences(d + "/whole", out, {"wall_seconds"}), "");
+}
+
+TEST(Cli, ABagTooLargeForItsCubeIsRefusedByNameBeforeTheCompaction) {
+  // A cube of 9 grains per side compacts to a side of about 9 x 1.89 x 1.04 = 17.7 r_moy: a
+  // bag of R + e = 21.5 cannot fit whatever the compaction gives, and is refused before it
+  // (no cube made); one of R + e = 10 passes that bound and is refused after it, named too.
+  const std::string d = temp_dir("bag_too_large");
+  auto r =
+      softimpact("run " + write(d + "/big.prm",
+                                small_scene(d) + "subsection Impactor\n  set Radius = 20\nend\n"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("Impactor/Radius + Shell half width = 21.5"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("Compaction/Grains per side = 9"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/cache")) << "the cube was compacted first";
+  r = softimpact("run " + write(d + "/near.prm",
+                                small_scene(d) + "subsection Impactor\n  set Radius = 8.5\nend\n"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("does not fit in the compacted cube of Compaction/Grains per side = 9"),
+            std::string::npos)
+      << r.output;
+}
+
+TEST(Cli, RelativePathsInASceneAreTakenFromTheFolderOfTheFileTheyAreWrittenIn) {
+  // Includes and the files a scene names are found from the scene's own folder (from an
+  // included file's, for its lines), whatever the working folder, and `parameters` says so.
+  const std::string d = temp_dir("relative");
+  fs::create_directories(d + "/scenes/parts");
+  auto r =
+      softimpact("build " + write(d + "/b.prm", small_scene(d)) + " --out " + d + "/scenes/bag");
+  ASSERT_EQ(r.code, 0) << r.output;
+  write(d + "/scenes/parts/bag.prm",
+        "subsection Impactor\n  set Particles file = ../bag/particles.csv"
+        "  # from parts/\n  set Joints file = ../bag/joints.csv\nend\n");
+  const std::string scene = write(
+      d + "/scenes/s.prm", "include parts/bag.prm\nsubsection Run\n  set Snapshots = false\nend\n");
+  r = run_shell("cd / && " + std::string(SOFTIMPACT_BIN) + " run " + scene + " --out " + d + "/a");
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = run_shell("cd " + d + "/scenes/parts && " + std::string(SOFTIMPACT_BIN) +
+                " run ../s.prm --out " + d + "/b");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(differences(d + "/a", d + "/b", {"wall_seconds"}), "");
+  EXPECT_NE(bytes_of(d + "/a/summary.csv").find(","), std::string::npos);
+  r = softimpact("parameters");
+  EXPECT_NE(r.output.find("is taken\n# from the folder of the file it is written in"),
+            std::string::npos)
+      << r.output.substr(0, 600);
+}
+
 TEST(Cli, APlateRunResumesToTheBitsOfTheUninterruptedRun) {
   // The plate's dynamics go with the run's state: every dof's displacement and velocity (and
   // the modal coordinates), explicit on every DEM step and Newmark every 3 (killed between two
@@ -1012,6 +1242,77 @@ TEST(Cli, AKilledCoupledRunResumesToTheBitsOfTheUninterruptedOne) {
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(differences(d + "/whole", out, {"wall_seconds"}, {"report.md", ".log"}), "");
   EXPECT_FALSE(fs::exists(out + ".checkpoint"));
+}
+
+namespace {
+
+// Kill steps drawn afresh at each test run (the seed is printed with any failure): a resume
+// must give the same bits whichever steps the kills fall on.
+std::vector<long> kill_steps(std::mt19937& draw, long last, int count) {
+  std::vector<long> steps;
+  for (int k = 0; k < count; ++k)
+    steps.push_back(std::uniform_int_distribution<long>(1, last)(draw));
+  std::sort(steps.begin(), steps.end());
+  return steps;
+}
+
+} // namespace
+
+TEST(Cli, RunsKilledAtRandomMomentsResumeToTheBitsOfTheUninterruptedRun) {
+  // run: killed (SIGKILL) at three random steps, each resume killed again, and once at a
+  // random wall-clock moment (mid-write, perhaps), its frames included; then coupled, its
+  // runs killed at two random steps. Each time the last resume writes every file of the run
+  // that was never stopped, byte for byte (wall times and logs apart).
+  const unsigned seed = std::random_device{}();
+  SCOPED_TRACE("kill steps drawn with seed " + std::to_string(seed));
+  std::mt19937 draw(seed);
+  const std::string d = temp_dir("random_kills");
+  const std::string scene = write(d + "/s.prm", small_scene(d));
+  auto r = softimpact("run " + scene + " --out " + d + "/whole");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const long steps = static_cast<long>(csv_columns(d + "/whole/summary.csv")["steps"].at(0));
+  const std::string out = d + "/out";
+  std::string command = "run " + scene + " --out " + out + " --checkpoint-every 700";
+  for (long step : kill_steps(draw, steps - 1, 3)) {
+    r = run_shell("SOFTIMPACT_TEST_KILL_AT_STEP=" + std::to_string(step) + " " +
+                  std::string(SOFTIMPACT_BIN) + " " + command);
+    EXPECT_FALSE(fs::exists(out)) << "killed at step " << step << ": " << r.output;
+    if (fs::exists(out + ".checkpoint/command"))
+      command = "run --resume " + out; // a kill before the first save leaves nothing to resume
+  }
+  const int ms = std::uniform_int_distribution<int>(50, 1500)(draw);
+  r = run_shell(std::string(SOFTIMPACT_BIN) + " " + command + " & pid=$!; sleep " +
+                std::to_string(ms / 1000.0) + "; kill -9 $pid; wait $pid; echo \"killed after " +
+                std::to_string(ms) + " ms\"");
+  if (fs::exists(out + ".checkpoint/command"))
+    command = "run --resume " + out;
+  if (!fs::exists(out)) { // the run may have finished before the kill
+    r = softimpact(command);
+    ASSERT_EQ(r.code, 0) << r.output;
+  }
+  EXPECT_EQ(differences(d + "/whole", out, {"wall_seconds"}), "");
+  EXPECT_FALSE(fs::exists(out + ".checkpoint"));
+
+#ifdef SOFTIMPACT_HAVE_PLATE
+  const std::string plate = coarse_plate(d);
+  const std::string coupled =
+      write(d + "/c.prm", target_scene(d, "  set Plate file = " + plate + "\n") +
+                              "subsection Run\n  set Snapshots = false\nend\n");
+  r = softimpact("coupled --out " + d + "/coupled_whole --scene " + coupled);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string into = d + "/coupled";
+  command = "coupled --out " + into + " --scene " + coupled + " --checkpoint-every 700";
+  for (long step : kill_steps(draw, steps - 1, 2)) {
+    r = run_shell("SOFTIMPACT_TEST_KILL_AT_STEP=" + std::to_string(step) + " " +
+                  std::string(SOFTIMPACT_BIN) + " " + command);
+    if (fs::exists(into + ".checkpoint/command"))
+      command = "coupled --resume " + into;
+  }
+  r = softimpact(command);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(differences(d + "/coupled_whole", into, {"wall_seconds"}, {"report.md", ".log"}), "");
+  EXPECT_FALSE(fs::exists(into + ".checkpoint"));
+#endif
 }
 
 TEST(Cli, AStoppedCoupledCommandStopsEveryRunAndStartsNoOther) {
@@ -1288,14 +1589,41 @@ TEST(Cli, PlateResultsThatAreNotFiniteAreErrors) {
   ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 0);
   ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 0);
   const std::string d = temp_dir("plate_finite");
-  // A plate too thin for doubles: the static solution is not a number (exit 3, no file).
-  auto r = softimpact("plate " + write(d + "/thin.prm", "subsection Geometry\n  set Thickness = "
-                                                        "1e-300\nend\nsubsection Run\n  set "
+  // A load too large for doubles: the static solution's energy is not a number (exit 3, no
+  // file).
+  auto r = softimpact("plate " + write(d + "/huge.prm", "subsection Static load\n  set Magnitude = "
+                                                        "1e308\nend\nsubsection Run\n  set "
                                                         "Output directory = " +
-                                                            d + "/thin\nend\n"));
+                                                            d + "/huge\nend\n"));
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_NE(r.output.find("not a finite number"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(d + "/thin/static.csv"));
+  EXPECT_FALSE(fs::exists(d + "/huge/static.csv"));
+  // Plates too thin for their cells (in-plane size over layer thickness past 1e4: a stiffness
+  // with no digits left, which gave NaN at 1e-300 m and modes of 0 Hz at 1e-9 m) are refused
+  // by name before any work (exit 2).
+  for (const std::string thickness : {"1e-300", "1e-9"}) {
+    r = softimpact("plate " +
+                   write(d + "/thin.prm", "subsection Geometry\n  set Thickness = " + thickness +
+                                              "\nend\nsubsection Run\n  set "
+                                              "Analysis = modal\n  set Output directory = " +
+                                              d + "/thin\nend\n"));
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("Geometry/Thickness (over its element layers, against Mesh/Cells x "
+                            "and y)"),
+              std::string::npos)
+        << r.output;
+    EXPECT_FALSE(fs::exists(d + "/thin"));
+  }
+  // A mass too small for the eigensolver: its failure in one line, not PETSc's error numbers
+  // and call trace.
+  r = softimpact("plate " + write(d + "/light.prm", "subsection Material\n  set Ply density = "
+                                                    "1e-300\nend\nsubsection Run\n  set Analysis "
+                                                    "= modal\n  set Output directory = " +
+                                                        d + "/light\nend\n"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("the modal solver (SLEPc's Krylov-Schur"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("PETSC ERROR"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/light/modes.csv"));
   // A plate too soft for doubles has no critical step: refused before its transient (exit 2).
   r = softimpact("plate " +
                  write(d + "/soft.prm", "subsection Material\n  set Type = isotropic\n  set Young "

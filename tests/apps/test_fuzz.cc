@@ -524,3 +524,183 @@ TEST(Fuzz, MutatedScenesEndInAResultOrACleanRefusal) {
   std::cout << cases << " mutated scenes (seed " << seed << "):" << summary.str() << "\n";
   EXPECT_GT(tally["0: ran"], cases / 20) << "the mutations refuse nearly everything";
 }
+
+namespace {
+
+// Whether a failed command's output is the one line it owes (`softimpact <command>: ...`).
+bool one_message_line(const std::string& output, const std::string& command) {
+  std::size_t lines = 0;
+  std::istringstream in(output);
+  for (std::string line; std::getline(in, line);)
+    lines += line.rfind("softimpact " + command + ":", 0) == 0;
+  return lines == 1;
+}
+
+bool banner_in(const std::string& output) {
+  for (const char* banner : {"Stacktrace", "-------------", "terminate called", "PETSC ERROR"})
+    if (output.find(banner) != std::string::npos)
+      return true;
+  return false;
+}
+
+// Regular files under dir (a failed command may leave an empty folder, never a file).
+std::set<std::string> files_under(const std::string& dir) {
+  std::set<std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file() && e.path().string().find("/cache") == std::string::npos)
+      out.insert(fs::relative(e.path(), dir).string());
+  return out;
+}
+
+// The plate entries a mutation may set: not those that only make a run longer (the mesh's
+// size, the end time, the number of modes), which the plate command does not bound by time.
+bool cheap_to_mutate(const Entry& e) {
+  return e.section != "Mesh" && e.key != "End time" && e.key != "Number of modes" &&
+         e.key != "Frequency cut-off" && e.key != "Output every" && e.key != "Output directory";
+}
+
+} // namespace
+
+TEST(Fuzz, MutatedPlateFilesEndInAResultOrACleanRefusal) {
+  // `softimpact plate` on a coarse aluminium coupon with one to three entries mutated (one
+  // file in four damaged as text too): a result with finite numbers, or one line and exit 2
+  // (bad input) or 3 (not finite), no signal, hang or banner, and no file from a failure.
+  const fs::path root = fs::path(::testing::TempDir()) / "softimpact_fuzz_plate";
+  fs::remove_all(root);
+  fs::create_directories(root);
+  const Outcome listed = run_child({SOFTIMPACT_BIN, "plate", "--print-parameters"}, root, 60);
+  if (listed.code != 0)
+    GTEST_SKIP() << "this build has no deal.II plate";
+  std::vector<Entry> entries;
+  for (const Entry& e : listed_entries(listed.output))
+    if (cheap_to_mutate(e))
+      entries.push_back(e);
+  ASSERT_GT(entries.size(), 20u) << listed.output;
+  const char* seed_env = std::getenv("SOFTIMPACT_FUZZ_SEED");
+  const std::uint64_t seed = seed_env ? std::strtoull(seed_env, nullptr, 10) : 20261224;
+  Fuzzer fz(seed);
+  std::map<std::string, int> tally;
+  for (int c = 0; c < 40; ++c) {
+    Sections plate = {
+        {"Material", {{"Type", "isotropic"}}},
+        {"Mesh", {{"Cells x", "4"}, {"Cells y", "3"}}},
+        {"Run",
+         {{"Analysis", fz.any({"static", "modal", "transient"})}, {"Output directory", "pout"}}},
+        {"Transient", {{"End time", "2e-5"}}}};
+    for (std::size_t k = 0, n = 1 + fz.below(3); k < n; ++k) {
+      const Entry& e = entries[fz.below(entries.size())];
+      plate[e.section][e.key] = fz.value(e);
+    }
+    std::string text = prm_text(plate);
+    if (fz.below(4) == 0)
+      fz.damage(text, false);
+    const std::string box = (root / ("case" + std::to_string(c))).string();
+    fs::create_directories(box);
+    std::ofstream(box + "/p.prm", std::ios::binary) << text;
+    const Outcome o = run_child({SOFTIMPACT_BIN, "plate", "p.prm"}, box, 120);
+    const std::string where = "plate case " + std::to_string(c) +
+                              " (SOFTIMPACT_FUZZ_SEED=" + std::to_string(seed) + "):\n" + text +
+                              "\n--- output:\n" + o.output;
+    EXPECT_FALSE(o.hung) << "ran past 120 s: " << where;
+    EXPECT_EQ(o.signal, 0) << where;
+    EXPECT_TRUE(o.code == 0 || o.code == 2 || o.code == 3) << "exit " << o.code << ": " << where;
+    EXPECT_FALSE(banner_in(o.output)) << where;
+    const std::set<std::string> files = files_under(box);
+    if (o.code == 0) {
+      for (const std::string& f : files)
+        if (fs::path(f).extension() == ".csv") {
+          std::ifstream in(box + "/" + f);
+          const std::string s((std::istreambuf_iterator<char>(in)), {});
+          EXPECT_TRUE(s.find("nan") == std::string::npos && s.find("inf") == std::string::npos)
+              << f << " holds a number that is not finite: " << where;
+        }
+    } else if (o.code > 0) {
+      EXPECT_TRUE(one_message_line(o.output, "plate")) << where;
+      EXPECT_EQ(files, std::set<std::string>{"p.prm"}) << "a failed run left files: " << where;
+    }
+    ++tally[std::to_string(o.code)];
+    fs::remove_all(box);
+  }
+  std::cout << "40 mutated plate files (seed " << seed << "):";
+  for (const auto& [code, n] : tally)
+    std::cout << "  exit " << code << ": " << n;
+  std::cout << "\n";
+  EXPECT_GT(tally["0"], 4) << "the mutations refuse nearly everything";
+}
+
+TEST(Fuzz, DamagedCheckpointsAreRefusedByNameOrResumeToTheSameBits) {
+  // A checkpoint of the tiny scene, killed at step 1500, then one of its files damaged (a
+  // byte flipped, cut, lengthened, removed, or swapped for another of its files) and resumed:
+  // refused in one line (exit 2), the folder kept, or resumed to the summary and force
+  // history of the run that was never stopped (wall times apart).
+  const fs::path root = fs::path(::testing::TempDir()) / "softimpact_fuzz_resume";
+  fs::remove_all(root);
+  const std::string box = root.string();
+  fs::create_directories(box);
+  std::ofstream(box + "/tiny.prm") << prm_text(tiny_scene());
+  Outcome o = run_child({SOFTIMPACT_BIN, "run", "tiny.prm", "--out", "whole"}, box, 120);
+  ASSERT_EQ(o.code, 0) << o.output;
+  ::setenv("SOFTIMPACT_TEST_KILL_AT_STEP", "1500", 1);
+  o = run_child({SOFTIMPACT_BIN, "run", "tiny.prm", "--out", "killed", "--checkpoint-every", "500"},
+                box, 120);
+  ::unsetenv("SOFTIMPACT_TEST_KILL_AT_STEP");
+  ASSERT_TRUE(fs::exists(box + "/killed.checkpoint/run.state")) << o.output;
+  auto bytes = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+  };
+  auto without_wall_times = [&](const std::string& dir) {
+    std::string s = bytes(dir + "/summary.csv");
+    s = s.substr(0, s.rfind(',', s.rfind(',', s.size() - 2))); // the last column: wall seconds
+    return s + bytes(dir + "/force.csv");
+  };
+  const std::string whole = without_wall_times(box + "/whole");
+  std::vector<std::string> names;
+  // The folder is bound to its output folder: each case resumes `killed` from a fresh copy.
+  fs::rename(box + "/killed.checkpoint", box + "/pristine");
+  for (const auto& e : fs::directory_iterator(box + "/pristine"))
+    names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  Fuzzer fz(20261224);
+  std::map<std::string, int> tally;
+  for (int c = 0; c < 30; ++c) {
+    fs::remove_all(box + "/killed");
+    fs::remove_all(box + "/killed.checkpoint");
+    fs::copy(box + "/pristine", box + "/killed.checkpoint", fs::copy_options::recursive);
+    const std::string name = names[fz.below(names.size())];
+    const std::string file = box + "/killed.checkpoint/" + name;
+    std::string t = bytes(file);
+    const std::size_t how = fz.below(5);
+    if (how == 0 && !t.empty())
+      t[fz.below(t.size())] ^= static_cast<char>(1 + fz.below(255));
+    else if (how == 1)
+      t.resize(fz.below(t.size() + 1));
+    else if (how == 2)
+      t += fz.any(values);
+    else if (how == 4)
+      t = bytes(box + "/pristine/" + names[fz.below(names.size())]);
+    if (how == 3)
+      fs::remove(file);
+    else
+      std::ofstream(file, std::ios::binary | std::ios::trunc) << t;
+    o = run_child({SOFTIMPACT_BIN, "run", "--resume", "killed"}, box, 120);
+    const std::string where = "case " + std::to_string(c) + ": " + name + " damaged (" +
+                              std::to_string(how) + ")\n--- output:\n" + o.output;
+    EXPECT_FALSE(o.hung) << where;
+    EXPECT_EQ(o.signal, 0) << where;
+    EXPECT_FALSE(banner_in(o.output)) << where;
+    if (o.code == 0) {
+      EXPECT_EQ(without_wall_times(box + "/killed"), whole) << where;
+      ++tally["resumed to the same bits"];
+    } else {
+      EXPECT_EQ(o.code, 2) << where;
+      EXPECT_TRUE(one_message_line(o.output, "run")) << where;
+      EXPECT_FALSE(fs::exists(box + "/killed")) << where;
+      ++tally["refused"];
+    }
+  }
+  std::cout << "30 damaged checkpoints:";
+  for (const auto& [kind, n] : tally)
+    std::cout << "  " << kind << ": " << n;
+  std::cout << "\n";
+}

@@ -2,6 +2,7 @@
 // shared machine: an atomic write never follows a link that someone planted at a name it
 // would use, and a checked file is read as a regular file only.
 #include "dem/checked_file.h"
+#include "dem/digest.h"
 #include "dem/io.h"
 
 #include <gtest/gtest.h>
@@ -31,6 +32,18 @@ std::string text_of(const std::string& path) {
 }
 
 } // namespace
+
+// FIPS 180-4's examples (and NIST's long-message one): the digest of the checked files.
+TEST(Files, TheDigestIsSha256) {
+  using softimpact::dem::sha256_hex;
+  EXPECT_EQ(sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  // 56 bytes: the length no longer fits the first padding block.
+  EXPECT_EQ(sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  EXPECT_EQ(sha256_hex(std::string(1000000, 'a')),
+            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+}
 
 TEST(Files, AnAtomicWriteNeverFollowsALinkPlantedAtItsTemporaryName) {
   const std::string d = folder("planted");

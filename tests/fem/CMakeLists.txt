@@ -7,7 +7,8 @@ add_executable(fem_tests
   test_fem_mapping.cc
   test_fem_dynamics.cc
   test_fem_command.cc
-  test_fem_symmetric_block.cc)
+  test_fem_symmetric_block.cc
+  test_failure_criteria.cc)
 target_link_libraries(fem_tests softimpact_fem softimpact_dem GTest::gtest)
 target_include_directories(fem_tests PRIVATE ${CMAKE_SOURCE_DIR})
 deal_ii_setup_target(fem_tests)
@@ -27,7 +28,7 @@ function(softimpact_fem_test name filter ranks)
                                           TIMEOUT 600)
 endfunction()
 
-softimpact_fem_test(fem_units "Laminate.*:Material.*:Parameters.*:Messages.*" 1)
+softimpact_fem_test(fem_units "Laminate.*:Material.*:Parameters.*:Messages.*:Criteria.*" 1)
 softimpact_fem_test(fem_static "StaticPlate.*:PlateMesh.*" 1)
 softimpact_fem_test(fem_modes "Modes.*:Modes/*" 1)
 softimpact_fem_test(fem_mapping_np1 "Mapping.*" 1)

@@ -131,3 +131,57 @@ TEST(PlateMesh, UnknownsCountedFromTheParametersAreTheBuiltMeshs) {
     EXPECT_EQ(degrees_of_freedom(p), m.degrees_of_freedom());
   }
 }
+
+// Pagano's exact 3D solution (J Compos Mater 4 (1970) 20), simply supported square [0/90/0]
+// under q0 sin(pi x/a) sin(pi y/a) on the top face, the material of pagano_laminate: the
+// deflection and the displacement-based in-plane stresses within 3 % at S = a/h = 10 and 2 %
+// at S = 20, on 16 x 16 cells with 2 element layers per ply (the transverse shears need the
+// through-thickness recovery, docs/damage.md: printed here, not yet checked). Normalised:
+// w = 100 E_T h^3 w / (q0 a^4) at the mid-plane centre; sx = sx / (q0 S^2) at the centre on
+// the faces, sy at the centre at +-h/6 (inside the middle ply), txy (over q0 S^2 too, an
+// in-plane stress) at the corner on the faces, txz and tyz over q0 S;
+// signs are those of the loaded face in compression (Pagano's table gives magnitudes with the
+// loaded face first).
+TEST(StaticPlate, PaganoCrossPlyDeflectionAndInPlaneStresses) {
+  struct Row {
+    double S, w, sx_top, sx_bottom, sy_upper, sy_lower, txz, tyz, txy;
+    double tolerance;
+  };
+  const Row rows[] = {{10, 0.7530, 0.5906, -0.5898, 0.2845, -0.2882, 0.3573, 0.1228, 0.0289, 0.03},
+                      {20, 0.5164, 0.5524, -0.5525, 0.2092, -0.2101, 0.3846, 0.0938, 0.0234, 0.02}};
+  for (const Row& r : rows) {
+    PlateParameters p = test::pagano_laminate(r.S, "[0/90/0]", 16);
+    p.layers_per_group = 2;
+    p.static_load = StaticLoadType::sinusoidal;
+    p.load_magnitude = 1.0;
+    PlateSolver plate(p, MPI_COMM_WORLD);
+    plate.set_load_pattern(plate.assemble_static_load());
+    plate.set_pattern_scale(1.0);
+    plate.solve_static();
+    const double a = 1, h = p.thickness, q0 = 1, nudge = 1e-9 * h;
+    const double w = -plate.displacement_at({Point3(a / 2, a / 2, -h / 2)})[0][2];
+    const auto s = plate.stress_at({Point3(a / 2, a / 2, -nudge), Point3(a / 2, a / 2, -h + nudge),
+                                    Point3(a / 2, a / 2, -h / 3 - nudge),
+                                    Point3(a / 2, a / 2, -2 * h / 3 + nudge), Point3(0, 0, -nudge),
+                                    Point3(0, 0, -h + nudge), Point3(0, a / 2, -h / 2),
+                                    Point3(a / 2, 0, -h / 2)});
+    const double in_plane = q0 * r.S * r.S, shear = q0 * r.S;
+    const double got[] = {100 * p.E22 * h * h * h * w / (q0 * a * a * a * a),
+                          -s[0][0][0] / in_plane,
+                          -s[1][0][0] / in_plane,
+                          -s[2][1][1] / in_plane,
+                          -s[3][1][1] / in_plane,
+                          std::abs(s[4][0][1]) / in_plane,
+                          std::abs(s[5][0][1]) / in_plane};
+    const double expected[] = {r.w, r.sx_top, r.sx_bottom, r.sy_upper, r.sy_lower, r.txy, r.txy};
+    const char* names[] = {"w",       "sx top",  "sx bottom", "sy +h/6",
+                           "sy -h/6", "txy top", "txy bottom"};
+    for (int k = 0; k < 7; ++k) {
+      std::printf("Pagano S=%2.0f 16x16, 2 layers/ply: %-10s %.4f, exact %.4f (%+.2f %%)\n", r.S,
+                  names[k], got[k], expected[k], 100 * (got[k] / expected[k] - 1));
+      EXPECT_NEAR(got[k] / expected[k], 1, r.tolerance) << names[k] << " at S = " << r.S;
+    }
+    std::printf("Pagano S=%2.0f displacement-based txz %.4f (exact %.4f), tyz %.4f (exact %.4f)\n",
+                r.S, std::abs(s[6][0][2]) / shear, r.txz, std::abs(s[7][1][2]) / shear, r.tyz);
+  }
+}
