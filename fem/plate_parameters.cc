@@ -94,6 +94,10 @@ Entry choice(const char* section, const char* name, Field field,
 }
 
 const Patterns::Double positive(1e-300);
+// Elastic moduli [Pa] a material has: from soft foams to diamond, with margins. Outside them the
+// stiffness is no material's, and its solutions are finite but meaningless (a deflection of
+// 1e304 m from E = 1e-300 Pa) or misread (a ply compliance refused for another entry).
+const Patterns::Double modulus(1e3, 1e13);
 
 std::vector<Entry> geometry_and_material() {
   const char* g = "Geometry";
@@ -116,7 +120,7 @@ std::vector<Entry> geometry_and_material() {
           "isotropic: Young modulus/Poisson ratio/Density; orthotropic: ply constants "
           "and Layup"),
       bound(
-          m, "Young modulus", [](PlateParameters& p) -> double& { return p.young; }, positive,
+          m, "Young modulus", [](PlateParameters& p) -> double& { return p.young; }, modulus,
           "[Pa]"),
       bound(
           m, "Poisson ratio", [](PlateParameters& p) -> double& { return p.poisson; },
@@ -125,20 +129,20 @@ std::vector<Entry> geometry_and_material() {
           m, "Density", [](PlateParameters& p) -> double& { return p.density_isotropic; }, positive,
           "[kg/m^3] (isotropic)"),
       bound(
-          m, "E11", [](PlateParameters& p) -> double& { return p.E11; }, positive,
+          m, "E11", [](PlateParameters& p) -> double& { return p.E11; }, modulus,
           "Ply modulus along the fibre [Pa]"),
       bound(
-          m, "E22", [](PlateParameters& p) -> double& { return p.E22; }, positive,
+          m, "E22", [](PlateParameters& p) -> double& { return p.E22; }, modulus,
           "Ply in-plane transverse modulus [Pa]"),
       bound(
-          m, "E33", [](PlateParameters& p) -> double& { return p.E33; }, positive,
+          m, "E33", [](PlateParameters& p) -> double& { return p.E33; }, modulus,
           "Ply through-thickness modulus [Pa]"),
       bound(
-          m, "G12", [](PlateParameters& p) -> double& { return p.G12; }, positive, "[Pa]"),
+          m, "G12", [](PlateParameters& p) -> double& { return p.G12; }, modulus, "[Pa]"),
       bound(
-          m, "G13", [](PlateParameters& p) -> double& { return p.G13; }, positive, "[Pa]"),
+          m, "G13", [](PlateParameters& p) -> double& { return p.G13; }, modulus, "[Pa]"),
       bound(
-          m, "G23", [](PlateParameters& p) -> double& { return p.G23; }, positive, "[Pa]"),
+          m, "G23", [](PlateParameters& p) -> double& { return p.G23; }, modulus, "[Pa]"),
       bound(
           m, "nu12", [](PlateParameters& p) -> double& { return p.nu12; }, poisson, "[-]"),
       bound(

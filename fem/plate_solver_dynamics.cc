@@ -233,6 +233,15 @@ void PlateSolver::step_modal(const Vector& f) {
 }
 
 std::vector<double> PlateSolver::compute_modes(unsigned int n) {
+  // A mesh has as many modes as free unknowns: asked for more, SLEPc says only "(none)".
+  unsigned long free = 0;
+  for (const auto i : owned_)
+    free += constraints_.is_constrained(i) ? 0 : 1;
+  free = Utilities::MPI::sum(free, comm_);
+  if (n > free)
+    throw std::invalid_argument("Modal/Number of modes = " + std::to_string(n) +
+                                " is more than this mesh has: " + std::to_string(free) +
+                                " free unknowns (allowed: at most that, or a finer Mesh)");
   // Shift-invert about 0 on K x = lambda M x: the lowest modes converge first. The inner
   // solves are MUMPS LU (PETSc options: the SLEPc wrapper reads them in EPSSetFromOptions).
   PetscOptionsSetValue(nullptr, "-st_ksp_type", "preonly");

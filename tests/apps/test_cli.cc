@@ -1624,15 +1624,34 @@ TEST(Cli, PlateResultsThatAreNotFiniteAreErrors) {
   EXPECT_NE(r.output.find("the modal solver (SLEPc's Krylov-Schur"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("PETSC ERROR"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d + "/light/modes.csv"));
-  // A plate too soft for doubles has no critical step: refused before its transient (exit 2).
-  r = softimpact("plate " +
-                 write(d + "/soft.prm", "subsection Material\n  set Type = isotropic\n  set Young "
-                                        "modulus = 1e-300\nend\nsubsection Run\n  set Analysis = "
-                                        "transient\n  set Output directory = " +
-                                            d + "/soft\nend\n"));
+  // More modes than the mesh has (SLEPc's "(none)"): the entry and what the mesh allows.
+  r = softimpact("plate " + write(d + "/few.prm", "subsection Mesh\n  set Cells x = 1\n  set Cells "
+                                                  "y = 1\n  set Element layers = 1\nend\n"
+                                                  "subsection Modal\n  set Number of modes = 500\n"
+                                                  "end\nsubsection Run\n  set Analysis = modal\n"
+                                                  "  set Output directory = " +
+                                                      d + "/few\nend\n"));
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("Young modulus = 1e-300"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(d + "/soft/transient.csv"));
+  EXPECT_NE(r.output.find("Modal/Number of modes = 500 is more than this mesh has"),
+            std::string::npos)
+      << r.output;
+  // Moduli no material has (1e-300 Pa: no critical step, or a static deflection of 1e304 m
+  // with exit 0; E22 = 1e-300 refused as another entry's fault) are refused by name with the
+  // range of materials, 1e3 to 1e13 Pa, before any work (exit 2).
+  for (const auto& [lines, entry] :
+       {std::pair<std::string, std::string>{"  set Type = isotropic\n", "Young modulus"},
+        {"", "E22"}}) {
+    r = softimpact("plate " +
+                   write(d + "/soft.prm", "subsection Material\n" + lines + "  set " + entry +
+                                              " = 1e-300\nend\nsubsection Run\n  set "
+                                              "Analysis = transient\n  set Output "
+                                              "directory = " +
+                                              d + "/soft\nend\n"));
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("entry named " + entry), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("[Double 1000...1e+13"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(d + "/soft"));
+  }
 }
 
 TEST(Cli, SighupAndSigquitStopARunAsSigtermDoes) {
