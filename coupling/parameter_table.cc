@@ -216,6 +216,18 @@ std::string ParameterTable::shown(const std::string& text) const {
   return "<" + t + (text.size() > longest ? "...>" : ">");
 }
 
+bool set_statement(std::string line, std::string& name, std::string& value) {
+  std::replace_if(
+      line.begin(), line.end(), [](unsigned char c) { return std::isspace(c); }, ' ');
+  line = trimmed(line.substr(0, line.find('#')));
+  const std::size_t eq = line.find('=');
+  if (!starts_with(line, "set ") || eq == std::string::npos)
+    return false;
+  name = trimmed(line.substr(4, eq - 4));
+  value = trimmed(line.substr(eq + 1));
+  return true;
+}
+
 void ParameterTable::scan_line(std::string line, const std::string& where) {
   const std::string original = line;
   line = trimmed(line.substr(0, line.find('#')));

@@ -34,6 +34,10 @@ struct ParameterError : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+// A line's `set NAME = VALUE` as the grammar reads it (blanks folded, a # comment dropped,
+// `set` or `SET`): true with the name and the value, false for any other line.
+bool set_statement(std::string line, std::string& name, std::string& value);
+
 // Where a line of the text came from: its file and line, and whether messages may quote it (a
 // line of the user's own scene; never one of a file the scene only names).
 struct LineOrigin {

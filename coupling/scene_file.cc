@@ -75,26 +75,14 @@ bool names_a_file(const std::string& entry) {
 // A line that sets an entry naming a file, with a relative path made absolute from `folder` (the
 // folder of the file the line is written in, as include lines are): the scene reads the same
 // wherever it is run from, and its copies (a checkpoint's, a result's) read as the scene did.
+// The line is read as the grammar reads it (coupling/parameter_table.h).
 std::string with_absolute_file(const std::string& line, const fs::path& folder) {
-  const std::size_t set = line.find_first_not_of(" \t");
-  if (set == std::string::npos || line.compare(set, 4, "set ") != 0)
-    return line;
-  const std::size_t equals = line.find('=', set);
-  if (equals == std::string::npos)
-    return line;
-  auto trimmed = [](const std::string& t) {
-    const std::size_t a = t.find_first_not_of(" \t\r");
-    return a == std::string::npos ? std::string()
-                                  : t.substr(a, t.find_last_not_of(" \t\r") - a + 1);
-  };
-  const std::size_t hash = line.find('#', equals);
-  const std::string value = trimmed(line.substr(equals + 1, hash - equals - 1));
-  if (!names_a_file(trimmed(line.substr(set + 4, equals - set - 4))) || value.empty() ||
+  std::string name, value;
+  if (!set_statement(line, name, value) || !names_a_file(name) || value.empty() ||
       fs::path(value).is_absolute())
     return line;
-  const std::string comment = hash == std::string::npos ? "" : " " + line.substr(hash);
-  return line.substr(0, equals + 1) + " " +
-         fs::absolute(folder / value).lexically_normal().string() + comment;
+  const std::string indent = line.substr(0, line.find_first_not_of(" \t"));
+  return indent + "set " + name + " = " + fs::absolute(folder / value).lexically_normal().string();
 }
 
 fs::path folder_of(const std::string& path) {

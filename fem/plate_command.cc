@@ -166,10 +166,6 @@ void run_transient(PlateSolver& plate, bool root, const FileWriter& write_atomic
   }
 }
 
-} // namespace
-
-namespace {
-
 // The fit check's verdict on rank 0, for every rank: empty, or why the plate does not fit.
 std::string refusal_on_every_rank(const FitCheck& fits, const PlateParameters& p, bool root) {
   std::string why;
