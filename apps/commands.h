@@ -24,6 +24,7 @@ int paper_command(const Args& args);
 int sweep_command(const Args& args);
 int bench_command(const Args& args);
 int coupled_command(const Args& args);
+int threshold_command(const Args& args);
 
 // Small option parser: --name value pairs and flags, with a clear error for anything else.
 class Options {

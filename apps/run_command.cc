@@ -15,6 +15,7 @@
 #include "studies/plots.h"
 #include "studies/side_by_side.h"
 
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <optional>
@@ -81,17 +82,10 @@ int build_command(const Args& args) {
   return 0;
 }
 
-int run_command(const Args& given) {
-  // --resume OUT: the arguments it was started with (coupling/checkpoints.h).
-  const CommandLine line = command_line(
-      "run", given, {"--threads", "--checkpoint-every", "--max-hours"}, {"--no-limits"});
-  const Options o(line.args,
-                  {"--out", "--cache-dir", "--threads", "--target", "--rate", "--seed",
-                   "--max-hours", "--checkpoint-every"},
-                  {"--no-limits"}, 1);
-  if (o.positional().empty())
-    throw UsageError("run needs a parameter file (softimpact run FILE.prm), or --resume OUT");
-  const std::string scene_file = o.positional()[0];
+namespace {
+
+// The scene as the options change it: another cache, threads, rung, rate, bag or speed.
+Scene scene_of(const Options& o, const std::string& scene_file) {
   Scene s = read_scene(scene_file);
   if (o.has("--cache-dir"))
     s.cache_directory = o.get("--cache-dir");
@@ -108,6 +102,30 @@ int run_command(const Args& given) {
   // Another bag of the same scene (its grains' radii and the cube's jitter).
   s.grains.seed = static_cast<std::uint64_t>(
       o.get_whole("--seed", static_cast<long>(s.grains.seed), 0, std::numeric_limits<int>::max()));
+  // Another impact speed, in m/s (the threshold's trials are runs at their speeds).
+  if (o.has("--speed")) {
+    if (!s.units.active())
+      throw UsageError("--speed is in m/s: the scene needs its physical units (Units: Length, "
+                       "Mass, Stiffness > 0)");
+    s.impact.speed = o.get_double("--speed", 0, 1e-6, 1e4) / s.units.velocity();
+  }
+  return s;
+}
+
+} // namespace
+
+int run_command(const Args& given) {
+  // --resume OUT: the arguments it was started with (coupling/checkpoints.h).
+  const CommandLine line = command_line(
+      "run", given, {"--threads", "--checkpoint-every", "--max-hours"}, {"--no-limits"});
+  const Options o(line.args,
+                  {"--out", "--cache-dir", "--threads", "--target", "--rate", "--seed", "--speed",
+                   "--max-hours", "--checkpoint-every"},
+                  {"--no-limits"}, 1);
+  if (o.positional().empty())
+    throw UsageError("run needs a parameter file (softimpact run FILE.prm), or --resume OUT");
+  const std::string scene_file = o.positional()[0];
+  Scene s = scene_of(o, scene_file);
   if (!coupling::needs_plate(s.target.type))
     one_rank_only("run with Target/Type = " + coupling::name_of(s.target.type));
   const std::string dir = o.get("--out", s.output_directory);
@@ -165,6 +183,10 @@ int run_command(const Args& given) {
   write_summary_csv(stage + "/summary.csv", {row});
   write_energy_csv(stage + "/energy.csv", row.result);
   run_plot("plot_loads.py", {stage + "/rings.csv", stage + "/loads.png", "scene"});
+  const bool damage = std::filesystem::exists(stage + "/damage.csv");
+  if (damage)
+    run_plot("plot_damage.py", {stage + "/damage.csv", stage + "/damage_map.csv", stage + "/",
+                                std::to_string(s.carve.radius * s.units.length), "scene"});
   folder->commit();
   saves.remove();
   print_summary(row, s.units);
@@ -172,6 +194,7 @@ int run_command(const Args& given) {
             << (s.target.type == coupling::TargetType::rigid_plane ? ""
                                                                    : "deflection.csv, target.csv, ")
             << "loads.png"
+            << (damage ? ", damage.csv, onset.csv, damage_map.csv, damage.png, damage_map.png" : "")
             << (s.snapshots ? ", impact.pvd (ParaView: grains, load and target per window, vtk/)"
                             : "")
             << "\n";

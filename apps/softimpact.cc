@@ -60,10 +60,11 @@ const char* usage =
     "        several, one study per seed in DIR/seed<N>, and ensemble.md, ensemble.csv:\n"
     "        each statement's verdict over the seeds, each test's spread; under mpirun -np N\n"
     "        the seeds are spread over the ranks (each the bits of a serial run), rank 0 writes\n"
-    "  run FILE.prm|FILE.json [--out DIR] [--target TYPE] [--rate N] [--seed N]\n"
+    "  run FILE.prm|FILE.json [--out DIR] [--target TYPE] [--rate N] [--seed N] [--speed V]\n"
     "        one scene described by a parameter file; --target sets Target/Type ('rigid\n"
     "        plane', 'spring mass', 'modal plate', plate, auto), --rate the DEM steps per\n"
-    "        target step, --seed the bag's (scenes/coupled_plate.prm: the bag on the composite\n"
+    "        target step, --seed the bag's, --speed the impact speed in m/s (with Units)\n"
+    "        (scenes/coupled_plate.prm: the bag on the composite\n"
     "        coupon; a plate run works under mpirun, rank 0 writes); impact.pvd: ParaView's\n"
     "        time series of the grains, the load and the plate, a frame per force window\n"
     "  coupled --out DIR [--scene FILE] [--seeds S1,S2,..] [--jobs N] [--cache-dir D]\n"
@@ -74,6 +75,11 @@ const char* usage =
     "        seed's bag (DIR/seed<N>), and report.md, ensemble.csv with each difference's spread;\n"
     "        under mpirun -np N the runs are spread over the ranks (each the bits of a serial\n"
     "        run; --jobs: runs side by side per rank), rank 0 writes\n"
+    "  threshold --out DIR [--scene FILE] [--mode any|delamination|matrix|fibre] [--speeds LO,HI]\n"
+    "        [--resolution DV] [--seeds S1,S2,..] [--jobs N]\n"
+    "        the lowest impact speed [m/s] at which the mode reaches onset on the full plate\n"
+    "        (default scene: the coupled one; speeds 10,80; resolution (HI - LO) / 64), by\n"
+    "        bisection on each seed's bag: threshold.csv, report.md, threshold.png, seed<N>/\n"
     "  build [FILE.prm] --out DIR\n"
     "        build (or rebuild from the cache) the scene's bag: particles.csv, joints.csv, "
     "bag.vtu\n"
@@ -106,6 +112,8 @@ int dispatch(const std::string& cmd, const softimpact::app::Args& args) {
     return coupled_command(args);
   if (cmd == "run")
     return run_command(args);
+  if (cmd == "threshold")
+    return threshold_command(args);
   if (cmd == "build")
     return build_command(args);
   if (cmd == "sweep")
@@ -117,9 +125,10 @@ int dispatch(const std::string& cmd, const softimpact::app::Args& args) {
     std::cout << documented_parameters();
     return 0;
   }
-  std::cerr << "softimpact: unknown command '" << cmd
-            << "' (allowed: paper, run, coupled, build, sweep, bench, parameters, plate)\n"
-            << usage;
+  std::cerr
+      << "softimpact: unknown command '" << cmd
+      << "' (allowed: paper, run, coupled, threshold, build, sweep, bench, parameters, plate)\n"
+      << usage;
   return 2;
 }
 

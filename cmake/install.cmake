@@ -15,7 +15,7 @@ if(TARGET softimpact_fem)
   # fem's public headers: those that include no deal.II.
   install(FILES fem/failure_criteria.h fem/laminate.h fem/library_messages.h fem/plate_command.h
                 fem/plate_model.h
-                fem/plate_parameters.h fem/ranks.h
+                fem/plate_parameters.h fem/ply_damage.h fem/ranks.h
           DESTINATION include/softimpact/fem)
 else()
   set(SOFTIMPACT_WITH_FEM OFF)

@@ -26,7 +26,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // Version 4: SHA-256 sums, the command bound to its inputs' digests, the list of saved states.
-constexpr dem::FileFormat checkpoint_format{"checkpoint", 4};
+// Version 5: a run's state holds its damage watch (coupling/damage_watch.h).
+constexpr dem::FileFormat checkpoint_format{"checkpoint", 5};
 
 double seconds_now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();

@@ -33,6 +33,9 @@ std::array<double, 2> plate_free_span(const PlateFile&) {
 unsigned long plate_unknowns(const PlateFile&) {
   unreachable();
 }
+std::vector<std::string> plate_damage_modes(const PlateFile&) {
+  unreachable();
+}
 int plate_rank() {
   return 0;
 }

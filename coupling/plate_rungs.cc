@@ -2,6 +2,7 @@
 
 #include "coupling/modal_plate.h"
 #include "coupling/plate_body.h"
+#include "coupling/plate_damage.h"
 #include "coupling/reduction_cache.h"
 #include "fem/plate_model.h"
 
@@ -85,6 +86,9 @@ public:
   ElasticTarget* elastic() override { return &target_; }
   std::string describe() const override { return what_ + "; " + plate_.method_used(); }
   unsigned long degrees_of_freedom() const override { return plate_.degrees_of_freedom(); }
+  std::unique_ptr<DamageWatch> watch_damage(double reach) override {
+    return plate_damage_watch(plate_, body_.face_origin(), reach);
+  }
 
 private:
   fem::PlateModel plate_;
@@ -128,6 +132,13 @@ std::array<double, 2> plate_free_span(const PlateFile& plate) {
 
 unsigned long plate_unknowns(const PlateFile& plate) {
   return fem::degrees_of_freedom(plate.parameters);
+}
+
+std::vector<std::string> plate_damage_modes(const PlateFile& plate) {
+  std::vector<std::string> names;
+  for (const fem::DamageMode m : fem::damage_modes(plate.parameters))
+    names.push_back(fem::mode_name(m));
+  return names;
 }
 
 int plate_rank() {

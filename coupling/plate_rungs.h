@@ -8,6 +8,8 @@
 
 #include <array>
 #include <memory>
+#include <string>
+#include <vector>
 
 namespace softimpact::coupling {
 
@@ -29,6 +31,10 @@ std::array<double, 2> plate_free_span(const PlateFile& plate);
 // The full plate's degrees of freedom (Q2 hexahedra: three per node), from its parameters
 // alone, before anything is built.
 unsigned long plate_unknowns(const PlateFile& plate);
+// The damage modes of the plate's material, by their names in damage.csv (fem/ply_damage.h):
+// a laminate's Hashin modes, delamination, Tsai-Wu and maximum stress, an isotropic plate's
+// von Mises and largest principal stress.
+std::vector<std::string> plate_damage_modes(const PlateFile& plate);
 // This process's MPI rank (0 without MPI).
 int plate_rank();
 // The choice's modal plate or full plate, on its plate.

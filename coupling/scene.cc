@@ -207,6 +207,10 @@ std::vector<Entry> run_entries() {
           in, "Snapshots", [](Scene& s) -> bool& { return s.snapshots; }, Pattern::flag(),
           "run: write impact.pvd, the ParaView time series of the grains, the load "
           "on the target and the plate, one frame per force window (vtk/)"),
+      bound(
+          in, "Damage", [](Scene& s) -> bool& { return s.damage; }, Pattern::flag(),
+          "on the full plate: the failure indices of every ply at the end of each force "
+          "window, damage.csv and onset.csv (docs/damage.md)"),
   };
 }
 

@@ -28,6 +28,7 @@ struct Scene {
   std::string cache_directory;             // empty: $SOFTIMPACT_CACHE or ~/.cache/softimpact
   std::string output_directory = "softimpact-out";
   bool snapshots = true; // `run` writes impact.pvd and vtk/ (coupling/snapshots.h)
+  bool damage = true;    // a plate run writes damage.csv and onset.csv (docs/damage.md)
   coupling::TargetChoice target;
   int threads = 1; // set from --threads; the results do not depend on it
 };

@@ -31,9 +31,9 @@ class RunSaver {
 public:
   // deflection: the samples of the deflection under the impact point so far.
   RunSaver(const Checkpoints* saves, const std::string& name, coupling::ImpactRun& run,
-           Snapshots* series, std::vector<std::array<double, 2>>& deflection)
-      : saves_(saves), file_(name + ".state"), run_(run), series_(series), deflection_(deflection),
-        clock_(saves ? saves->policy() : CheckpointPolicy{}) {
+           Snapshots* series, DamageWatch* damage, std::vector<std::array<double, 2>>& deflection)
+      : saves_(saves), file_(name + ".state"), run_(run), series_(series), damage_(damage),
+        deflection_(deflection), clock_(saves ? saves->policy() : CheckpointPolicy{}) {
     if (const char* k = std::getenv("SOFTIMPACT_TEST_KILL_AT_STEP"))
       kill_at_ = std::atol(k);
     if (saves_ && saves_->has(file_))
@@ -60,6 +60,9 @@ private:
     w.put<std::uint8_t>(series_ != nullptr);
     if (series_)
       series_->save_state(w);
+    w.put<std::uint8_t>(damage_ != nullptr);
+    if (damage_)
+      damage_->save_state(w);
     saves_->save(file_, w.bytes());
   }
   void restore() {
@@ -72,6 +75,10 @@ private:
         throw dem::StateError("it was saved with Run/Snapshots set otherwise");
       if (series_)
         series_->restore_state(r);
+      if ((r.get<std::uint8_t>() != 0) != (damage_ != nullptr))
+        throw dem::StateError("it was saved with the damage watch set otherwise");
+      if (damage_)
+        damage_->restore_state(r);
       if (!r.at_end())
         throw dem::StateError("it runs on past its end");
     } catch (const dem::StateError& e) {
@@ -83,6 +90,7 @@ private:
   std::string file_;
   coupling::ImpactRun& run_;
   Snapshots* series_;
+  DamageWatch* damage_;
   std::vector<std::array<double, 2>>& deflection_;
   SaveClock clock_;
   long kill_at_ = -1;
@@ -115,6 +123,26 @@ void write_run_files(const std::string& dir, const RunFiles& files, const Scene&
       o << "target,degrees_of_freedom\n"
         << target.target().name() << ',' << target.degrees_of_freedom() << '\n';
     });
+}
+
+// The damage on the columns within 1.5 bag radii of the impact point (docs/damage.md), where
+// the files are written or this process takes part in the writer's plate; null otherwise.
+std::unique_ptr<DamageWatch> damage_watch(const Scene& s, const RunFiles& files,
+                                          coupling::BuiltTarget& target) {
+  if (!s.damage || !files.damage || !(files.force || !files.writer))
+    return nullptr;
+  return target.watch_damage(1.5 * (s.carve.radius + s.carve.shell_half_width) * s.units.length);
+}
+
+// damage.csv, onset.csv, damage_map.csv, and the onsets on the terminal.
+void write_damage(const DamageWatch& damage, const std::string& dir, const RunFiles& files,
+                  const coupling::ImpactResult& r, const coupling::PhysicalScales& units) {
+  std::vector<double> force(r.window_force);
+  for (double& f : force)
+    f *= units.force();
+  damage.write(dir, files.prefix, force);
+  if (files.progress)
+    std::cout << "  damage onset (onset.csv):\n" << damage.summary(force);
 }
 
 } // namespace
@@ -165,12 +193,20 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
   coupling::ElasticTarget* e = target->elastic();
   const long every = e ? std::max(10L, e->exchange_period()) : 0;
   const long per_window = coupling::steps_per_window(s.impact.window, s.impact.dt);
-  if (e || series)
+  const std::unique_ptr<DamageWatch> damage = damage_watch(s, files, *target);
+  if (series)
+    series->show_damage(damage.get());
+  if (e || series || damage)
     run.set_step_observer([&, dt = s.impact.dt](long n, const coupling::TargetStep&) {
       if (e && n % every == 0)
         deflection.push_back({{n * dt, e->centre_deflection()}});
-      if (series && n % per_window == 0)
-        series->take(static_cast<std::size_t>(n / per_window - 1), n * dt, sys);
+      if (n % per_window != 0)
+        return;
+      const auto window = static_cast<std::size_t>(n / per_window - 1);
+      if (damage)
+        damage->take(window, n * dt * s.units.time());
+      if (series)
+        series->take(window, n * dt, sys);
     });
 
   const coupling::LoadMapParameters lp =
@@ -179,7 +215,7 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
   if (files.loads)
     run.set_load_map(&map);
 
-  RunSaver saver(saves, files.checkpoint_name, run, series.get(), deflection);
+  RunSaver saver(saves, files.checkpoint_name, run, series.get(), damage.get(), deflection);
   run.set_between_steps([&](long n) { saver.between_steps(n); });
 
   ProgressLine line(label);
@@ -202,6 +238,8 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
   if (const coupling::ElasticTarget* e = target->elastic(); e && files.progress)
     report_elastic_target(*e, r, deflection, s.units);
   write_run_files(dir, files, s, r, deflection, *target);
+  if (damage && files.force)
+    write_damage(*damage, dir, files, r, s.units);
   if (series)
     series->finish(map);
   if (files.loads) {

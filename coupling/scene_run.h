@@ -28,6 +28,10 @@ struct RunFiles {
   // checkpoint_name.state (and restored from it when the command resumes).
   const Checkpoints* checkpoints = nullptr;
   std::string checkpoint_name = "run";
+  // The damage done to a plate at every force window (coupling/damage_watch.h), written as
+  // <prefix>damage.csv and <prefix>onset.csv: where the files are written (force), or where
+  // this process takes part in the writer's plate (writer false).
+  bool damage = true;
 };
 
 // Runs the scene's impact with its bag; writes <prefix>force.csv, <prefix>rings.csv,

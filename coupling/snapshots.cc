@@ -55,6 +55,12 @@ void Snapshots::save_state(dem::StateWriter& w) const {
   w.put<std::uint64_t>(target_files_.size());
   for (const std::string& f : target_files_)
     w.put(f);
+  w.put<std::uint64_t>(damage_files_.size());
+  for (const auto& files : damage_files_) {
+    w.put<std::uint64_t>(files.size());
+    for (const std::string& f : files)
+      w.put(f);
+  }
 }
 
 void Snapshots::restore_state(dem::StateReader& r) {
@@ -66,6 +72,14 @@ void Snapshots::restore_state(dem::StateReader& r) {
   target_files_.assign(n, "");
   for (std::string& f : target_files_)
     r.get(f);
+  damage_files_.resize(r.get<std::uint64_t>());
+  if (!damage_files_.empty() && damage_files_.size() != n)
+    throw dem::StateError("the state's damage frames do not hold together");
+  for (auto& files : damage_files_) {
+    files.resize(r.get<std::uint64_t>());
+    for (std::string& f : files)
+      r.get(f);
+  }
 }
 
 void Snapshots::take(std::size_t k, double t, const dem::DemSystem& sys) {
@@ -74,6 +88,8 @@ void Snapshots::take(std::size_t k, double t, const dem::DemSystem& sys) {
   target_files_.push_back(target_ ? target_->write_snapshot(frames_, k, window_) : "");
   if (!writer_)
     return;
+  if (damage_)
+    damage_files_.push_back(damage_->write_vtu(frames_, k));
   dem::write_atomically(frames_ + "/" + numbered("grains", k), [&](std::ostream& o) {
     dem::write_vtu(o, sys.particles, sys.joints, frame_);
   });
@@ -114,6 +130,9 @@ void Snapshots::finish(const coupling::LoadMap& map) {
         entry(1, numbered("load", k));
       if (!target_files_[k].empty())
         entry(2, target_files_[k]);
+      if (k < damage_files_.size())
+        for (std::size_t f = 0; f < damage_files_[k].size(); ++f)
+          entry(3 + static_cast<int>(f), damage_files_[k][f]);
     }
     o << "</Collection>\n</VTKFile>\n";
   });

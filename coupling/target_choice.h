@@ -2,6 +2,7 @@
 // The target a scene asks for (its Target section), built with everything it owns: the rigid
 // plane of the paper, a plane on a spring and mass, or the deal.II plate, each of the last two
 // exchanged with the impactor through an ElasticTarget.
+#include "coupling/damage_watch.h"
 #include "coupling/elastic_target.h"
 #include "coupling/model_ladder.h"
 #include "coupling/physical_scales.h"
@@ -55,6 +56,10 @@ public:
   virtual Target& target() = 0;
   // The deformable target's exchange, or null for the rigid plane.
   virtual ElasticTarget* elastic() { return nullptr; }
+  // The watch of the damage done to the target, on the columns within `reach` [m] of the
+  // impact point; null for a target without ply stresses (the rigid plane, the spring mass,
+  // the modal rung today).
+  virtual std::unique_ptr<DamageWatch> watch_damage(double /*reach*/) { return nullptr; }
   // One line on what was built and why (spring constants, the plate's method).
   virtual std::string describe() const = 0;
   // The target's unknowns: none for the rigid plane, one for the spring mass, the modal

@@ -2,11 +2,13 @@
 add_library(softimpact_fem
   laminate.cc
   failure_criteria.cc
+  ply_damage.cc
   plate_parameters.cc
   library_messages.cc
   material_tensors.cc
   plate_solver_setup.cc
   plate_solver_points.cc
+  plate_solver_recovery.cc
   plate_solver_dynamics.cc
   plate_output.cc
   plate_model.cc

@@ -150,4 +150,17 @@ std::string PlateModel::method_used() const {
   return std::string(to_string(solver_->method())) + " (" + method_reason_ + ")";
 }
 
+DamageMap PlateModel::damage_at(const std::vector<std::array<double, 2>>& columns) const {
+  const PlateParameters& p = solver_->parameters();
+  std::vector<double> z;
+  for (const DamageDepth& d : damage_depths(p))
+    z.push_back(d.z);
+  const auto t = solver_->recovered_stress_at(columns, z);
+  std::vector<std::vector<PlyStress>> stress(columns.size());
+  for (std::size_t c = 0; c < columns.size(); ++c)
+    for (const auto& s : t[c])
+      stress[c].push_back({{s[0][0], s[1][1], s[2][2], s[1][2], s[0][2], s[0][1]}});
+  return damage_map(p, columns, stress);
+}
+
 } // namespace softimpact::fem

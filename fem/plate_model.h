@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "fem/plate_parameters.h"
+#include "fem/ply_damage.h"
 #include "fem/ranks.h"
 #include <array>
 
@@ -103,6 +104,12 @@ public:
   // the dofs are spread over them).
   PlateState dynamic_state() const;
   void restore_dynamic_state(const PlateState& s);
+
+  // The failure indices under the present displacement at columns (x, y) of the plate [m]:
+  // each ply's stresses with the transverse ones recovered through the thickness
+  // (PlateSolver::recovered_stress_at), judged by the material's criteria (ply_damage.h).
+  // Every rank passes its own columns (maybe none). Collective.
+  DamageMap damage_at(const std::vector<std::array<double, 2>>& columns) const;
 
   PlateSolver& solver() { return *solver_; }
 

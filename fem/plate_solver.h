@@ -15,6 +15,7 @@
 #include <deal.II/lac/petsc_vector.h>
 #include <deal.II/lac/solver_control.h>
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <string>
@@ -91,6 +92,14 @@ public:
   // transverse stresses are the elements', not recovered). A point on a ply interface takes
   // the ply its z falls in: nudge it into the one wanted. Collective.
   std::vector<dealii::SymmetricTensor<2, dim>> stress_at(const std::vector<Point3>& points) const;
+  // The stress [Pa] through the thickness on columns (x, y) at depths z (-h to 0, the same for
+  // every column), in the laminate's axes: the in-plane components as stress_at gives them, the
+  // transverse ones (xz, yz, zz) recovered by integrating the equilibrium equations up from the
+  // bottom face, which carries no load (plate_solver_recovery.cc, docs/damage.md). Result
+  // [column][depth]. Collective.
+  std::vector<std::vector<dealii::SymmetricTensor<2, dim>>>
+  recovered_stress_at(const std::vector<std::array<double, 2>>& columns,
+                      const std::vector<double>& depths) const;
   std::vector<Tensor1> velocity_at(const std::vector<Point3>& points) const;
   // Sets the displacement to the interpolant of f (3 components) and the velocity to zero.
   void interpolate_displacement(const std::function<Tensor1(const Point3&)>& f);
@@ -189,6 +198,7 @@ private:
   std::vector<Stiffness> group_c_; // per ply group (one group if isotropic), top first
   std::vector<double> group_rho_;
   std::vector<double> group_bottom_; // z of the bottom of each group
+  std::vector<double> layer_z_;      // z of the element layers' faces, bottom (-h) to top (0)
   // Volume quadrature per material id (= ply group, or element layer when the plies are
   // integrated inside the elements).
   std::vector<dealii::Quadrature<dim>> cell_quadrature_;

@@ -163,6 +163,10 @@ void PlateSolver::make_mesh() {
     steps[1] = uniform_steps(prm_.length_y, prm_.cells_y);
   }
   steps[2] = z_steps;
+  layer_z_ = {-prm_.thickness};
+  for (const double h : z_steps)
+    layer_z_.push_back(layer_z_.back() + h);
+  layer_z_.back() = 0.0;
   for (unsigned int axis = 0; axis < 2; ++axis) {
     std::vector<double>& v = axis == 0 ? top_xv_ : top_yv_;
     v = {0.0};

@@ -33,8 +33,39 @@ std::string percent_of(double a, double b) {
   return o.str();
 }
 
+// The full plate's onset.csv (coupling/damage_watch.h) as the report's damage section: each
+// mode's onset, when, under which force, where, or how far from onset it stayed.
+std::string damage_section(const std::string& onset_csv) {
+  std::ifstream in(onset_csv);
+  std::string line;
+  if (!std::getline(in, line))
+    return "";
+  std::ostringstream o;
+  o << std::setprecision(4)
+    << "\n## What the impact does to the plate (the full plate's onset.csv)\n\n"
+    << "| mode | onset | at [ms] | force [N] | where from the impact point [mm] | ply | smallest "
+       "load factor |\n|---|---|---|---|---|---|---|\n";
+  while (std::getline(in, line)) {
+    const std::vector<std::string> c = csv_cells(line);
+    if (c.size() != 11)
+      continue;
+    const bool onset = c[1] == "yes";
+    const auto mm = [&](const std::string& m) { return onset ? std::stod(m) * 1e3 : 0.0; };
+    o << "| " << c[0] << " | " << c[1] << " | ";
+    if (onset)
+      o << mm(c[3]) << " | " << std::stod(c[4]) << " | (" << mm(c[5]) << ", " << mm(c[6]) << ") | "
+        << c[8];
+    else
+      o << "- | - | - | -";
+    o << " | " << std::stod(c[10]) << " |\n";
+  }
+  o << "\nLoad factor: the multiple of the stresses at which the mode's criterion reaches 1 "
+       "(onset at most 1); onset only, the plate stays elastic (docs/damage.md).\n";
+  return o.str();
+}
+
 void write_report(const std::string& path, const std::string& criteria,
-                  const std::vector<RungResult>& rows) {
+                  const std::vector<RungResult>& rows, const std::string& damage) {
   const RungResult& rigid = rows.front(); // the ladder's order, rigid plane first
   dem::write_atomically(path, [&](std::ostream& o) {
     o << "# The bag on the plate: every rung against the rigid plane\n\n"
@@ -53,7 +84,7 @@ void write_report(const std::string& path, const std::string& criteria,
          "above 2 % of the peak. One bag is chaotic: a last-bit change moves its peak by a few "
          "per cent, so a difference of that size needs bags over several seeds "
          "(softimpact coupled --seeds S1,S2,..: each difference with its spread).";
-    o << "\n";
+    o << "\n" << damage;
   });
 }
 
@@ -115,7 +146,8 @@ void write_criteria(const std::string& path, const std::vector<SeedRun>& seeds) 
 
 void write_seed_outputs(const std::string& dir, const SeedRun& r, const Scene& s) {
   write_summary(dir + "/summary.csv", r.rows);
-  write_report(dir + "/report.md", r.criteria_text, r.rows);
+  write_report(dir + "/report.md", r.criteria_text, r.rows,
+               damage_section(dir + "/" + rung_folder("plate") + "/onset.csv"));
   write_criteria(dir + "/criteria.csv", {r});
   write_target_files(dir, r.rows, s.units);
   std::ostringstream title;

@@ -77,6 +77,14 @@ std::vector<double> column(const std::string& path, const std::string& name) {
 
 } // namespace
 
+std::vector<std::string> csv_cells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::istringstream in(line + ",");
+  for (std::string c; std::getline(in, c, ',');)
+    cells.push_back(c);
+  return cells;
+}
+
 RungResult read_rung(const std::string& dir, const std::string& rung, const PhysicalScales& u) {
   RungResult r;
   r.rung = rung;

@@ -25,6 +25,9 @@ struct RungResult {
   std::vector<double> deflection; // the centre deflection's mean over each force window [m]
 };
 
+// A line of a run's csv file as its cells, text (an empty last cell kept).
+std::vector<std::string> csv_cells(const std::string& line);
+
 // The run of `rung` in `dir`; a missing file, column or number is an error naming the file.
 RungResult read_rung(const std::string& dir, const std::string& rung,
                      const coupling::PhysicalScales& u);

@@ -309,6 +309,15 @@ std::string target_scene(const std::string& dir, const std::string& target) {
 
 namespace {
 
+// A csv line's cells, as text (an empty last cell kept).
+std::vector<std::string> csv_cells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::istringstream in(line + ",");
+  for (std::string c; std::getline(in, c, ',');)
+    cells.push_back(c);
+  return cells;
+}
+
 // A csv file's columns by name (numbers; an empty cell is NaN).
 std::map<std::string, std::vector<double>> csv_columns(const std::string& path) {
   std::ifstream in(path);
@@ -583,6 +592,12 @@ TEST(Cli, CoupledRunsEveryTargetSideBySideAndSummarisesInPhysicalUnits) {
     EXPECT_GT(deflection[k], 0.0) << targets[k];
   EXPECT_TRUE(fs::exists(d + "/out/report.md"));
   EXPECT_TRUE(fs::exists(d + "/out/plate/deflection.csv"));
+  // The report's damage section: the full plate's onset.csv, a row per mode of the coupon.
+  const std::string report = bytes_of(d + "/out/report.md");
+  const std::size_t damage = report.find("## What the impact does to the plate");
+  ASSERT_NE(damage, std::string::npos) << report;
+  for (const char* mode : {"| von_mises | no |", "| max_principal | no |"})
+    EXPECT_NE(report.find(mode, damage), std::string::npos) << mode << "\n" << report;
   for (const char* f : {"plate_force.csv", "plate_deflection.csv", "plate_ledger.csv",
                         "rigid_plane_force.csv", "rigid_plane_ledger.csv"})
     EXPECT_TRUE(fs::exists(d + "/out/" + f)) << f;
@@ -730,7 +745,11 @@ TEST(Cli, CoupledOverSeedsKeepsEachBagAndItsSerialRun) {
   // The plate's series names its meshes too; a scene can turn the series off.
   for (const std::string& f : pvd_files(d + "/out/seed4/plate/impact.pvd"))
     EXPECT_TRUE(fs::exists(d + "/out/seed4/plate/" + f)) << f;
-  EXPECT_NE(pvd_files(d + "/out/seed4/plate/impact.pvd").back().find("plate_"), std::string::npos);
+  // Each frame: grains, load, the plate's mesh, then its plies' indices (docs/damage.md).
+  const std::vector<std::string> plate_series = pvd_files(d + "/out/seed4/plate/impact.pvd");
+  ASSERT_GE(plate_series.size(), 4u);
+  EXPECT_NE(plate_series[2].find("plate_"), std::string::npos) << plate_series[2];
+  EXPECT_NE(plate_series.back().find("damage_plies_"), std::string::npos) << plate_series.back();
   r = softimpact("run " +
                  write(d + "/quiet.prm",
                        target_scene(d, "") + "subsection Run\n  set Snapshots = false\nend\n") +
@@ -1798,4 +1817,216 @@ TEST(Cli, OutputPathsThatCannotTakeAResultAreRefusedBeforeAnyWork) {
     EXPECT_FALSE(fs::exists(d + "/cache")) << "no work before the refusal: " << out;
   }
   EXPECT_TRUE(fs::is_empty(d + "/empty"));
+}
+
+// A plate run writes the damage at the end of each force window (damage.csv) and each mode's
+// onset (onset.csv, docs/damage.md). Every criterion is a function of the stresses over the
+// strengths, so the same run with every strength a thousandth as large (the same bits
+// otherwise: the indices do not act back on the plate) has every load factor a thousandth, to
+// round-off. Each onset is the first window whose load factor is at most 1, with that
+// window's force (force.csv's, in newtons); a mode that never reaches it says how far it
+// stayed. Both materials: the isotropic coupon's two modes, the laminate's seven.
+TEST(Cli, APlateRunWritesItsDamageAndEveryLoadFactorScalesWithTheStrengths) {
+  NEEDS_THE_PLATE();
+  const std::string d = temp_dir("damage");
+  const std::string isotropic = "subsection Material\n  set Type = isotropic\nend\n";
+  const std::string mesh = "subsection Mesh\n  set Cells x = 6\n  set Cells y = 4\nend\n";
+  const std::string weak_isotropic =
+      "subsection Strength\n  set Yield strength = 503e3\n  set Tensile strength = 572e3\nend\n";
+  const std::string weak_plies = "subsection Strength\n  set Xt = 2326.2e3\n  set Xc = 1200.1e3\n"
+                                 "  set Yt = 62.3e3\n  set Yc = 199.8e3\n  set S12 = 92.3e3\n"
+                                 "  set S23 = 75.3e3\n  set Zt = 62.3e3\n  set S13 = 92.3e3\nend\n";
+  const double newton = 10471975.511966 * 0.001; // K_moy r_moy of target_scene's units
+  for (const bool laminate : {false, true}) {
+    SCOPED_TRACE(laminate ? "laminate" : "isotropic");
+    std::map<std::string, std::vector<double>> damage[2];
+    std::string onset_text[2];
+    for (int weak = 0; weak < 2; ++weak) {
+      const std::string name = std::string(laminate ? "l" : "i") + (weak ? "_weak" : "");
+      const std::string plate = write(d + "/" + name + ".prm",
+                                      (laminate ? "" : isotropic) + mesh +
+                                          (weak ? (laminate ? weak_plies : weak_isotropic) : ""));
+      const std::string scene =
+          write(d + "/" + name + "_s.prm",
+                target_scene(d, "  set Type = plate\n  set Plate file = " + plate + "\n"));
+      const std::string out = d + "/" + name;
+      const auto r = softimpact("run " + scene + " --out " + out);
+      ASSERT_EQ(r.code, 0) << r.output;
+      EXPECT_NE(r.output.find("damage onset (onset.csv)"), std::string::npos) << r.output;
+      damage[weak] = csv_columns(out + "/damage.csv");
+      onset_text[weak] = bytes_of(out + "/onset.csv");
+      auto force = csv_columns(out + "/force.csv");
+      const auto& windows = damage[weak]["window"];
+      ASSERT_FALSE(windows.empty());
+      for (std::size_t k = 0; k < windows.size(); ++k)
+        EXPECT_NEAR(damage[weak]["F_N"][k],
+                    force["F"][static_cast<std::size_t>(windows[k])] * newton,
+                    1e-6 * std::abs(damage[weak]["F_N"][k]) + 1e-9);
+      // Each mode's onset: the first window at a load factor of at most 1. Columns: mode,
+      // onset, window, t_s, F_N, x_m, y_m, z_m, ply, index, smallest_load_factor.
+      std::istringstream lines(onset_text[weak]);
+      std::string line;
+      std::getline(lines, line);
+      EXPECT_EQ(line, "mode,onset,window,t_s,F_N,x_m,y_m,z_m,ply,index,smallest_load_factor");
+      std::size_t row = 0;
+      for (; std::getline(lines, line); ++row) {
+        const std::vector<std::string> cell = csv_cells(line);
+        ASSERT_EQ(cell.size(), 11u) << line;
+        const std::string& mode = cell[0];
+        const auto& factor = damage[weak][mode + "_load_factor"];
+        ASSERT_EQ(factor.size(), windows.size()) << mode;
+        std::size_t first = factor.size();
+        double smallest = INFINITY;
+        for (std::size_t k = 0; k < factor.size(); ++k) {
+          smallest = std::min(smallest, factor[k]);
+          if (factor[k] <= 1 && first == factor.size())
+            first = k;
+        }
+        EXPECT_NEAR(std::stod(cell[10]), smallest, 1e-7 * smallest) << mode;
+        EXPECT_EQ(cell[1] == "yes", first < factor.size()) << line;
+        if (cell[1] == "yes") {
+          EXPECT_EQ(std::stod(cell[2]), windows[first]) << mode;
+          EXPECT_NEAR(std::stod(cell[4]), damage[weak]["F_N"][first], 1e-9) << mode;
+        }
+      }
+      EXPECT_EQ(row, laminate ? 7u : 2u);
+      // ParaView: each window's plies (and a laminate's interfaces) in impact.pvd; the last
+      // frame's envelope of each mode is the largest index damage.csv had for it (for the
+      // criteria of degree one or two alone: there the hotspot's index is the largest).
+      const std::string pvd = bytes_of(out + "/impact.pvd");
+      EXPECT_NE(pvd.find("vtk/damage_plies_0000.vtu"), std::string::npos) << pvd;
+      EXPECT_EQ(pvd.find("vtk/damage_interfaces_0000.vtu") != std::string::npos, laminate) << pvd;
+      char last[64];
+      std::snprintf(last, sizeof last, "/vtk/damage_plies_%04zu.vtu", windows.size() - 1);
+      const std::string vtu = bytes_of(out + last);
+      for (const std::string mode : {laminate ? "fibre_tension" : "von_mises",
+                                     laminate ? "matrix_tension" : "max_principal"}) {
+        const std::size_t at = vtu.find("Name=\"" + mode + "_envelope\"");
+        ASSERT_NE(at, std::string::npos) << mode;
+        std::istringstream values(vtu.substr(vtu.find('>', at) + 1));
+        double largest = 0;
+        for (double v; values >> v;)
+          largest = std::max(largest, v);
+        const auto& index = damage[weak][mode + "_index"];
+        EXPECT_NEAR(largest, *std::max_element(index.begin(), index.end()), 1e-7 * largest) << mode;
+      }
+    }
+    // The weak plate: the same windows, every load factor a thousandth, and onset.
+    ASSERT_EQ(damage[1]["window"], damage[0]["window"]);
+    std::size_t factors = 0;
+    for (const auto& [name, values] : damage[0]) {
+      if (name.find("_load_factor") == std::string::npos)
+        continue;
+      ++factors;
+      for (std::size_t k = 0; k < values.size(); ++k)
+        EXPECT_NEAR(damage[1][name][k] * 1000 / values[k], 1, 1e-9) << name << " window " << k;
+    }
+    EXPECT_EQ(factors, laminate ? 7u : 2u);
+    EXPECT_NE(onset_text[1].find(",yes,"), std::string::npos) << onset_text[1];
+  }
+}
+
+// softimpact threshold (docs/damage.md): on each seed, bisection between --speeds to
+// --resolution. Its trials are runs whose files say onset or not: the final bracket's low end
+// has no onset of the modes asked, its high end has, the two within the resolution, the
+// threshold their middle, the force at onset the high end's; as many trials as the halvings
+// need plus the two ends. A range that does not bracket onset is said so, with no number; a
+// mode the plate has not, reversed speeds and a target without ply stresses are refused.
+TEST(Cli, TheThresholdSpeedIsBracketedByItsOwnTrials) {
+  NEEDS_THE_PLATE();
+  const std::string d = temp_dir("threshold");
+  // The coarse aluminium coupon at a hundredth of its strengths: onset near 10 m/s here.
+  const std::string plate = coarse_plate(d, "weak",
+                                         "subsection Strength\n  set Yield strength = 5.03e6\n"
+                                         "  set Tensile strength = 5.72e6\nend\n");
+  const std::string scene = write(
+      d + "/s.prm", target_scene(d, "  set Type = plate\n  set Plate file = " + plate + "\n"));
+  const std::string out = d + "/out";
+  auto r = softimpact("threshold --out " + out + " --scene " + scene +
+                      " --speeds 4,40 --resolution 2 --seeds 2010,2011 --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream in(out + "/threshold.csv");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "seed,threshold_m_s,low_m_s,high_m_s,statement,mode,F_onset_N,peak_F_N,trials");
+  int rows = 0;
+  const auto onset_of = [](const std::string& dir) {
+    std::ifstream f(dir + "/onset.csv");
+    std::string l;
+    std::getline(f, l);
+    bool any = false;
+    while (std::getline(f, l))
+      any = any || l.find(",yes,") != std::string::npos;
+    return any;
+  };
+  for (; std::getline(in, line); ++rows) {
+    const std::vector<std::string> c = csv_cells(line);
+    ASSERT_EQ(c.size(), 9u) << line;
+    ASSERT_EQ(c[4], "bracketed") << line;
+    const double threshold = std::stod(c[1]), lo = std::stod(c[2]), hi = std::stod(c[3]);
+    EXPECT_GT(hi, lo);
+    EXPECT_LE(hi - lo, 2.0);
+    EXPECT_NEAR(threshold, 0.5 * (lo + hi), 1e-9);
+    EXPECT_EQ(std::stoi(c[8]), 2 + 5); // 36 m/s halved to at most 2: 5 times, and the two ends
+    // The bracket's ends are trials: none at the low end, onset at the high end.
+    const std::string seed_dir = out + "/seed" + c[0];
+    char lo_name[64], hi_name[64];
+    std::snprintf(lo_name, sizeof lo_name, "/v%.4f", lo);
+    std::snprintf(hi_name, sizeof hi_name, "/v%.4f", hi);
+    ASSERT_TRUE(fs::exists(seed_dir + lo_name + "/onset.csv")) << seed_dir << lo_name;
+    EXPECT_FALSE(onset_of(seed_dir + lo_name)) << lo;
+    EXPECT_TRUE(onset_of(seed_dir + hi_name)) << hi;
+    // Every trial below the bracket has no onset, every one above has (onset grows with speed).
+    std::vector<double> speeds; // trials.csv: seed, speed_m_s, onset, ...
+    std::ifstream trials(seed_dir + "/trials.csv");
+    std::string t;
+    std::getline(trials, t);
+    while (std::getline(trials, t))
+      speeds.push_back(std::stod(t.substr(t.find(',') + 1)));
+    ASSERT_EQ(speeds.size(), 7u);
+    for (double v : speeds) {
+      char name[64];
+      std::snprintf(name, sizeof name, "/v%.4f", v);
+      EXPECT_EQ(onset_of(seed_dir + name), v >= hi) << v;
+    }
+    // The force at onset: the high end's onset.csv (the earliest mode's).
+    std::ifstream f(seed_dir + hi_name + "/onset.csv");
+    std::string l;
+    std::getline(f, l);
+    double earliest_window = INFINITY, force = NAN;
+    while (std::getline(f, l)) {
+      const std::vector<std::string> o = csv_cells(l);
+      if (o[1] == "yes" && std::stod(o[2]) < earliest_window) {
+        earliest_window = std::stod(o[2]);
+        force = std::stod(o[4]);
+      }
+    }
+    EXPECT_NEAR(std::stod(c[6]), force, 1e-9 * force) << line;
+  }
+  EXPECT_EQ(rows, 2);
+  EXPECT_TRUE(fs::exists(out + "/report.md"));
+
+  // A range without onset: said, no number, exit 0.
+  r = softimpact("threshold --out " + d + "/slow --scene " + scene + " --speeds 0.5,1");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string text = bytes_of(d + "/slow/threshold.csv");
+  EXPECT_NE(text.find(",,1,,no onset up to 1 m/s"), std::string::npos) << text;
+  EXPECT_NE(bytes_of(d + "/slow/report.md").find("no threshold"), std::string::npos);
+
+  // Refused before any work, by name.
+  r = softimpact("threshold --out " + d + "/x --scene " + scene + " --mode delamination");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--mode delamination: not a mode of an isotropic plate (allowed: any, "
+                          "von_mises, max_principal)"),
+            std::string::npos)
+      << r.output;
+  r = softimpact("threshold --out " + d + "/x --scene " + scene + " --speeds 40,4");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--speeds 40,4: needs 0 < LO < HI"), std::string::npos) << r.output;
+  const std::string rigid = write(d + "/rigid.prm", target_scene(d, "  set Type = rigid plane\n"));
+  r = softimpact("threshold --out " + d + "/x --scene " + rigid);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("Target/Type = rigid plane has no ply stresses"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(d + "/x"));
 }

@@ -5,4 +5,5 @@
 #include "fem/plate_command.h"
 #include "fem/plate_model.h"
 #include "fem/plate_parameters.h"
+#include "fem/ply_damage.h"
 #include "fem/ranks.h"

@@ -8,7 +8,8 @@ add_executable(fem_tests
   test_fem_dynamics.cc
   test_fem_command.cc
   test_fem_symmetric_block.cc
-  test_failure_criteria.cc)
+  test_failure_criteria.cc
+  test_ply_damage.cc)
 target_link_libraries(fem_tests softimpact_fem softimpact_dem GTest::gtest)
 target_include_directories(fem_tests PRIVATE ${CMAKE_SOURCE_DIR})
 deal_ii_setup_target(fem_tests)
@@ -29,7 +30,7 @@ function(softimpact_fem_test name filter ranks)
 endfunction()
 
 softimpact_fem_test(fem_units "Laminate.*:Material.*:Parameters.*:Messages.*:Criteria.*" 1)
-softimpact_fem_test(fem_static "StaticPlate.*:PlateMesh.*" 1)
+softimpact_fem_test(fem_static "StaticPlate.*:PlateMesh.*:PlyDamage.*" 1)
 softimpact_fem_test(fem_modes "Modes.*:Modes/*" 1)
 softimpact_fem_test(fem_mapping_np1 "Mapping.*" 1)
 softimpact_fem_test(fem_mapping_np2 "Mapping.*" 2)
@@ -39,3 +40,4 @@ softimpact_fem_test(fem_command_np1 "Command.*" 1)
 softimpact_fem_test(fem_command_np2 "Command.*" 2)
 softimpact_fem_test(fem_symmetric_block_np1 "SymmetricBlock.*" 1)
 softimpact_fem_test(fem_symmetric_block_np2 "SymmetricBlock.*" 2)
+softimpact_fem_test(fem_ply_damage_np2 "PlyDamage.First*" 2)

@@ -134,9 +134,9 @@ TEST(PlateMesh, UnknownsCountedFromTheParametersAreTheBuiltMeshs) {
 
 // Pagano's exact 3D solution (J Compos Mater 4 (1970) 20), simply supported square [0/90/0]
 // under q0 sin(pi x/a) sin(pi y/a) on the top face, the material of pagano_laminate: the
-// deflection and the displacement-based in-plane stresses within 3 % at S = a/h = 10 and 2 %
-// at S = 20, on 16 x 16 cells with 2 element layers per ply (the transverse shears need the
-// through-thickness recovery, docs/damage.md: printed here, not yet checked). Normalised:
+// deflection, the displacement-based in-plane stresses and the transverse shears recovered
+// through the thickness (recovered_stress_at, docs/damage.md) within 3 % at S = a/h = 10 and
+// 2 % at S = 20, on 16 x 16 cells with 2 element layers per ply. Normalised:
 // w = 100 E_T h^3 w / (q0 a^4) at the mid-plane centre; sx = sx / (q0 S^2) at the centre on
 // the faces, sy at the centre at +-h/6 (inside the middle ply), txy (over q0 S^2 too, an
 // in-plane stress) at the corner on the faces, txz and tyz over q0 S;
@@ -181,7 +181,26 @@ TEST(StaticPlate, PaganoCrossPlyDeflectionAndInPlaneStresses) {
                   names[k], got[k], expected[k], 100 * (got[k] / expected[k] - 1));
       EXPECT_NEAR(got[k] / expected[k], 1, r.tolerance) << names[k] << " at S = " << r.S;
     }
-    std::printf("Pagano S=%2.0f displacement-based txz %.4f (exact %.4f), tyz %.4f (exact %.4f)\n",
-                r.S, std::abs(s[6][0][2]) / shear, r.txz, std::abs(s[7][1][2]) / shear, r.tyz);
+    // The transverse stresses, recovered through the thickness; at the top face the applied
+    // load (szz = -q0 at the centre, no shear), which the recovery does not impose.
+    const auto t =
+        plate.recovered_stress_at({{{0, a / 2}}, {{a / 2, 0}}, {{a / 2, a / 2}}}, {-h / 2, 0});
+    const double recovered[] = {std::abs(t[0][0][0][2]) / shear, std::abs(t[1][0][1][2]) / shear};
+    const double exact_shear[] = {r.txz, r.tyz};
+    const double from_displacement[] = {std::abs(s[6][0][2]) / shear, std::abs(s[7][1][2]) / shear};
+    const char* shear_names[] = {"txz", "tyz"};
+    for (int k = 0; k < 2; ++k) {
+      std::printf("Pagano S=%2.0f 16x16, 2 layers/ply: %-10s %.4f, exact %.4f (%+.2f %%); "
+                  "displacement-based %.4f (%+.1f %%)\n",
+                  r.S, shear_names[k], recovered[k], exact_shear[k],
+                  100 * (recovered[k] / exact_shear[k] - 1), from_displacement[k],
+                  100 * (from_displacement[k] / exact_shear[k] - 1));
+      EXPECT_NEAR(recovered[k] / exact_shear[k], 1, r.tolerance) << shear_names[k];
+    }
+    std::printf("Pagano S=%2.0f recovered at the top face: szz %.4f (-1), txz %.1e, tyz %.1e\n",
+                r.S, t[2][1][2][2] / q0, t[0][1][0][2] / shear, t[1][1][1][2] / shear);
+    EXPECT_NEAR(t[2][1][2][2] / q0, -1, 0.01);
+    EXPECT_LT(std::abs(t[0][1][0][2]) / shear, 1e-3 * r.txz);
+    EXPECT_LT(std::abs(t[1][1][1][2]) / shear, 1e-3 * r.tyz);
   }
 }
