@@ -97,7 +97,7 @@ def main(study, out):
                label="point impact, Davies-Zhang (1 delamination)")
     for n in (2, 3):
         right.plot(fine, [point_load_threshold(h * 1e-3, n) for h in fine], "k--", lw=0.8,
-                   label="Suemasu, %d delaminations" % n if n == 2 else None)
+                   label="Suemasu, 2 and 3 delaminations" if n == 2 else None)
     right.set_xlabel("plate thickness (mm)")
     right.set_ylabel("force (N)")
     right.legend(fontsize=7)
