@@ -22,10 +22,12 @@ public:
   // plate [N] (window_force[k], from the run's windows).
   virtual void write(const std::string& dir, const std::string& prefix,
                      const std::vector<double>& window_force) const = 0;
-  // The latest window's indices and their envelope so far, for ParaView: files of dir named
-  // after window k (a hexahedron per ply of each column's cell, a quadrilateral per ply
-  // interface); returns their names, relative to dir. Writes nothing before a window is taken.
-  virtual std::vector<std::string> write_vtu(const std::string& dir, std::size_t k) const = 0;
+  // The latest window's indices and their envelope so far, for ParaView: dir/plies (a
+  // hexahedron per ply of each column's cell) and dir/interfaces (a quadrilateral per ply
+  // interface, where the plate has any); returns the names written. Nothing before a window
+  // is taken.
+  virtual std::vector<std::string> write_vtu(const std::string& dir, const std::string& plies,
+                                             const std::string& interfaces) const = 0;
   // A few lines for the terminal and the report: each mode's onset, or how far from it.
   virtual std::string summary(const std::vector<double>& window_force) const = 0;
   // Checkpoints: the windows taken so far.

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <iomanip>
 #include <sstream>
 
@@ -47,12 +46,6 @@ std::vector<std::array<double, 2>> centres(const std::vector<FaceCell>& cells) {
   return c;
 }
 
-std::string numbered(const std::string& stem, std::size_t k) {
-  char digits[16];
-  std::snprintf(digits, sizeof digits, "%04zu", k);
-  return stem + "_" + digits + ".vtu";
-}
-
 class PlateDamageWatch final : public DamageWatch {
 public:
   PlateDamageWatch(const fem::PlateModel& plate, std::array<double, 2> origin, double reach)
@@ -80,12 +73,13 @@ public:
                           [&](std::ostream& o) { write_envelope(o); });
   }
 
-  std::vector<std::string> write_vtu(const std::string& dir, std::size_t k) const override {
+  std::vector<std::string> write_vtu(const std::string& dir, const std::string& plies,
+                                     const std::string& interfaces_file) const override {
     if (latest_.modes.empty())
       return {};
     std::vector<std::string> files;
     for (const bool interfaces : {false, true}) {
-      const std::string name = numbered(interfaces ? "damage_interfaces" : "damage_plies", k);
+      const std::string& name = interfaces ? interfaces_file : plies;
       if (!layer_cells(interfaces, [](const FaceCell&, double, double) {}))
         continue; // no interface in a single ply or an isotropic plate
       dem::write_atomically(dir + "/" + name, [&](std::ostream& o) { cells_vtu(o, interfaces); });

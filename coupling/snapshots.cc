@@ -89,7 +89,8 @@ void Snapshots::take(std::size_t k, double t, const dem::DemSystem& sys) {
   if (!writer_)
     return;
   if (damage_)
-    damage_files_.push_back(damage_->write_vtu(frames_, k));
+    damage_files_.push_back(
+        damage_->write_vtu(frames_, numbered("damage_plies", k), numbered("damage_interfaces", k)));
   dem::write_atomically(frames_ + "/" + numbered("grains", k), [&](std::ostream& o) {
     dem::write_vtu(o, sys.particles, sys.joints, frame_);
   });

@@ -181,6 +181,15 @@ PlateSolver::recovered_stress_at(const std::vector<std::array<double, 2>>& colum
     return s[position * zq.size() + q];
   };
 
+  // Each asked depth's breakpoint, the same on every column.
+  std::vector<std::size_t> cut_of;
+  for (const double depth : depths) {
+    const double z = std::clamp(depth, -h, 0.0);
+    cut_of.push_back(
+        std::min_element(z_cut.begin(), z_cut.end(),
+                         [z](double a, double b) { return std::abs(a - z) < std::abs(b - z); }) -
+        z_cut.begin());
+  }
   std::vector<std::vector<SymmetricTensor<2, dim>>> result(columns.size());
   for (std::size_t c = 0; c < columns.size(); ++c) {
     const DerivativeWeights& w = weights[c];
@@ -206,11 +215,7 @@ PlateSolver::recovered_stress_at(const std::vector<std::array<double, 2>>& colum
     }
     result[c].resize(depths.size());
     for (std::size_t d = 0; d < depths.size(); ++d) {
-      const double z = std::clamp(depths[d], -h, 0.0);
-      const std::size_t k =
-          std::min_element(z_cut.begin(), z_cut.end(),
-                           [z](double a, double b) { return std::abs(a - z) < std::abs(b - z); }) -
-          z_cut.begin();
+      const std::size_t k = cut_of[d];
       SymmetricTensor<2, dim> t = s[positions.size() * zq.size() + c * depths.size() + d];
       t[0][2] = at_cut[k][0];
       t[1][2] = at_cut[k][1];

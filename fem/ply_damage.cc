@@ -128,6 +128,15 @@ DamageMap damage_map(const PlateParameters& p, const std::vector<std::array<doub
     map.index.emplace_back(columns.size() * map.layers.back(), 0.0);
   }
   map.worst.resize(map.modes.size());
+  // Each of the two kinds' modes by its place in the map.
+  const auto places = [&](const std::vector<DamageMode>& kind) {
+    std::vector<std::size_t> at;
+    for (const DamageMode m : kind)
+      at.push_back(std::find(map.modes.begin(), map.modes.end(), m) - map.modes.begin());
+    return at;
+  };
+  const std::vector<std::size_t> ply_places = places(in_plies),
+                                 interface_places = places(at_interfaces);
   for (std::size_t c = 0; c < columns.size(); ++c) {
     if (stress[c].size() != depths.size())
       throw std::invalid_argument("damage_map: a column without a stress at every depth");
@@ -142,10 +151,9 @@ DamageMap damage_map(const PlateParameters& p, const std::vector<std::array<doub
       } else {
         onsets = ply_onsets(p, in_plies, stress[c][d], angles[at.layer]);
       }
-      const std::vector<DamageMode>& modes = at.interface ? at_interfaces : in_plies;
-      for (std::size_t k = 0; k < modes.size(); ++k) {
-        const std::size_t m =
-            std::find(map.modes.begin(), map.modes.end(), modes[k]) - map.modes.begin();
+      const std::vector<std::size_t>& place = at.interface ? interface_places : ply_places;
+      for (std::size_t k = 0; k < place.size(); ++k) {
+        const std::size_t m = place[k];
         double& cell = map.index[m][c * map.layers[m] + at.layer];
         cell = std::max(cell, onsets[k].index);
         if (nearer(onsets[k], map.worst[m]))

@@ -39,7 +39,6 @@ struct Trial {
   double force_at_onset = 0, peak_force = 0; // window means [N]
   double smallest_factor = 0;                // over the study's modes and the run
   bool diverged = false; // the run diverged (exit 3): no outcome, and no further trial
-  std::string dir;
 };
 
 // A number for messages and tables, and one a child reads back to the same double.
@@ -63,7 +62,6 @@ double number(const std::string& cell) {
 Trial read_trial(const std::string& dir, double speed, const std::vector<std::string>& modes) {
   Trial t;
   t.speed = speed;
-  t.dir = dir;
   t.smallest_factor = INFINITY;
   std::ifstream onset(dir + "/onset.csv");
   std::string line;
@@ -119,11 +117,11 @@ std::string program() {
   return executable_dir() + "/softimpact";
 }
 
-// One seed's bisection, its runs one after another in dir (seed<N>/v<speed>).
-SeedThreshold bisect(const ThresholdStudy& x, const std::vector<std::string>& modes,
-                     const std::string& scene_copy, int seed, const std::string& dir) {
-  SeedThreshold r;
-  r.seed = seed;
+// One seed's bisection, its runs one after another in dir (seed<N>/v<speed>): its trials (what
+// they bracket is read from them, read_seed).
+std::vector<Trial> bisect(const ThresholdStudy& x, const std::vector<std::string>& modes,
+                          const std::string& scene_copy, int seed, const std::string& dir) {
+  std::vector<Trial> trials;
   const auto trial = [&](double v) {
     const std::string out = dir + "/" + speed_folder(v);
     std::vector<std::string> argv = {program(),  "run",    scene_copy, "--no-limits",
@@ -136,7 +134,7 @@ SeedThreshold bisect(const ThresholdStudy& x, const std::vector<std::string>& mo
       Trial t;
       t.speed = v;
       t.diverged = true;
-      r.trials.push_back(t);
+      trials.push_back(t);
       return false;
     }
     if (status != 0) {
@@ -147,25 +145,13 @@ SeedThreshold bisect(const ThresholdStudy& x, const std::vector<std::string>& mo
         throw UsageError(m);
       throw std::runtime_error(m);
     }
-    r.trials.push_back(read_trial(out, v, modes));
-    return r.trials.back().onset;
+    trials.push_back(read_trial(out, v, modes));
+    return trials.back().onset;
   };
+  const auto diverged = [&] { return !trials.empty() && trials.back().diverged; };
   double lo = x.low, hi = x.high;
-  const auto diverged = [&] { return !r.trials.empty() && r.trials.back().diverged; };
-  if (!trial(hi)) {
-    r.statement = "no onset up to " + shown(hi) + " m/s (--speeds' HI)";
-    r.low = hi;
-    r.high = NAN;
-    return r;
-  }
-  if (diverged())
-    return r;
-  if (trial(lo)) {
-    r.statement = "onset already at " + shown(lo) + " m/s (--speeds' LO)";
-    r.low = NAN;
-    r.high = lo;
-    return r;
-  }
+  if (!trial(hi) || diverged() || trial(lo))
+    return trials; // no onset up to HI, a divergence, or onset already at LO
   while (hi - lo > x.resolution && !diverged()) {
     const double mid = 0.5 * (lo + hi);
     if (trial(mid))
@@ -173,19 +159,16 @@ SeedThreshold bisect(const ThresholdStudy& x, const std::vector<std::string>& mo
     else if (!diverged())
       lo = mid;
   }
-  r.low = lo;
-  r.high = hi;
-  r.statement = "bracketed";
-  return r;
+  return trials;
 }
 
-void write_trials(const std::string& path, const SeedThreshold& s) {
+void write_trials(const std::string& path, int seed, const std::vector<Trial>& trials) {
   dem::write_atomically(path, [&](std::ostream& o) {
     o << "seed,speed_m_s,onset,mode,t_onset_s,F_onset_N,peak_F_N,smallest_load_factor\n"
       << std::setprecision(10);
-    for (const Trial& t : s.trials) {
+    for (const Trial& t : trials) {
       const char* outcome = t.diverged ? "diverged" : t.onset ? "yes" : "no";
-      o << s.seed << ',' << t.speed << ',' << outcome << ',' << t.mode << ','
+      o << seed << ',' << t.speed << ',' << outcome << ',' << t.mode << ','
         << (t.onset ? exact(t.t_onset) : "") << ',' << (t.onset ? exact(t.force_at_onset) : "")
         << ',' << (t.diverged ? "" : exact(t.peak_force)) << ','
         << (t.diverged ? "" : exact(t.smallest_factor)) << '\n';
@@ -414,7 +397,8 @@ void run_threshold_study(const ThresholdStudy& x) {
         const auto errors = run_side_by_side(x.jobs, mine.size(), [&](std::size_t k) {
           const int seed = x.seeds[mine[k]];
           const std::string dir = stage + "/seed" + std::to_string(seed);
-          write_trials(dir + "/trials.csv", bisect(x, modes, stage + "/scene.prm", seed, dir));
+          write_trials(dir + "/trials.csv", seed,
+                       bisect(x, modes, stage + "/scene.prm", seed, dir));
           const std::lock_guard<std::mutex> lock(progress);
           ++done;
           if (coupling::job_rank() == 0)
