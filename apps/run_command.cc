@@ -180,6 +180,9 @@ int run_command(const Args& given) {
     saves.remove(); // it would diverge again
     throw;
   }
+  const std::string drift = coupling::ledger_drift(row.result, s.impact.ledger_warning);
+  if (!drift.empty())
+    dem::write_text_atomically(stage + "/warnings.txt", drift + "\n");
   write_summary_csv(stage + "/summary.csv", {row});
   write_energy_csv(stage + "/energy.csv", row.result);
   run_plot("plot_loads.py", {stage + "/rings.csv", stage + "/loads.png", "scene"});
@@ -190,11 +193,14 @@ int run_command(const Args& given) {
   folder->commit();
   saves.remove();
   print_summary(row, s.units);
+  if (!drift.empty())
+    std::cout << "  warning: " << drift << "\n";
   std::cout << "wrote " << dir << "/summary.csv, force.csv, energy.csv, rings.csv, grid.csv, "
             << (s.target.type == coupling::TargetType::rigid_plane ? ""
                                                                    : "deflection.csv, target.csv, ")
             << "loads.png"
             << (damage ? ", damage.csv, onset.csv, damage_map.csv, damage.png, damage_map.png" : "")
+            << (drift.empty() ? "" : ", warnings.txt")
             << (s.snapshots ? ", impact.pvd (ParaView: grains, load and target per window, vtk/)"
                             : "")
             << "\n";

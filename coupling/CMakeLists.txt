@@ -2,7 +2,7 @@
 # the force windows' analysis (pulse, loading phase, spread over bags). Plain C++ like dem/; the
 # deal.II plate adapter joins when fem/ offers it.
 add_library(softimpact_coupling STATIC rigid_plane.cc load_map.cc impact_run.cc run_state.cc physical_scales.cc
-            interface_mesh.cc spring_mass.cc modal_plate.cc elastic_target.cc model_ladder.cc
+            interface_mesh.cc spring_mass.cc modal_plate.cc exchange_stability.cc elastic_target.cc model_ladder.cc
             pulse.cc loading_phase.cc spread.cc stop_request.cc progress_line.cc result_folder.cc
             run_files.cc checkpoints.cc relative_error.cc)
 target_link_libraries(softimpact_coupling PUBLIC softimpact_dem)

@@ -27,7 +27,7 @@ namespace {
 
 // Version 4: SHA-256 sums, the command bound to its inputs' digests, the list of saved states.
 // Version 5: a run's state holds its damage watch (coupling/damage_watch.h).
-constexpr dem::FileFormat checkpoint_format{"checkpoint", 5};
+constexpr dem::FileFormat checkpoint_format{"checkpoint", 6};
 
 double seconds_now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();

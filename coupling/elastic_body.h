@@ -12,6 +12,11 @@
 
 namespace softimpact::coupling {
 
+// A grain's contact on the face: where [m, from the impact point] and its stiffness [N/m].
+struct FaceContact {
+  double x, y, stiffness;
+};
+
 class ElasticBody {
 public:
   virtual ~ElasticBody() = default;
@@ -25,6 +30,15 @@ public:
   virtual double kinetic_energy() const = 0; // [J]
   virtual double strain_energy() const = 0;  // [J]
   virtual double work_received() const = 0;  // sum of load . displacement increment [J]
+  // What the body's own model lost [J] (the work it received that is neither kinetic nor
+  // strain energy): none for a body without loss.
+  virtual double dissipated_energy() const { return 0.0; }
+  // A face that answers within its step without inertia (coupling/exchange_stability.h) is
+  // given the grains' contacts of the step before it advances; others ignore them.
+  virtual bool answers_within_a_step() const { return false; }
+  virtual void take_face_contacts(const std::vector<FaceContact>& /*contacts*/) {}
+  // One line on how the exchange went with the body, after a run (empty: nothing to say).
+  virtual std::string exchange_note() const { return ""; }
   // Largest stable step of its integrator [s]; infinity when unconditionally stable.
   virtual double stable_step() const = 0;
   virtual double mass() const = 0; // [kg]

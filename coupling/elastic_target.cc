@@ -142,6 +142,8 @@ void ElasticTarget::take_impulses(const std::vector<dem::ImpulseCorrection>& eve
     load_[k] = impulse_[k] * to_newton;
     snapshot_impulse_[k] += impulse_[k];
   }
+  if (body_.answers_within_a_step())
+    pass_face_contacts(p);
   body_.advance(step * scales_.time(), load_);
   v_old_ = v_;
   pull_surface();
@@ -152,9 +154,20 @@ void ElasticTarget::take_impulses(const std::vector<dem::ImpulseCorrection>& eve
   ++body_steps_;
 }
 
+void ElasticTarget::pass_face_contacts(const dem::ParticleSet& p) {
+  face_contacts_.clear();
+  for (const dem::WallContact& c : scratch_) {
+    const std::uint32_t i = c.particle;
+    face_contacts_.push_back(
+        {p.x[i] * scales_.length, p.y[i] * scales_.length, p.stiffness[i] * scales_.stiffness});
+  }
+  body_.take_face_contacts(face_contacts_);
+}
+
 TargetEnergy ElasticTarget::energy() const {
   const double e = 1.0 / scales_.energy();
-  return {body_.kinetic_energy() * e, body_.strain_energy() * e, body_.work_received() * e};
+  return {body_.kinetic_energy() * e, body_.strain_energy() * e, body_.work_received() * e,
+          body_.dissipated_energy() * e};
 }
 
 std::string ElasticTarget::write_snapshot(const std::string& dir, unsigned int counter,

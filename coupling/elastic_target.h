@@ -43,6 +43,7 @@ public:
   // Downward deflection of the face at the impact point at the body's last step, in r_moy.
   double centre_deflection() const;
   ElasticBody& body() { return body_; }
+  const ElasticBody& body() const { return body_; }
   // Grain-steps at which a grain near the face's plane was beyond its edge (and so missed it).
   long grains_past_edge() const { return passed_edge_; }
   // The body's state for ParaView (ElasticBody::write_vtu) with the pressure on the face
@@ -52,6 +53,8 @@ public:
 private:
   void pull_surface();
   void collect_samples(const dem::ParticleSet& p, double reach);
+  // The step's contacts, to a body that answers within its step (ElasticBody).
+  void pass_face_contacts(const dem::ParticleSet& p);
 
   ElasticBody& body_;
   PhysicalScales scales_;
@@ -71,6 +74,7 @@ private:
   long passed_edge_ = 0;
   std::vector<dem::SurfaceSample> samples_;
   std::vector<dem::WallContact> scratch_;
+  std::vector<FaceContact> face_contacts_;
 };
 
 } // namespace softimpact::coupling

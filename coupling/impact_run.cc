@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 namespace softimpact::coupling {
@@ -36,6 +37,8 @@ ImpactRun::ImpactRun(dem::DemSystem& system, Target& target, const ImpactParamet
        "stop force fraction must be in [0, 1)");
   need(p.max_steps > 0, "max steps must be > 0");
   need(p.check_every > 0, "check interval must be > 0");
+  need(p.ledger_warning > 0 && p.ledger_warning <= p.ledger_limit,
+       "the ledger's warning must be > 0 and at most its limit");
   need(sys_.particles.size() > 0, "the impactor has no particle");
   steps_per_window(p.window, p.dt); // throws with a clear message
   stability_ =
@@ -92,7 +95,7 @@ LedgerSample ImpactRun::sample(double t, double dissipated) const {
                  sys_.last_contacts().elastic_energy,
                  sys_.last_joints().elastic_energy,
                  target_step_.tally.elastic_energy,
-                 dissipated};
+                 dissipated + e.dissipated};
   s.target_kinetic = e.kinetic;
   s.target_strain = e.strain;
   s.target_work = e.work_received;
@@ -162,13 +165,32 @@ ImpactRun::StepLoad ImpactRun::step(long n) {
   return {target_step_.normal_force, event_impulse};
 }
 
-void ImpactRun::record(ImpactResult& r, const LedgerSample& s) {
-  // One reference for every command: the incident energy (docs/reliability.md); E0 itself for
-  // a bag at rest, which has none.
+double ledger_error(const ImpactResult& r, const LedgerSample& s) {
+  // One reference for every command: the incident energy (docs/reliability.md).
   const double e0 = r.ledger.front().total();
   const double reference = r.incident_energy > 0 ? r.incident_energy : e0;
+  return std::abs(s.total() - e0) / reference;
+}
+
+std::string ledger_drift(const ImpactResult& r, double bound) {
+  if (!(r.ledger_max_error > bound))
+    return "";
+  const auto past = std::find_if(r.ledger.begin(), r.ledger.end(),
+                                 [&](const LedgerSample& s) { return ledger_error(r, s) > bound; });
+  std::ostringstream o;
+  o << "the energy ledger drifted by " << std::setprecision(3) << r.ledger_max_error
+    << " of the incident energy, past " << bound
+    << " (Run/Ledger warning) from t = " << (past == r.ledger.end() ? r.ledger.back().t : past->t)
+    << " T_c: the run made or lost that much energy that its model does not (the usual cause: "
+       "grains stiff against a face that answers without inertia within a step, such as "
+       "Newmark's plate; docs/reliability.md), and its forces are not to be trusted to that "
+       "order";
+  return o.str();
+}
+
+void ImpactRun::record(ImpactResult& r, const LedgerSample& s) {
   r.ledger.push_back(s);
-  r.ledger_max_error = std::max(r.ledger_max_error, std::abs(s.total() - e0) / reference);
+  r.ledger_max_error = std::max(r.ledger_max_error, ledger_error(r, s));
 }
 
 void ImpactRun::check(long n, double t, double e0, ImpactResult& r) const {
@@ -179,11 +201,17 @@ void ImpactRun::check(long n, double t, double e0, ImpactResult& r) const {
   const LedgerSample s = r.ledger.back();
   if (!std::isfinite(s.total()))
     blow_up(n, t, "the energy ledger is not finite (the target's state diverged)");
-  if (s.total() > e0 * (1.0 + p_.energy_growth_limit)) {
+  // Measured against the larger of the incident and initial energies: a bag nearly at rest
+  // carries more energy in its grains than it brings, and its integrators err on that.
+  const double off = std::abs(s.total() - e0) / std::max(r.incident_energy, std::abs(e0));
+  if (off > p_.ledger_limit) {
     const std::size_t i = dem::fastest_particle(q);
     std::ostringstream o;
-    o << "total energy grew to " << s.total() / e0 << " times its initial value; fastest "
-      << "particle " << i << " at speed "
+    o << "the energy ledger is off by " << off
+      << " of the run's energy (the larger of the incident and the initial total), past "
+         "Run/Ledger limit = "
+      << p_.ledger_limit << " (" << ledger_error(r, s)
+      << " of the incident energy); fastest particle " << i << " at speed "
       << std::sqrt(q.vx[i] * q.vx[i] + q.vy[i] * q.vy[i] + q.vz[i] * q.vz[i]);
     blow_up(n, t, o.str());
   }
@@ -275,8 +303,11 @@ ImpactResult ImpactRun::run() {
       r.last_contact = t;
     }
     if (n % check_every_ == 0) {
+      const bool warned = r.ledger_max_error > p_.ledger_warning;
       record(r, sample(t, l.dissipated.value()));
       check(n, t, l.e0, r);
+      if (!warned && warning_ && r.ledger_max_error > p_.ledger_warning)
+        warning_(ledger_drift(r, p_.ledger_warning));
       if (progress_)
         progress_({n, t, f, l.expected});
     }

@@ -28,9 +28,13 @@ struct ImpactParameters {
   // peak, would keep a run going for tens of thousands of steps after the load is over).
   double stop_force_fraction = 0.0;
   long max_steps = 500000;
-  bool allow_unstable_dt = false;   // run even if dt exceeds the estimated critical step
-  double energy_growth_limit = 0.1; // blow-up when the ledger total exceeds E0 by this fraction
-  long check_every = 100;           // steps between blow-up checks and ledger samples
+  bool allow_unstable_dt = false; // run even if dt exceeds the estimated critical step
+  // Past ledger_warning of the ledger's error |total - E0| / E_incident (ledger_error) the run
+  // warns (once, and in its results); past ledger_limit of |total - E0| / max(E_incident, E0)
+  // it stops as diverged.
+  double ledger_warning = 0.01;
+  double ledger_limit = 0.1;
+  long check_every = 100; // steps between blow-up checks and ledger samples
 };
 
 // Energy ledger at one instant: kinetic + elastic (contacts, joints, target contacts)
@@ -133,6 +137,9 @@ public:
   // Called after every step that does not end the run, with the step: the place to save a
   // checkpoint (or stop), where the run's state is whole.
   void set_between_steps(std::function<void(long)> f) { between_steps_ = std::move(f); }
+  // Called once, when the ledger's error first passes ImpactParameters::ledger_warning, with
+  // the warning (ledger_drift's).
+  void set_warning(std::function<void(const std::string&)> f) { warning_ = std::move(f); }
 
   ImpactResult run();
 
@@ -174,6 +181,7 @@ private:
   std::function<void(const Progress&)> progress_;
   std::function<void(long, const TargetStep&)> observer_;
   std::function<void(long)> between_steps_;
+  std::function<void(const std::string&)> warning_;
   LoadMap* load_map_ = nullptr;
   dem::StabilityEstimate stability_;
   // What the loop carries from step to step: the result so far, the windows, the ledger's
@@ -196,6 +204,15 @@ void save_result(dem::StateWriter& w, const ImpactResult& r);
 ImpactResult restore_result(dem::StateReader& r);
 
 const char* to_string(StopReason r);
+
+// The ledger's error of sample s: |total - E0| / E_incident, E0 the first sample's total (E0
+// itself for a bag at rest, which has no incident energy).
+double ledger_error(const ImpactResult& r, const LedgerSample& s);
+
+// Empty while every ledger sample of r is within `bound` of the incident energy; otherwise a
+// one-line warning: the largest error, when the first sample passed the bound, and what is
+// known to make a ledger drift (docs/reliability.md).
+std::string ledger_drift(const ImpactResult& r, double bound);
 
 // Rough length of a run in steps: the approach, a contact of a few bag radii of travel, and
 // the wait after release, capped by the step limit (the progress line, and the resources a

@@ -2,7 +2,10 @@
 
 #include "coupling/oscillator.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 #include <stdexcept>
 
 namespace softimpact::coupling {
@@ -30,6 +33,8 @@ ModalPlate::ModalPlate(InterfaceMesh face, std::vector<double> omega,
   w_dot_.assign(n, 0.0);
   quasi_static_.assign(n, 0.0);
   load_.assign(n, 0.0);
+  has_flexibility_ =
+      std::any_of(flexibility_.begin(), flexibility_.end(), [](double g) { return g != 0.0; });
 }
 
 void ModalPlate::advance(double dt, const std::vector<double>& f) {
@@ -50,14 +55,23 @@ void ModalPlate::advance(double dt, const std::vector<double>& f) {
   }
   for (std::size_t m = 0; m < modes; ++m)
     oscillator_step(q_[m], q_dot_[m], omega_[m], modal_load_[m] / (omega_[m] * omega_[m]), dt);
-  std::vector<double>& g = quasi_static_; // G f: the modes above the cut-off, at once
+  // G answers the relaxed load (the load itself unless the exchange needs it otherwise).
+  const double residual_before = residual_energy();
+  if (beta_ == 1.0)
+    load_ = f;
+  else
+    for (std::size_t j = 0; j < n; ++j)
+      load_[j] += beta_ * (f[j] - load_[j]);
+  previous_.swap(quasi_static_);
+  std::vector<double>& g = quasi_static_;
   g.assign(n, 0.0);
-  for (std::size_t j : loaded_) {
-    const double* column = flexibility_.data() + j * n;
-    for (std::size_t i = 0; i < n; ++i)
-      g[i] += column[i] * f[j];
-  }
-  double work = 0;
+  for (std::size_t j = 0; j < n; ++j)
+    if (load_[j] != 0.0) {
+      const double* column = flexibility_.data() + j * n;
+      for (std::size_t i = 0; i < n; ++i)
+        g[i] += column[i] * load_[j];
+    }
+  double work = 0, residual_work = 0;
   for (std::size_t i = 0; i < n; ++i) {
     double w = g[i], v = 0;
     const double* s = shape_.data() + i * modes;
@@ -66,11 +80,38 @@ void ModalPlate::advance(double dt, const std::vector<double>& f) {
       v += s[m] * q_dot_[m];
     }
     work += f[i] * (w - w_[i]);
+    residual_work += f[i] * (g[i] - previous_[i]);
     w_[i] = w;
     w_dot_[i] = v;
   }
   work_ += work;
-  load_ = f;
+  dissipated_ += residual_work - (residual_energy() - residual_before);
+}
+
+double ModalPlate::residual_energy() const {
+  double e = 0;
+  for (std::size_t i = 0; i < load_.size(); ++i)
+    e += 0.5 * load_[i] * quasi_static_[i];
+  return e;
+}
+
+void ModalPlate::take_face_contacts(const std::vector<FaceContact>& contacts) {
+  const double rho = number_.update(mesh_, flexibility_, contacts);
+  // beta only falls: a face whose relaxation came and went with each contact that opened and
+  // closed would jump between its answers, and do work it does not have.
+  if (relax_ && rho > relaxation_onset)
+    beta_ = std::min(beta_, relaxation_onset / rho);
+  most_rho_ = std::max(most_rho_, rho);
+}
+
+std::string ModalPlate::exchange_note() const {
+  std::ostringstream o;
+  o << std::setprecision(3) << "exchange number (coupling/exchange_stability.h) up to " << most_rho_
+    << ", edge " << exchange_edge;
+  if (beta_ < 1)
+    o << ": the residual flexibility answered relaxed, by " << beta_
+      << " of the load a step at the least";
+  return o.str();
 }
 
 void ModalPlate::surface(std::vector<double>& w, std::vector<double>& w_dot) const {
@@ -89,9 +130,7 @@ double ModalPlate::strain_energy() const {
   double e = 0; // the quasi-static part is stiffness-orthogonal to the kept modes
   for (std::size_t m = 0; m < omega_.size(); ++m)
     e += 0.5 * omega_[m] * omega_[m] * q_[m] * q_[m];
-  for (std::size_t i = 0; i < load_.size(); ++i)
-    e += 0.5 * load_[i] * quasi_static_[i];
-  return e;
+  return e + residual_energy();
 }
 
 } // namespace softimpact::coupling

@@ -6,7 +6,15 @@
 // modes above the cut-off answer quasi-statically (massless), through G. The reduction is
 // made once (fem::PlateModel::top_face_modes); a step is then a few dense products on the
 // face's nodes, with no solve. Plain C++: a test can give it any modes.
+//
+// The quasi-static part answers within the step, without inertia, which the explicit exchange
+// with stiff grains cannot follow (coupling/exchange_stability.h): given the grains' contacts,
+// the body estimates their exchange number rho and, past relaxation_onset, relaxes the load G
+// answers (L~ += beta (f - L~), beta = onset / rho): a lag of a few steps where the truncated
+// modes would take a period of the cut-off, stable at any contact stiffness. The relaxation,
+// and the step load on a massless spring, lose energy: dissipated_energy() says how much.
 #include "coupling/elastic_body.h"
+#include "coupling/exchange_stability.h"
 
 #include <limits>
 
@@ -29,24 +37,44 @@ public:
   double kinetic_energy() const override;
   double strain_energy() const override;
   double work_received() const override { return work_; }
+  double dissipated_energy() const override { return dissipated_; }
+  bool answers_within_a_step() const override { return has_flexibility_; }
+  void take_face_contacts(const std::vector<FaceContact>& contacts) override;
+  std::string exchange_note() const override;
+  double exchange_number() const { return number_.value(); }
+  double relaxation() const { return beta_; } // beta of the next step
+  // Off: G answers the load itself at any exchange number (to study the failure). On, beta
+  // is the least of onset / rho over the run so far.
+  void relax_when_needed(bool on) { relax_ = on; }
   double stable_step() const override { return std::numeric_limits<double>::infinity(); }
   double mass() const override { return mass_; }
   std::size_t modes() const { return omega_.size(); }
+  // G(i, j) [m/N]: node i's displacement under a unit force on node j, through the modes
+  // above the cut-off.
+  double flexibility(std::size_t i, std::size_t j) const {
+    return flexibility_[j * mesh_.size() + i];
+  }
   double highest_frequency() const { return omega_.empty() ? 0.0 : omega_.back(); } // [rad/s]
   bool can_checkpoint() const override { return true; }
   void save_state(dem::StateWriter& w) const override;
   void restore_state(dem::StateReader& r) override;
 
 private:
+  double residual_energy() const; // the quasi-static part's, L~ . G L~ / 2
+
   InterfaceMesh mesh_;
   std::vector<double> omega_;
   std::vector<double> shape_; // node-major: shape_[i * modes + m], the modes of a node together
   std::vector<double> flexibility_;
   double mass_;
   std::vector<double> q_, q_dot_, modal_load_;
-  std::vector<double> w_, w_dot_, quasi_static_, load_;
+  std::vector<double> w_, w_dot_, quasi_static_, load_; // load_: the relaxed load G answers
+  std::vector<double> previous_;
   std::vector<std::size_t> loaded_;
-  double work_ = 0;
+  double work_ = 0, dissipated_ = 0;
+  bool has_flexibility_ = false, relax_ = true;
+  ExchangeNumber number_;
+  double beta_ = 1, most_rho_ = 0;
 };
 
 } // namespace softimpact::coupling

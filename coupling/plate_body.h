@@ -19,12 +19,23 @@ namespace softimpact::coupling {
 InterfaceMesh centred_face(const std::vector<double>& x, const std::vector<double>& y,
                            std::array<double, 2> impact_point = {{0.0, 0.0}});
 
+// The explicit sub-steps a coupled plate takes per step of dt [s]: with the plate file's
+// `Method = auto` and dt past the explicit critical step, as many as bring each within it, up
+// to most_sub_steps (beyond, 1: auto's Newmark); 1 otherwise. Newmark would be stable alone,
+// but its modes above 1 / dt answer a grain's force within the step without inertia, and the
+// explicit exchange with such a face drifts or diverges (docs/coupling.md); the sub-steps keep
+// the face's inertia, and cost less than Newmark's solve up to about most_sub_steps.
+constexpr long most_sub_steps = 16;
+long explicit_sub_steps(fem::PlateModel& plate, double dt);
+
 class PlateBody final : public ElasticBody {
 public:
-  // dt: the body's step [s], fixed for the run (it chooses the plate's method); impact_point:
-  // from the top face's centre [m].
+  // dt: the body's step [s], fixed for the run (it chooses the plate's method and its explicit
+  // sub-steps); impact_point: from the top face's centre [m].
   PlateBody(fem::PlateModel& plate, double dt, std::array<double, 2> impact_point = {{0.0, 0.0}});
   std::string name() const override;
+  // How the plate steps, and why (the plate's method and auto's reasons).
+  std::string stepping() const;
   const InterfaceMesh& interface() const override { return mesh_; }
   void advance(double dt, const std::vector<double>& nodal_force) override;
   void surface(std::vector<double>& w, std::vector<double>& w_dot) const override;
@@ -46,6 +57,8 @@ private:
   fem::PlateModel& plate_;
   std::array<double, 2> impact_point_;
   InterfaceMesh mesh_;
+  double dt_;
+  long sub_steps_;
   double stable_step_;
 };
 

@@ -49,9 +49,9 @@ public:
         << " kHz, above the cut-off: the face has no inertia there";
     if (stiffer_than_studied(u.stiffness))
       o << "; warning: the grains' contacts (" << u.stiffness
-        << " N/m) are stiffer than the paper's, which the modal rung was measured with: on the "
-           "default coupon its ledger closed to 1.8e-2 with them 5 times stiffer, and it diverged "
-           "at 10 times (docs/coupling.md)";
+        << " N/m) are stiffer than the paper's, with which the modal rung's error was measured "
+           "(docs/coupling.md); its exchange relaxes the residual flexibility's answer where "
+           "they would make it diverge";
     what_ = o.str();
   }
   Target& target() override { return target_; }
@@ -84,7 +84,7 @@ public:
   }
   Target& target() override { return target_; }
   ElasticTarget* elastic() override { return &target_; }
-  std::string describe() const override { return what_ + "; " + plate_.method_used(); }
+  std::string describe() const override { return what_ + "; " + body_.stepping(); }
   unsigned long degrees_of_freedom() const override { return plate_.degrees_of_freedom(); }
   std::unique_ptr<DamageWatch> watch_damage(double reach) override {
     return plate_damage_watch(plate_, body_.face_origin(), reach);

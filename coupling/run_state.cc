@@ -156,7 +156,9 @@ void ModalPlate::save_state(dem::StateWriter& w) const {
   w.put(omega_);
   for (const std::vector<double>* v : {&q_, &q_dot_, &w_, &w_dot_, &quasi_static_, &load_})
     w.put(*v);
-  w.put(work_);
+  for (double x : {work_, dissipated_, beta_, most_rho_})
+    w.put(x);
+  number_.save_state(w);
 }
 
 void ModalPlate::restore_state(dem::StateReader& r) {
@@ -171,7 +173,9 @@ void ModalPlate::restore_state(dem::StateReader& r) {
   restore_sized(r, w_dot_, "face velocity");
   restore_sized(r, quasi_static_, "quasi-static deflection");
   restore_sized(r, load_, "face load");
-  r.get(work_);
+  for (double* x : {&work_, &dissipated_, &beta_, &most_rho_})
+    r.get(*x);
+  number_.restore_state(r);
 }
 
 void ElasticTarget::save_state(dem::StateWriter& w) const {

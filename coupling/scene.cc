@@ -198,6 +198,15 @@ std::vector<Entry> run_entries() {
           "0: the paper's rule (no force at all for Delta T_arret); f > 0: also stop "
           "once the windows of a span Delta T_arret carry at most f times the peak"),
       bound(
+          in, "Ledger warning", [](Scene& s) -> double& { return s.impact.ledger_warning; },
+          Pattern::real(1e-9, 1),
+          "warn once the energy ledger is off by this fraction of the incident energy"),
+      bound(
+          in, "Ledger limit", [](Scene& s) -> double& { return s.impact.ledger_limit; },
+          Pattern::real(1e-9, 1e3),
+          "stop the run as diverged (exit 3) once the energy ledger is off by this fraction of "
+          "the larger of the incident and the initial energy; at least the Ledger warning"),
+      bound(
           in, "Max steps", [](Scene& s) -> long& { return s.impact.max_steps; },
           Pattern::integer(1), "cap on the impact steps"),
       bound(
@@ -332,6 +341,9 @@ void cross_check(const Scene& s, const std::string& where) {
     fail("Run/Force window = " + std::to_string(s.impact.window) +
          " must be a whole multiple of Run/Time step = " + std::to_string(s.impact.dt));
   }
+  if (s.impact.ledger_warning > s.impact.ledger_limit)
+    fail("Run/Ledger warning = " + std::to_string(s.impact.ledger_warning) +
+         " must be at most Run/Ledger limit = " + std::to_string(s.impact.ledger_limit));
   if (s.carve.shell_half_width >= s.carve.radius)
     fail("Impactor/Shell half width = " + std::to_string(s.carve.shell_half_width) +
          " must be smaller than Impactor/Radius = " + std::to_string(s.carve.radius));

@@ -106,6 +106,9 @@ void report_elastic_target(const coupling::ElasticTarget& e, const coupling::Imp
             << r.momentum_change << "); largest deflection " << deepest
             << " r_moy = " << deepest * units.length * 1e3 << " mm; " << e.grains_past_edge()
             << " grain-steps beyond the face's edge (grains that missed it)\n";
+  const std::string note = e.body().exchange_note();
+  if (!note.empty())
+    std::cout << "  " << note << "\n";
 }
 
 // force.csv, and for a deformable target deflection.csv and target.csv.
@@ -225,6 +228,10 @@ coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, cons
     std::ostringstream o;
     o << "t = " << std::setprecision(5) << p.t << ", F = " << std::setprecision(3) << p.force;
     line.update(std::min(0.99, p.step / p.expected_steps), o.str());
+  });
+  run.set_warning([&](const std::string& w) {
+    line.finish();
+    std::cerr << label << ": warning: " << w << "\n";
   });
   coupling::ImpactResult r = [&] {
     try {

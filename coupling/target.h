@@ -40,6 +40,7 @@ struct TargetStep {
 struct TargetEnergy {
   double kinetic = 0, strain = 0;
   double work_received = 0; // work of the loads it was given, summed over its steps
+  double dissipated = 0;    // of that work, what its own model lost
 };
 
 class Target {

@@ -94,7 +94,7 @@ void loading_phase_table(std::ostream& o, const std::vector<SeedRun>& seeds, std
 } // namespace
 
 void write_coupled_ensemble(const std::string& dir, const std::vector<SeedRun>& seeds,
-                            double tolerance) {
+                            double tolerance, double ledger_bound) {
   dem::write_atomically(dir + "/ensemble.csv", [&](std::ostream& o) {
     o << "seed,target,peak_force_N,t_max_ms,pulse_ms,impulse_Ns,max_deflection_mm,ledger_error,"
          "steps,wall_seconds\n"
@@ -115,7 +115,8 @@ void write_coupled_ensemble(const std::string& dir, const std::vector<SeedRun>& 
     o << "; each bag's own outputs in seed<N>/. Mean ± standard error over the seeds.\n\n"
       << "## The scene's criteria and auto's pick (seed " << seeds.front().seed
       << "; every seed's in criteria.csv)\n\n```\n"
-      << seeds.front().criteria_text << "\n```\n\n## Every target\n\n| target |";
+      << seeds.front().criteria_text << "\n```\n\n"
+      << ledger_warnings(seeds, ledger_bound) << "## Every target\n\n| target |";
     for (const auto& x : measures())
       o << ' ' << x.first << " |";
     o << " ledger error (largest) |\n|---|";

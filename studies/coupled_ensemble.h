@@ -11,6 +11,6 @@
 namespace softimpact::studies {
 
 void write_coupled_ensemble(const std::string& dir, const std::vector<SeedRun>& seeds,
-                            double tolerance);
+                            double tolerance, double ledger_bound);
 
 } // namespace softimpact::studies

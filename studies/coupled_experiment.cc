@@ -148,13 +148,15 @@ void run_children(const std::vector<std::string>& base, const std::vector<SeedRu
 }
 
 void report_to_terminal(const std::vector<SeedRun>& seeds, bool ensemble, const std::string& out,
-                        double seconds, int ranks) {
+                        double seconds, int ranks, double ledger_bound) {
   for (const SeedRun& r : seeds)
     for (const RungResult& x : r.rows)
       std::cout << "  " << (ensemble ? "seed " + std::to_string(r.seed) + " " : "") << std::setw(12)
                 << x.rung << ": peak " << x.peak_n << " N at " << x.t_max_ms << " ms, pulse "
                 << x.pulse_ms << " ms, largest deflection " << x.deflection_mm << " mm, ledger "
-                << x.ledger << ", " << x.wall << " s\n";
+                << x.ledger
+                << (x.ledger > ledger_bound ? " (warning: past Run/Ledger warning)" : "") << ", "
+                << x.wall << " s\n";
   std::cout
       << "coupled: " << seeds.size() * seeds.front().rows.size() << " runs"
       << (ranks > 1 ? " on " + std::to_string(ranks) + " ranks" : "") << " in " << seconds
@@ -300,10 +302,10 @@ void run_coupled_experiment(const CoupledExperiment& x, const Checkpoints& saves
     write_seed_outputs(dirs[k], seeds[k], s);
   }
   if (ensemble)
-    write_coupled_ensemble(stage, seeds, s.target.tolerance);
+    write_coupled_ensemble(stage, seeds, s.target.tolerance, s.impact.ledger_warning);
   result->commit();
   saves.remove();
-  report_to_terminal(seeds, ensemble, x.out, wall_clock() - t0, ranks);
+  report_to_terminal(seeds, ensemble, x.out, wall_clock() - t0, ranks, s.impact.ledger_warning);
 }
 
 } // namespace softimpact::studies

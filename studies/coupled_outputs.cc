@@ -65,11 +65,12 @@ std::string damage_section(const std::string& onset_csv) {
 }
 
 void write_report(const std::string& path, const std::string& criteria,
-                  const std::vector<RungResult>& rows, const std::string& damage) {
+                  const std::vector<RungResult>& rows, const std::string& warnings,
+                  const std::string& damage) {
   const RungResult& rigid = rows.front(); // the ladder's order, rigid plane first
   dem::write_atomically(path, [&](std::ostream& o) {
     o << "# The bag on the plate: every rung against the rigid plane\n\n"
-      << "## The scene's criteria and auto's pick\n\n```\n"
+      << warnings << "## The scene's criteria and auto's pick\n\n```\n"
       << criteria << "\n```\n\n## What the plate changes\n\n"
       << "| target | peak [N] | time of the peak [ms] | pulse [ms] | impulse [N s] | largest "
          "deflection [mm] | ledger error | wall [s] |\n|---|---|---|---|---|---|---|---|\n"
@@ -128,6 +129,25 @@ std::string last_line(const std::string& log) {
   return last;
 }
 
+std::string ledger_warnings(const std::vector<SeedRun>& seeds, double bound) {
+  std::ostringstream o;
+  o << std::setprecision(3);
+  for (const SeedRun& r : seeds)
+    for (const RungResult& x : r.rows)
+      if (x.ledger > bound)
+        o << "- " << x.rung << (seeds.size() > 1 ? " (seed " + std::to_string(r.seed) + ")" : "")
+          << ": the energy ledger is off by " << x.ledger << " of the incident energy\n";
+  if (o.str().empty())
+    return "";
+  std::ostringstream w;
+  w << "## Warning: energy ledgers past " << bound << " of the incident energy\n\n"
+    << o.str()
+    << "\nThe exchange with these targets did work it should not: their forces are not to be "
+       "trusted to that order (Run/Ledger warning; docs/reliability.md says what makes a ledger "
+       "drift).\n\n";
+  return w.str();
+}
+
 void write_criteria(const std::string& path, const std::vector<SeedRun>& seeds) {
   dem::write_atomically(path, [&](std::ostream& o) {
     o << "seed,impactor_kg,free_plate_kg,mass_ratio,contact_ms,first_period_ms,"
@@ -147,6 +167,7 @@ void write_criteria(const std::string& path, const std::vector<SeedRun>& seeds) 
 void write_seed_outputs(const std::string& dir, const SeedRun& r, const Scene& s) {
   write_summary(dir + "/summary.csv", r.rows);
   write_report(dir + "/report.md", r.criteria_text, r.rows,
+               ledger_warnings({r}, s.impact.ledger_warning),
                damage_section(dir + "/" + rung_folder("plate") + "/onset.csv"));
   write_criteria(dir + "/criteria.csv", {r});
   write_target_files(dir, r.rows, s.units);

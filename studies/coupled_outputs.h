@@ -24,6 +24,10 @@ void write_criteria(const std::string& path, const std::vector<SeedRun>& seeds);
 // One bag's outputs in `dir`: summary, report, criteria, each target's histories, the charts.
 void write_seed_outputs(const std::string& dir, const SeedRun& r, const coupling::Scene& s);
 
+// report.md's warnings: a section naming every bag's rung whose energy ledger is off by more
+// than `bound` of the incident energy (Run/Ledger warning); empty when none is.
+std::string ledger_warnings(const std::vector<SeedRun>& seeds, double bound);
+
 // The last non-empty line of a child's log: its error message.
 std::string last_line(const std::string& log);
 

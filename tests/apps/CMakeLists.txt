@@ -1,6 +1,7 @@
 add_executable(test_cli test_cli.cc)
 target_link_libraries(test_cli PRIVATE GTest::gtest_main)
-target_compile_definitions(test_cli PRIVATE SOFTIMPACT_BIN="$<TARGET_FILE:softimpact>")
+target_compile_definitions(test_cli PRIVATE SOFTIMPACT_BIN="$<TARGET_FILE:softimpact>"
+                                           SOFTIMPACT_SCENES="${CMAKE_SOURCE_DIR}/scenes")
 add_dependencies(test_cli softimpact)
 if(TARGET softimpact_fem)
   target_compile_definitions(test_cli PRIVATE SOFTIMPACT_HAVE_PLATE=1)

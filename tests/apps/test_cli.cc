@@ -369,6 +369,111 @@ TEST(Cli, SummaryHoldsTheTargetsImpulseAndTheLedgerOfTheIncidentEnergy) {
   }
 }
 
+namespace {
+std::string precise(double x) {
+  std::ostringstream o;
+  o.precision(17);
+  o << x;
+  return o.str();
+}
+} // namespace
+
+TEST(Cli, ALedgerPastItsWarningIsSaidAndPastItsLimitStopsTheRun) {
+  // The small bag's own ledger error, with the defaults (no warning: it is far below 1 %).
+  const std::string d = temp_dir("ledger_watch");
+  auto r = softimpact("run " + write(d + "/a.prm", small_scene(d)));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(r.output.find("warning: the energy ledger"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/out/warnings.txt"));
+  const double error = csv_columns(d + "/out/summary.csv")["ledger_error"].at(0);
+  ASSERT_GT(error, 0.0);
+  // A warning below it: the same run says so while it runs and in its summary, and keeps the
+  // warning beside its results.
+  r = softimpact(
+      "run " +
+      write(d + "/w.prm", small_scene(d, "  set Ledger warning = " + precise(0.5 * error) + "\n")));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("impact: warning: the energy ledger drifted by"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("  warning: the energy ledger drifted by"), std::string::npos)
+      << r.output;
+  EXPECT_NE(bytes_of(d + "/out/warnings.txt").find("(Run/Ledger warning)"), std::string::npos);
+  // A limit below its error against the larger of the incident and the initial energy (from
+  // energy.csv): stopped as diverged (exit 3), nothing of its own written.
+  auto energy = csv_columns(d + "/out/energy.csv");
+  const double e0 = energy["total"].front();
+  double largest = 0;
+  for (double x : energy["total"])
+    largest = std::max(largest, std::abs(x - e0));
+  const double off = largest / std::max(std::abs(e0), largest / error);
+  const std::string e = temp_dir("ledger_limit");
+  r = softimpact("run " +
+                 write(e + "/l.prm",
+                       small_scene(e, "  set Ledger warning = " + precise(0.1 * off) +
+                                          "\n  set Ledger limit = " + precise(0.25 * off) + "\n")));
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("past Run/Ledger limit"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(e + "/out"));
+  // A warning past the limit: refused by name before any work.
+  r = softimpact("run " + write(e + "/b.prm", small_scene(e, "  set Ledger warning = 0.5\n"
+                                                             "  set Ledger limit = 0.2\n")));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("Run/Ledger warning = 0.5"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("Run/Ledger limit = 0.2"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(e + "/out"));
+}
+
+TEST(Cli, TheDefaultSceneKeepsItsLedgerWithStifferGrainsAndAThinPlateOrSaysItDoesNot) {
+  NEEDS_THE_PLATE();
+  // The default scene's bag (scenes/coupled_plate.prm, compacted once into this test's cache).
+  // 1. Its grains 10 times stiffer on the modal rung: the exchange with the residual
+  //    flexibility diverged there; relaxed (coupling/exchange_stability.h), its ledger closes
+  //    within 1 % of the incident energy.
+  // 2. A 1.5 mm aluminium coupon, whose explicit critical step is just below the DEM step, on
+  //    Newmark: the exchange drifts (5.6 % measured), and the run says so, exit 0 with its
+  //    numbers, on its output and in warnings.txt.
+  // 3. The same coupon on auto: explicit sub-steps, the ledger within 1 % and no warning.
+  const std::string d = temp_dir("default_stability");
+  const std::string scene =
+      std::string("include ") + SOFTIMPACT_SCENES +
+      "/coupled_plate.prm\nsubsection Compaction\n  set Cache directory = " + d +
+      "/cache\nend\nsubsection Run\n  set Snapshots = false\n"
+      "  set Damage = false\nend\n";
+  const std::string thin = "subsection Geometry\n  set Thickness = 0.0015\nend\n"
+                           "subsection Material\n  set Type = isotropic\nend\n";
+  struct Case {
+    std::string name, scene;
+    bool drifts;
+    std::string says;
+  };
+  const std::vector<Case> cases = {
+      {"stiff",
+       scene + "subsection Units\n  set Stiffness = 104719755.11966\nend\n"
+               "subsection Target\n  set Type = modal plate\nend\n",
+       false, "the residual flexibility answered relaxed"},
+      {"newmark",
+       scene + "subsection Target\n  set Plate file = " +
+           write(d + "/newmark.prm", thin + "subsection Transient\n  set Method = newmark\nend\n") +
+           "\nend\n",
+       true, "warning: the exchange with Newmark's plate drifts"},
+      {"auto",
+       scene + "subsection Target\n  set Plate file = " + write(d + "/auto.prm", thin) + "\nend\n",
+       false, "explicit sub-steps"}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string out = d + "/" + c.name;
+    const auto r =
+        softimpact("run " + write(d + "/" + c.name + ".scene.prm", c.scene) + " --out " + out);
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find(c.says), std::string::npos) << r.output;
+    const double error = csv_columns(out + "/summary.csv")["ledger_error"].at(0);
+    EXPECT_EQ(error > 0.01, c.drifts) << error;
+    EXPECT_EQ(r.output.find("warning: the energy ledger drifted") != std::string::npos, c.drifts)
+        << r.output;
+    EXPECT_EQ(fs::exists(out + "/warnings.txt"), c.drifts);
+  }
+}
+
 TEST(Cli, APlateThatCannotFitIsRefusedByThePlateCommandBeforeAnyWork) {
   NEEDS_THE_PLATE();
   // 400 x 400 cells, 4 element layers per ply group: Q2 nodes (801 x 801 x (2 L + 1)) x 3
@@ -564,6 +669,7 @@ TEST(Cli, CoupledRunsEveryTargetSideBySideAndSummarisesInPhysicalUnits) {
   std::vector<std::string> targets;
   std::vector<double> deflection;
   std::vector<unsigned long> dofs;
+  double worst_ledger = 0;
   while (std::getline(in, line)) {
     std::istringstream row(line);
     std::vector<std::string> cells;
@@ -576,6 +682,7 @@ TEST(Cli, CoupledRunsEveryTargetSideBySideAndSummarisesInPhysicalUnits) {
     // units (the summary keeps 8 digits).
     EXPECT_NEAR(std::stod(cells[1]) / std::stod(cells[10]) / 10471.975511966, 1.0, 1e-6) << line;
     dofs.push_back(std::stoul(cells[8]));
+    worst_ledger = std::max(worst_ledger, std::stod(cells[6]));
   }
   EXPECT_EQ(targets,
             (std::vector<std::string>{"rigid plane", "spring mass", "modal plate", "plate"}));
@@ -594,6 +701,10 @@ TEST(Cli, CoupledRunsEveryTargetSideBySideAndSummarisesInPhysicalUnits) {
   EXPECT_TRUE(fs::exists(d + "/out/plate/deflection.csv"));
   // The report's damage section: the full plate's onset.csv, a row per mode of the coupon.
   const std::string report = bytes_of(d + "/out/report.md");
+  // A warning section exactly when a ledger (summary.csv's) is past 1 % of the incident energy.
+  EXPECT_EQ(report.find("## Warning: energy ledgers past 0.01") != std::string::npos,
+            worst_ledger > 0.01)
+      << report;
   const std::size_t damage = report.find("## What the impact does to the plate");
   ASSERT_NE(damage, std::string::npos) << report;
   for (const char* mode : {"| von_mises | no |", "| max_principal | no |"})

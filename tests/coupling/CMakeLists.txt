@@ -1,5 +1,6 @@
 add_executable(test_coupling test_impact.cc test_run_state.cc test_interface_mesh.cc test_elastic_target.cc
-               test_modal_plate.cc test_model_ladder.cc test_loading_phase.cc)
+               test_modal_plate.cc test_model_ladder.cc test_loading_phase.cc
+               test_exchange_stability.cc)
 target_link_libraries(test_coupling PRIVATE softimpact_coupling GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(test_coupling PROPERTIES LABELS coupling)

@@ -16,6 +16,24 @@ namespace {
 coupling::InterfaceMesh small_face() {
   return coupling::InterfaceMesh({-1.0, 0.0, 1.0}, {-0.5, 0.5});
 }
+
+// A symmetric flexibility on n nodes, diagonally dominant (so positive), and `modes` mode
+// shapes, drawn in that order from rng.
+struct RandomBody {
+  std::vector<double> g;
+  std::vector<std::vector<double>> shape;
+};
+RandomBody random_body(std::size_t n, std::size_t modes, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  RandomBody b{std::vector<double>(n * n), std::vector<std::vector<double>>(modes)};
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j <= i; ++j)
+      b.g[j * n + i] = b.g[i * n + j] = (i == j ? 2e-3 : 0.0) + 1e-4 * u(rng);
+  for (auto& s : b.shape)
+    for (std::size_t i = 0; i < n; ++i)
+      s.push_back(u(rng));
+  return b;
+}
 } // namespace
 
 TEST(ModalPlate, OneModeIsAMassOnASpring) {
@@ -114,15 +132,9 @@ TEST(ModalPlate, ResidualPartStoresItsWorkLessHalfTheLoadStepsEnergy) {
   const std::size_t n = face.size();
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<double> g(n * n);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j <= i; ++j)
-      g[j * n + i] = g[i * n + j] = (i == j ? 2e-3 : 0.0) + 1e-4 * u(rng);
-  std::vector<std::vector<double>> shape(2, std::vector<double>(n));
-  for (auto& s : shape)
-    for (double& x : s)
-      x = u(rng);
-  coupling::ModalPlate body(face, {40.0, 90.0}, shape, g, 1.0);
+  const RandomBody b = random_body(n, 2, rng);
+  const std::vector<double>& g = b.g;
+  coupling::ModalPlate body(face, {40.0, 90.0}, b.shape, g, 1.0);
   std::vector<double> f(n, 0.0), previous(n, 0.0);
   double excess = 0;
   for (int step = 0; step < 300; ++step) {
@@ -137,4 +149,37 @@ TEST(ModalPlate, ResidualPartStoresItsWorkLessHalfTheLoadStepsEnergy) {
   const double energy = body.kinetic_energy() + body.strain_energy();
   EXPECT_GT(excess, 0.0);
   EXPECT_NEAR((body.work_received() - energy) / excess, 1.0, 1e-10);
+  // The body counts that loss as its own (the ledger's body dissipation).
+  EXPECT_NEAR(body.dissipated_energy() / excess, 1.0, 1e-10);
+}
+
+TEST(ModalPlate, ARelaxedResidualLosesWhatItsWorkExceedsItsEnergyAndNeverGains) {
+  // Contacts stiff enough against G (an exchange number of 4) relax the load G answers,
+  // L~ += beta (f - L~) with beta = 1 / 4: the residual part then is a spring behind a dashpot,
+  // whose step loses beta (1 - beta / 2) (f - L~).G (f - L~) >= 0. Work = kinetic + strain +
+  // dissipated at every step, and the dissipation never falls.
+  const coupling::InterfaceMesh face = small_face();
+  const std::size_t n = face.size();
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const RandomBody b = random_body(n, 1, rng);
+  const std::vector<double>& g = b.g;
+  coupling::ModalPlate body(face, {60.0}, b.shape, g, 1.0);
+  // One contact on node 7 with k = 4 / G_77: the number is 4 (K has that node alone).
+  const double k = 4.0 / g[7 * n + 7];
+  body.take_face_contacts({{face.node_x(7), face.node_y(7), k}});
+  EXPECT_NEAR(body.relaxation(), 0.25, 1e-12);
+  std::vector<double> f(n, 0.0);
+  double lost = 0;
+  for (int step = 0; step < 200; ++step) {
+    for (double& x : f)
+      x = u(rng);
+    body.advance(0.003, f);
+    const double energy = body.kinetic_energy() + body.strain_energy();
+    EXPECT_NEAR(body.work_received(), energy + body.dissipated_energy(),
+                1e-12 * (std::abs(body.work_received()) + energy));
+    EXPECT_GE(body.dissipated_energy(), lost - 1e-15);
+    lost = body.dissipated_energy();
+  }
+  EXPECT_GT(lost, 0.0);
 }

@@ -122,12 +122,21 @@ namespace {
 // `speed` [m/s] on the plate at `at` [m] from its face's centre, the plate stepping every `rate`
 // DEM steps of dt; force windows of `window` and at most `horizon`, in T_c. The grain must leave
 // with the momentum the plate took.
+// The run's ledger warnings, and how the plate stepped, go to `seen` when given.
+struct Seen {
+  std::vector<std::string> warnings;
+  std::string stepping;
+};
+
 coupling::ImpactResult grain_on_plate(const fem::PlateParameters& pp,
                                       const coupling::PhysicalScales& scales, double speed,
                                       double dt, long rate, double window, double horizon,
-                                      std::array<double, 2> at = {{0.0, 0.0}}) {
+                                      std::array<double, 2> at = {{0.0, 0.0}},
+                                      Seen* seen = nullptr) {
   fem::PlateModel plate(pp);
   coupling::PlateBody body(plate, rate * dt * scales.time(), at);
+  if (seen)
+    seen->stepping = body.stepping();
   coupling::ElasticTarget target(body, scales, rate);
   dem::DemSystem s;
   s.particles.add(0, 0, 0, 1.0, 1.0, 1.0);
@@ -141,6 +150,8 @@ coupling::ImpactResult grain_on_plate(const fem::PlateParameters& pp,
   p.max_steps = static_cast<long>(horizon / dt);
   p.check_every = 10;
   coupling::ImpactRun run(s, target, p, 1.0);
+  if (seen)
+    run.set_warning([seen](const std::string& w) { seen->warnings.push_back(w); });
   const auto r = run.run();
   EXPECT_EQ(r.stop, coupling::StopReason::released);
   // The impulse the plate took is the grain's momentum change.
@@ -211,6 +222,15 @@ std::vector<double> heavy_grain_at(std::array<double, 2> at, double k, double m)
   return r.step_force;
 }
 
+// The heavy grain of heavy_grain_at, at the centre, on the coupon stepped by `method`, with
+// the ledger's warnings and the plate's stepping in `seen`.
+coupling::ImpactResult heavy_grain_stepped_by(fem::TimeMethod method, double k, double m,
+                                              Seen& seen) {
+  fem::PlateParameters pp = small_coupon();
+  pp.method = method;
+  return grain_on_plate(pp, {1e-3, m, k}, 0.1, 0.002, 1, 0.1, 20.0, {{0.0, 0.0}}, &seen);
+}
+
 double largest(const std::vector<double>& f) {
   return *std::max_element(f.begin(), f.end());
 }
@@ -253,6 +273,28 @@ TEST(PlateImpact, OffCentreGrainMeetsThePlatesStiffnessWhereItFalls) {
   ASSERT_EQ(f_turned.size(), f_off.size());
   for (std::size_t n = 0; n < f_off.size(); ++n)
     ASSERT_NEAR(f_turned[n], f_off[n], 1e-9 * largest(f_off)) << "step " << n;
+}
+
+TEST(PlateImpact, NewmarkDivergesWhereAutosExplicitSubStepsHoldTheLedger) {
+  // The heavy grain above with its spring at 0.6 of the plate's static stiffness: Newmark's
+  // face answers it without inertia within the step, and the explicit exchange diverges (the
+  // ledger passes Run/Ledger limit, 10 % of the incident energy; at 0.5 it closed to 5e-3, at
+  // 0.25 below 1e-3). The same plate on auto, whose step is past the explicit critical step,
+  // takes explicit sub-steps instead: its face keeps its nodes' mass, and the ledger closes
+  // below 1e-3 with no warning.
+  const fem::PlateParameters pp = small_coupon();
+  const fem::SpringEquivalent centre = fem::spring_equivalent(pp);
+  const double k = 0.6 * centre.stiffness;
+  const double series = k * centre.stiffness / (k + centre.stiffness);
+  const double m = series * std::pow(20.0 / (M_PI * centre.frequency), 2);
+  Seen newmark, automatic;
+  EXPECT_THROW(heavy_grain_stepped_by(fem::TimeMethod::newmark, k, m, newmark),
+               coupling::BlowUpError);
+  const auto closing = heavy_grain_stepped_by(fem::TimeMethod::automatic, k, m, automatic);
+  std::cout << "ledger " << closing.ledger_max_error << " on " << automatic.stepping << "\n";
+  EXPECT_NE(automatic.stepping.find("explicit sub-steps"), std::string::npos);
+  EXPECT_LT(closing.ledger_max_error, 1e-3);
+  EXPECT_TRUE(automatic.warnings.empty());
 }
 
 namespace {
