@@ -181,10 +181,10 @@ std::string ledger_drift(const ImpactResult& r, double bound) {
   o << "the energy ledger drifted by " << std::setprecision(3) << r.ledger_max_error
     << " of the incident energy, past " << bound
     << " (Run/Ledger warning) from t = " << (past == r.ledger.end() ? r.ledger.back().t : past->t)
-    << " T_c: the run made or lost that much energy that its model does not (the usual cause: "
-       "grains stiff against a face that answers without inertia within a step, such as "
-       "Newmark's plate; docs/reliability.md), and its forces are not to be trusted to that "
-       "order";
+    << " T_c: the run made or lost that much energy that its model does not, and its forces are "
+       "not to be trusted to that order (a time step long for the contacts' stiffness or damping, "
+       "whose error falls by 4 when Run/Time step halves, or grains stiff against a face that "
+       "answers without inertia within a step; docs/reliability.md)";
   return o.str();
 }
 

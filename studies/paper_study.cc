@@ -75,6 +75,10 @@ std::string report(const PaperStudy& study, double window, const dem::Compaction
       << shape.at(id).pulse << " | " << shape.at(id).maxima << " | " << r.rebound_velocity << " | "
       << stop_label(r) << " | " << r.wall_seconds << " |\n";
   }
+  for (const auto& [id, w] : rows)
+    if (const std::string drift = coupling::ledger_drift(w.result, stop.ledger_warning);
+        !drift.empty())
+      o << "\n**Warning, test " << id << ":** " << drift << ".\n";
   o << "\nDefinitions: *peak* is the largest window force; *t_max* runs from the first contact "
        "to the end of that window; *contact* runs from the first to the last step with any "
        "grain on the target; *pulse* from the first contact to the end of the last window above "
