@@ -39,6 +39,7 @@ struct Trial {
   double force_at_onset = 0, peak_force = 0; // window means [N]
   double smallest_factor = 0;                // over the study's modes and the run
   bool diverged = false; // the run diverged (exit 3): no outcome, and no further trial
+  double ledger = NAN;   // the run's ledger error (summary.csv's), of the incident energy
 };
 
 // A number for messages and tables, and one a child reads back to the same double.
@@ -55,6 +56,18 @@ std::string exact(double v) {
 
 double number(const std::string& cell) {
   return cell.empty() ? std::nan("") : std::stod(cell);
+}
+
+// The number in the column `name` of a one-row csv file (NaN when it has none).
+double summary_cell(const std::string& path, const std::string& name) {
+  std::ifstream in(path);
+  std::string head, row;
+  std::getline(in, head);
+  std::getline(in, row);
+  const auto names = csv_cells(head), cells = csv_cells(row);
+  const auto at = std::find(names.begin(), names.end(), name);
+  const auto k = static_cast<std::size_t>(at - names.begin());
+  return at == names.end() || k >= cells.size() ? std::nan("") : number(cells[k]);
 }
 
 // The trial's outcome from its folder: onset.csv (mode, onset, window, t_s, F_N, x_m, y_m,
@@ -90,6 +103,7 @@ Trial read_trial(const std::string& dir, double speed, const std::vector<std::st
     if (c.size() > 2)
       t.peak_force = std::max(t.peak_force, number(c[2]));
   }
+  t.ledger = summary_cell(dir + "/summary.csv", "ledger_error");
   return t;
 }
 
@@ -164,14 +178,16 @@ std::vector<Trial> bisect(const ThresholdStudy& x, const std::vector<std::string
 
 void write_trials(const std::string& path, int seed, const std::vector<Trial>& trials) {
   dem::write_atomically(path, [&](std::ostream& o) {
-    o << "seed,speed_m_s,onset,mode,t_onset_s,F_onset_N,peak_F_N,smallest_load_factor\n"
+    o << "seed,speed_m_s,onset,mode,t_onset_s,F_onset_N,peak_F_N,smallest_load_factor,"
+         "ledger_error\n"
       << std::setprecision(10);
     for (const Trial& t : trials) {
       const char* outcome = t.diverged ? "diverged" : t.onset ? "yes" : "no";
       o << seed << ',' << t.speed << ',' << outcome << ',' << t.mode << ','
         << (t.onset ? exact(t.t_onset) : "") << ',' << (t.onset ? exact(t.force_at_onset) : "")
         << ',' << (t.diverged ? "" : exact(t.peak_force)) << ','
-        << (t.diverged ? "" : exact(t.smallest_factor)) << '\n';
+        << (t.diverged ? "" : exact(t.smallest_factor)) << ','
+        << (t.diverged ? "" : exact(t.ledger)) << '\n';
     }
   });
 }
@@ -185,7 +201,7 @@ SeedThreshold read_seed(const std::string& path, int seed, const ThresholdStudy&
   std::getline(in, line);
   while (std::getline(in, line)) {
     const auto c = csv_cells(line);
-    if (c.size() != 8)
+    if (c.size() != 9)
       throw std::runtime_error("threshold: " + path + " does not read: '" + line + "'");
     Trial t;
     t.speed = number(c[1]);
@@ -196,6 +212,7 @@ SeedThreshold read_seed(const std::string& path, int seed, const ThresholdStudy&
     t.force_at_onset = number(c[5]);
     t.peak_force = number(c[6]);
     t.smallest_factor = number(c[7]);
+    t.ledger = number(c[8]);
     r.trials.push_back(t);
   }
   for (const Trial& t : r.trials)
@@ -255,6 +272,22 @@ Spread spread_of(const std::vector<double>& v) {
   return s;
 }
 
+// The trials whose energy ledger is past `bound` of the incident energy, named (empty if none):
+// their onsets are not to be trusted to that order.
+std::string ledger_warning(const std::vector<SeedThreshold>& seeds, double bound) {
+  std::ostringstream o;
+  for (const SeedThreshold& s : seeds)
+    for (const Trial& t : s.trials)
+      if (t.ledger > bound)
+        o << (o.str().empty() ? "" : ", ") << "seed " << s.seed << " at " << shown(t.speed)
+          << " m/s (" << shown(t.ledger) << ")";
+  if (o.str().empty())
+    return "";
+  return "\n**Warning:** the energy ledgers of these trials are past " + shown(bound) +
+         " of the incident energy (Run/Ledger warning): " + o.str() +
+         "; their onsets are not to be trusted to that order (docs/reliability.md).\n";
+}
+
 void write_outputs(const std::string& stage, const ThresholdStudy& x,
                    const std::vector<SeedThreshold>& seeds, double seconds) {
   std::vector<double> thresholds, forces;
@@ -298,6 +331,7 @@ void write_outputs(const std::string& stage, const ThresholdStudy& x,
       << (f.n > 1 ? " (standard deviation " + shown(f.sd) + ")" : "") << ".\n";
   else
     r << "No bag's onset was bracketed: no threshold (see each statement).\n";
+  r << ledger_warning(seeds, x.scene.impact.ledger_warning);
   r << "\nThe threshold is the middle of the final bracket (no onset at its low end, onset at "
        "its high end), within half the resolution of the bisection's last two trials; the "
        "bisection takes onset to grow with the speed. Onset only: the plate stays linear "

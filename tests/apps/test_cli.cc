@@ -2037,6 +2037,35 @@ TEST(Cli, APlateRunWritesItsDamageAndEveryLoadFactorScalesWithTheStrengths) {
   }
 }
 
+namespace {
+
+// A seed's trials.csv of `softimpact threshold`: each trial's speed, with its ledger error
+// checked against its run's summary.csv; `drift` set when one is past 1 %.
+std::vector<double> trial_speeds(const std::string& seed_dir, bool& drift) {
+  std::vector<double> speeds;
+  std::ifstream trials(seed_dir + "/trials.csv");
+  std::string t;
+  std::getline(trials, t);
+  EXPECT_EQ(t, "seed,speed_m_s,onset,mode,t_onset_s,F_onset_N,peak_F_N,smallest_load_factor,"
+               "ledger_error");
+  while (std::getline(trials, t)) {
+    const std::vector<std::string> cells = csv_cells(t);
+    EXPECT_EQ(cells.size(), 9u) << t;
+    if (cells.size() != 9u)
+      continue;
+    speeds.push_back(std::stod(cells[1]));
+    char name[64];
+    std::snprintf(name, sizeof name, "/v%.4f", speeds.back());
+    const double ledger = std::stod(cells[8]);
+    EXPECT_NEAR(ledger, csv_columns(seed_dir + name + "/summary.csv")["ledger_error"].at(0),
+                1e-9 * ledger);
+    drift = drift || ledger > 0.01;
+  }
+  return speeds;
+}
+
+} // namespace
+
 // softimpact threshold (docs/damage.md): on each seed, bisection between --speeds to
 // --resolution. Its trials are runs whose files say onset or not: the final bracket's low end
 // has no onset of the modes asked, its high end has, the two within the resolution, the
@@ -2061,6 +2090,7 @@ TEST(Cli, TheThresholdSpeedIsBracketedByItsOwnTrials) {
   std::getline(in, line);
   EXPECT_EQ(line, "seed,threshold_m_s,low_m_s,high_m_s,statement,mode,F_onset_N,peak_F_N,trials");
   int rows = 0;
+  bool any_drift = false;
   const auto onset_of = [](const std::string& dir) {
     std::ifstream f(dir + "/onset.csv");
     std::string l;
@@ -2088,12 +2118,7 @@ TEST(Cli, TheThresholdSpeedIsBracketedByItsOwnTrials) {
     EXPECT_FALSE(onset_of(seed_dir + lo_name)) << lo;
     EXPECT_TRUE(onset_of(seed_dir + hi_name)) << hi;
     // Every trial below the bracket has no onset, every one above has (onset grows with speed).
-    std::vector<double> speeds; // trials.csv: seed, speed_m_s, onset, ...
-    std::ifstream trials(seed_dir + "/trials.csv");
-    std::string t;
-    std::getline(trials, t);
-    while (std::getline(trials, t))
-      speeds.push_back(std::stod(t.substr(t.find(',') + 1)));
+    const std::vector<double> speeds = trial_speeds(seed_dir, any_drift);
     ASSERT_EQ(speeds.size(), 7u);
     for (double v : speeds) {
       char name[64];
@@ -2116,6 +2141,9 @@ TEST(Cli, TheThresholdSpeedIsBracketedByItsOwnTrials) {
   }
   EXPECT_EQ(rows, 2);
   EXPECT_TRUE(fs::exists(out + "/report.md"));
+  EXPECT_EQ(bytes_of(out + "/report.md").find("**Warning:** the energy ledgers") !=
+                std::string::npos,
+            any_drift);
 
   // A range without onset: said, no number, exit 0.
   r = softimpact("threshold --out " + d + "/slow --scene " + scene + " --speeds 0.5,1");
