@@ -381,9 +381,26 @@ bool Checkpoints::own_entry(const std::string& name) const {
 void Checkpoints::remove_own_entries(bool say_what_stays) const {
   std::error_code ec;
   std::vector<fs::path> own;
-  for (const auto& e : fs::directory_iterator(folder_, ec))
+  bool foreign = false;
+  for (const auto& e : fs::directory_iterator(folder_, ec)) {
     if (own_entry(e.path().filename().string()))
       own.push_back(e.path());
+    else
+      foreign = true;
+  }
+  // A folder of ours alone leaves in one rename before its files are deleted: a kill while they
+  // are (milliseconds, with a run's frames) then leaves no checkpoint beside the finished
+  // result it belongs to, only the renamed remains, which the next removal clears.
+  const fs::path gone = folder_ + ".removed";
+  fs::remove_all(gone, ec);
+  if (!foreign && !own.empty()) {
+    fs::rename(folder_, gone, ec);
+    if (!ec) {
+      fs::remove_all(gone, ec);
+      return;
+    }
+    ec.clear();
+  }
   for (const fs::path& p : own)
     fs::remove_all(p, ec);
   if (!fs::remove(folder_, ec) && fs::exists(folder_) && say_what_stays)
