@@ -49,11 +49,6 @@ public:
   double stable_step() const override { return std::numeric_limits<double>::infinity(); }
   double mass() const override { return mass_; }
   std::size_t modes() const { return omega_.size(); }
-  // G(i, j) [m/N]: node i's displacement under a unit force on node j, through the modes
-  // above the cut-off.
-  double flexibility(std::size_t i, std::size_t j) const {
-    return flexibility_[j * mesh_.size() + i];
-  }
   double highest_frequency() const { return omega_.empty() ? 0.0 : omega_.back(); } // [rad/s]
   bool can_checkpoint() const override { return true; }
   void save_state(dem::StateWriter& w) const override;

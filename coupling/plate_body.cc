@@ -52,7 +52,7 @@ std::string PlateBody::stepping() const {
       << "(auto, coupled: the plate's step " << dt_ << " s is past the explicit critical step "
       << plate_.critical_time_step() << " s, and Newmark's fast modes, which answer a grain "
       << "without inertia, would make the explicit exchange drift); ";
-  else if (plate_.method_used().rfind("newmark", 0) == 0)
+  else if (plate_.method() == fem::TimeMethod::newmark)
     o << "warning: the exchange with Newmark's plate drifts once the grains' contacts are stiff "
          "against the face (its modes above 1 / step answer without inertia; docs/coupling.md), "
          "and the run watches its ledger; ";

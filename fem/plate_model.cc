@@ -146,6 +146,9 @@ double PlateModel::mass() const {
 unsigned long PlateModel::degrees_of_freedom() const {
   return solver_->n_dofs();
 }
+TimeMethod PlateModel::method() const {
+  return solver_->method();
+}
 std::string PlateModel::method_used() const {
   return std::string(to_string(solver_->method())) + " (" + method_reason_ + ")";
 }

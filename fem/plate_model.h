@@ -96,6 +96,7 @@ public:
   double work_received() const; // sum over steps of force . displacement increment
   double critical_time_step();  // explicit stability limit [s]
   double time() const;
+  TimeMethod method() const;       // the one start() chose
   std::string method_used() const; // and why
   double mass() const;
   unsigned long degrees_of_freedom() const; // of the whole mesh, over every rank

@@ -142,9 +142,9 @@ std::string ledger_warnings(const std::vector<SeedRun>& seeds, double bound) {
   std::ostringstream w;
   w << "## Warning: energy ledgers past " << bound << " of the incident energy\n\n"
     << o.str()
-    << "\nThe exchange with these targets did work it should not: their forces are not to be "
-       "trusted to that order (Run/Ledger warning; docs/reliability.md says what makes a ledger "
-       "drift).\n\n";
+    << "\nThese runs made or lost that much energy that their model does not: their forces are "
+       "not to be trusted to that order (Run/Ledger warning; docs/reliability.md says what makes "
+       "a ledger drift and how to tell which).\n\n";
   return w.str();
 }
 

@@ -28,9 +28,6 @@ std::string rung_folder(const std::string& rung) {
   return f;
 }
 
-namespace {
-
-// The first data row of a CSV file as column -> text.
 std::map<std::string, std::string> first_row(const std::string& path) {
   std::ifstream in(path);
   std::string header, row;
@@ -42,6 +39,19 @@ std::map<std::string, std::string> first_row(const std::string& path) {
     out[key] = value;
   return out;
 }
+
+double number_in(const std::map<std::string, std::string>& row, const std::string& key,
+                 const std::string& path) {
+  const auto it = row.find(key);
+  try {
+    if (it != row.end())
+      return std::stod(it->second);
+  } catch (const std::exception&) {
+  }
+  throw std::runtime_error(path + " has no number '" + key + "'");
+}
+
+namespace {
 
 // The column named `name` of every data row; a missing file, column or number, or no row at
 // all, is an error naming the file.
@@ -88,16 +98,9 @@ std::vector<std::string> csv_cells(const std::string& line) {
 RungResult read_rung(const std::string& dir, const std::string& rung, const PhysicalScales& u) {
   RungResult r;
   r.rung = rung;
-  const auto row = first_row(dir + "/summary.csv");
-  auto s = [&](const std::string& key) {
-    const auto it = row.find(key);
-    try {
-      if (it != row.end())
-        return std::stod(it->second);
-    } catch (const std::exception&) {
-    }
-    throw std::runtime_error("coupled: " + dir + "/summary.csv has no number '" + key + "'");
-  };
+  const std::string summary = dir + "/summary.csv";
+  const auto row = first_row(summary);
+  auto s = [&](const std::string& key) { return number_in(row, key, "coupled: " + summary); };
   r.peak = s("peak_force");
   r.impulse = s("impulse");
   r.peak_n = r.peak * u.force();

@@ -3,6 +3,7 @@
 // folder (summary.csv, force.csv, deflection.csv, energy.csv, target.csv), in physical units.
 #include "coupling/physical_scales.h"
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,14 @@ struct RungResult {
 
 // A line of a run's csv file as its cells, text (an empty last cell kept).
 std::vector<std::string> csv_cells(const std::string& line);
+
+// The first data row of a run's csv file (its summary.csv) as column -> text; a file without
+// one is an error naming it.
+std::map<std::string, std::string> first_row(const std::string& path);
+// The number in column `key` of such a row; a missing column or number is an error naming
+// `path`.
+double number_in(const std::map<std::string, std::string>& row, const std::string& key,
+                 const std::string& path);
 
 // The run of `rung` in `dir`; a missing file, column or number is an error naming the file.
 RungResult read_rung(const std::string& dir, const std::string& rung,

@@ -58,18 +58,6 @@ double number(const std::string& cell) {
   return cell.empty() ? std::nan("") : std::stod(cell);
 }
 
-// The number in the column `name` of a one-row csv file (NaN when it has none).
-double summary_cell(const std::string& path, const std::string& name) {
-  std::ifstream in(path);
-  std::string head, row;
-  std::getline(in, head);
-  std::getline(in, row);
-  const auto names = csv_cells(head), cells = csv_cells(row);
-  const auto at = std::find(names.begin(), names.end(), name);
-  const auto k = static_cast<std::size_t>(at - names.begin());
-  return at == names.end() || k >= cells.size() ? std::nan("") : number(cells[k]);
-}
-
 // The trial's outcome from its folder: onset.csv (mode, onset, window, t_s, F_N, x_m, y_m,
 // z_m, ply, index, smallest_load_factor) for the study's modes, damage.csv's peak force.
 Trial read_trial(const std::string& dir, double speed, const std::vector<std::string>& modes) {
@@ -103,7 +91,8 @@ Trial read_trial(const std::string& dir, double speed, const std::vector<std::st
     if (c.size() > 2)
       t.peak_force = std::max(t.peak_force, number(c[2]));
   }
-  t.ledger = summary_cell(dir + "/summary.csv", "ledger_error");
+  const std::string summary = dir + "/summary.csv";
+  t.ledger = number_in(first_row(summary), "ledger_error", "threshold: " + summary);
   return t;
 }
 
