@@ -1,6 +1,6 @@
 # The command-line programs: options, messages and calls into the libraries (studies/, coupling/).
-add_library(softimpact_app STATIC options.cc run_command.cc coupled.cc threshold.cc paper.cc sweep.cc
-            bench.cc)
+add_library(softimpact_app STATIC options.cc run_command.cc coupled.cc threshold.cc convergence.cc paper.cc
+            sweep.cc bench.cc)
 target_link_libraries(softimpact_app softimpact_studies)
 target_compile_options(softimpact_app PRIVATE ${SOFTIMPACT_WARNINGS})
 

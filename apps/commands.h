@@ -25,6 +25,7 @@ int sweep_command(const Args& args);
 int bench_command(const Args& args);
 int coupled_command(const Args& args);
 int threshold_command(const Args& args);
+int convergence_command(const Args& args);
 
 // Small option parser: --name value pairs and flags, with a clear error for anything else.
 class Options {
@@ -46,6 +47,10 @@ private:
   std::vector<std::pair<std::string, std::string>> values_;
   std::vector<std::string> positional_;
 };
+
+// A study's scene: --scene FILE or the default coupled scene, read, with --cache-dir applied;
+// its path into `path`.
+Scene study_scene(const Options& o, std::string& path);
 
 // --seeds S1,S2,..: bag seeds, each a whole number >= 0, none twice; {fallback} without it.
 std::vector<int> distinct_seeds(const Options& o, int fallback);

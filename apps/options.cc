@@ -1,5 +1,6 @@
 #include "apps/commands.h"
 #include "coupling/job_ranks.h"
+#include "studies/coupled_experiment.h"
 
 #include <algorithm>
 #include <cmath>
@@ -114,6 +115,14 @@ std::vector<int> Options::get_int_list(const std::string& name, std::vector<int>
     out.push_back(static_cast<int>(v));
   }
   return has(name) ? out : fallback;
+}
+
+Scene study_scene(const Options& o, std::string& path) {
+  path = o.has("--scene") ? o.get("--scene") : default_coupled_scene();
+  Scene s = read_scene(path);
+  if (o.has("--cache-dir"))
+    s.cache_directory = o.get("--cache-dir");
+  return s;
 }
 
 std::vector<int> distinct_seeds(const Options& o, int fallback) {

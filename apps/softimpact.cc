@@ -80,6 +80,14 @@ const char* usage =
     "        the lowest impact speed [m/s] at which the mode reaches onset on the full plate\n"
     "        (default scene: the coupled one; speeds 10,80; resolution (HI - LO) / 64), by\n"
     "        bisection on each seed's bag: threshold.csv, report.md, threshold.png, seed<N>/\n"
+    "  convergence --out DIR [--scene FILE] [--meshes CXxCYxL,..] [--also CXxCYxLgR,..]\n"
+    "        [--reuse DIR] [--seeds S1,S2,..] [--jobs N] [--no-rungs]\n"
+    "        the full plate on a sequence of meshes (default: the scene's own, then 1.5 and 2\n"
+    "        times as fine in-plane and through the thickness) over the seeds' bags: each\n"
+    "        measure's converged value and error, each mesh's and rung's error against it and\n"
+    "        its cost (--also: meshes judged beside the sequence, gR: graded R times from the\n"
+    "        centre; --reuse: an earlier study's runs of the same files are copied):\n"
+    "        report.md, converged.csv, meshes.csv, rungs.csv, convergence.png\n"
     "  build [FILE.prm] --out DIR\n"
     "        build (or rebuild from the cache) the scene's bag: particles.csv, joints.csv, "
     "bag.vtu\n"
@@ -114,6 +122,8 @@ int dispatch(const std::string& cmd, const softimpact::app::Args& args) {
     return run_command(args);
   if (cmd == "threshold")
     return threshold_command(args);
+  if (cmd == "convergence")
+    return convergence_command(args);
   if (cmd == "build")
     return build_command(args);
   if (cmd == "sweep")
@@ -125,10 +135,10 @@ int dispatch(const std::string& cmd, const softimpact::app::Args& args) {
     std::cout << documented_parameters();
     return 0;
   }
-  std::cerr
-      << "softimpact: unknown command '" << cmd
-      << "' (allowed: paper, run, coupled, threshold, build, sweep, bench, parameters, plate)\n"
-      << usage;
+  std::cerr << "softimpact: unknown command '" << cmd
+            << "' (allowed: paper, run, coupled, threshold, convergence, build, sweep, bench, "
+               "parameters, plate)\n"
+            << usage;
   return 2;
 }
 

@@ -22,10 +22,7 @@ int threshold_command(const Args& arguments) {
   ThresholdStudy x;
   x.out = o.get("--out");
   check_output_directory(x.out, "--out");
-  x.scene_path = o.has("--scene") ? o.get("--scene") : default_coupled_scene();
-  x.scene = read_scene(x.scene_path);
-  if (o.has("--cache-dir"))
-    x.scene.cache_directory = o.get("--cache-dir");
+  x.scene = study_scene(o, x.scene_path);
   x.mode = o.get("--mode", "any");
   const std::vector<double> speeds = o.get_double_list("--speeds", {10, 80}, 1e-6, 1e4);
   if (speeds.size() != 2)

@@ -13,7 +13,8 @@ if(TARGET softimpact_fem)
   set_target_properties(softimpact_fem PROPERTIES EXPORT_NAME fem)
   list(APPEND _softimpact_targets softimpact_fem)
   # fem's public headers: those that include no deal.II.
-  install(FILES fem/failure_criteria.h fem/laminate.h fem/library_messages.h fem/plate_command.h
+  install(FILES fem/failure_criteria.h fem/laminate.h fem/library_messages.h fem/mesh_steps.h
+                fem/plate_command.h
                 fem/plate_model.h
                 fem/plate_parameters.h fem/ply_damage.h fem/ranks.h
           DESTINATION include/softimpact/fem)

@@ -33,6 +33,18 @@ std::array<double, 2> plate_free_span(const PlateFile&) {
 unsigned long plate_unknowns(const PlateFile&) {
   unreachable();
 }
+PlateMesh plate_mesh(const PlateFile&) {
+  unreachable();
+}
+const std::string& plate_text(const PlateFile&) {
+  unreachable();
+}
+std::shared_ptr<const PlateFile> with_mesh(const PlateFile&, const PlateMesh&, const std::string&) {
+  unreachable();
+}
+bool same_plate(const std::string& text_a, const std::string& text_b) {
+  return text_a == text_b;
+}
 std::vector<std::string> plate_damage_modes(const PlateFile&) {
   unreachable();
 }

@@ -4,10 +4,12 @@
 #include "coupling/plate_body.h"
 #include "coupling/plate_damage.h"
 #include "coupling/reduction_cache.h"
+#include "fem/mesh_steps.h"
 #include "fem/plate_model.h"
 
 #include <cmath>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
@@ -132,6 +134,44 @@ std::array<double, 2> plate_free_span(const PlateFile& plate) {
 
 unsigned long plate_unknowns(const PlateFile& plate) {
   return fem::degrees_of_freedom(plate.parameters);
+}
+
+PlateMesh plate_mesh(const PlateFile& plate) {
+  const fem::PlateParameters& p = plate.parameters;
+  return {p.cells_x, p.cells_y, fem::element_layer_count(p), p.grading};
+}
+
+const std::string& plate_text(const PlateFile& plate) {
+  return plate.text;
+}
+
+std::shared_ptr<const PlateFile> with_mesh(const PlateFile& plate, const PlateMesh& mesh,
+                                           const std::string& entry) {
+  const bool laminate = plate.parameters.material == fem::MaterialType::orthotropic;
+  std::ostringstream o;
+  o << plate.text << "\n# The mesh of " << entry
+    << ":\nsubsection Mesh\n  set Cells x = " << mesh.cells_x
+    << "\n  set Cells y = " << mesh.cells_y << "\n  set "
+    << (laminate ? "Element layers" : "Layers") << " = " << mesh.layers << '\n';
+  if (mesh.grading != plate.parameters.grading)
+    o << "  set Grading = " << std::setprecision(17) << mesh.grading << '\n';
+  o << "end\n";
+  auto variant = std::make_shared<PlateFile>();
+  variant->text = o.str();
+  try {
+    variant->parameters = fem::parse_plate_parameters(variant->text);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(entry + ": " + e.what());
+  }
+  return variant;
+}
+
+bool same_plate(const std::string& text_a, const std::string& text_b) {
+  try {
+    return fem::canonical_plate_text(text_a) == fem::canonical_plate_text(text_b);
+  } catch (const std::exception&) {
+    return false;
+  }
 }
 
 std::vector<std::string> plate_damage_modes(const PlateFile& plate) {

@@ -31,6 +31,24 @@ std::array<double, 2> plate_free_span(const PlateFile& plate);
 // The full plate's degrees of freedom (Q2 hexahedra: three per node), from its parameters
 // alone, before anything is built.
 unsigned long plate_unknowns(const PlateFile& plate);
+// The plate's mesh: Q2 cells across x and y, element layers through the thickness (a
+// laminate's Mesh/Element layers, an isotropic plate's Mesh/Layers; a laminate meshed by
+// Layers per ply group counts its groups' layers), and the in-plane grading (Mesh/Grading).
+struct PlateMesh {
+  unsigned int cells_x = 0, cells_y = 0, layers = 0;
+  double grading = 1;
+};
+PlateMesh plate_mesh(const PlateFile& plate);
+// The plate file's text (its entries as read, the default coupon's when none was named).
+const std::string& plate_text(const PlateFile& plate);
+// The plate on another mesh: its text with the mesh's entries set after the file's own (a
+// laminate then has `layers` equal element layers), read back. std::invalid_argument naming
+// `entry` and the plate's reason when the plate refuses that mesh.
+std::shared_ptr<const PlateFile> with_mesh(const PlateFile& plate, const PlateMesh& mesh,
+                                           const std::string& entry);
+// Whether two plate files' texts give the same plate (every entry's value alike, the defaults
+// where a text does not set one); false when either does not read.
+bool same_plate(const std::string& text_a, const std::string& text_b);
 // The damage modes of the plate's material, by their names in damage.csv (fem/ply_damage.h):
 // a laminate's Hashin modes, delamination, Tsai-Wu and maximum stress, an isotropic plate's
 // von Mises and largest principal stress.

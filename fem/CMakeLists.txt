@@ -4,6 +4,7 @@ add_library(softimpact_fem
   failure_criteria.cc
   ply_damage.cc
   plate_parameters.cc
+  mesh_steps.cc
   library_messages.cc
   material_tensors.cc
   plate_solver_setup.cc

@@ -1,4 +1,5 @@
 #include "fem/plate_parameters.h"
+#include "fem/mesh_steps.h"
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -172,6 +173,11 @@ std::vector<Entry> mesh_and_support() {
       bound(
           m, "Cells y", [](PlateParameters& p) -> unsigned int& { return p.cells_y; },
           Patterns::Integer(1, 400), "Q2 hexahedra along y (across the window, as for x)"),
+      bound(
+          m, "Grading", [](PlateParameters& p) -> double& { return p.grading; },
+          Patterns::Double(1, 100),
+          "The free span's outermost cells' width over its central cells' (1: uniform), growing "
+          "geometrically from the centre, where the bag strikes"),
       bound(
           m, "Layers per ply group",
           [](PlateParameters& p) -> unsigned int& { return p.layers_per_group; },
@@ -389,7 +395,9 @@ void validate(const PlateParameters& p) {
   // Q2 bricks flatter than this make a stiffness whose conditioning (the square of the ratio)
   // leaves no digits to solve with: modes of 0 Hz and garbage, quietly. The study's plates
   // have ratios of 3 to 200.
-  const double cell = std::min(p.length_x / p.cells_x, p.length_y / p.cells_y);
+  const std::vector<double> sx = in_plane_steps(p, 0), sy = in_plane_steps(p, 1);
+  const double cell =
+      std::min(*std::min_element(sx.begin(), sx.end()), *std::min_element(sy.begin(), sy.end()));
   if (cell / layer > flattest_cell)
     fail("Geometry/Thickness (over its element layers, against Mesh/Cells x and y)", cell / layer,
          "the in-plane cell size over the thinnest element layer; allowed: at most " +
@@ -452,6 +460,17 @@ PlateParameters read_plate_parameters(const std::string& prm_file) {
   std::ostringstream text;
   text << in.rdbuf();
   return parse_named(text.str(), prm_file, "'" + prm_file + "'");
+}
+
+std::string canonical_plate_text(const std::string& text) {
+  parse_plate_parameters(text); // its checks, with their messages
+  ParameterHandler prm;
+  declare(prm);
+  std::istringstream in(text);
+  prm.parse_input(in, "text");
+  std::ostringstream s;
+  prm.print_parameters(s, ParameterHandler::ShortPRM);
+  return s.str();
 }
 
 std::string default_plate_parameters_text() {

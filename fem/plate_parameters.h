@@ -51,6 +51,9 @@ struct PlateParameters {
   // Orthotropic: 0 = layers_per_group element layers in every ply group; N > 0 = N equal
   // element layers through the thickness, each integrated ply by ply (cheaper for many plies).
   unsigned int element_layers = 4;
+  // In-plane grading: the width of the free span's outermost cells over its central ones (1:
+  // uniform), in a geometric progression from the centre of the span, where the bag strikes.
+  double grading = 1.0;
 
   SupportType support = SupportType::clamped_window;
   double window_x = 0.125, window_y = 0.075; // clamped window, centred
@@ -80,6 +83,9 @@ PlateParameters read_plate_parameters(const std::string& prm_file);
 PlateParameters parse_plate_parameters(const std::string& prm_text);
 // The documented defaults in .prm syntax.
 std::string default_plate_parameters_text();
+// Every entry's value as `text` sets it (the defaults where it does not), in one fixed form:
+// two texts that give the same plate give the same canonical text. Throws as parsing does.
+std::string canonical_plate_text(const std::string& text);
 // The plate's unknowns on its Q2 mesh, counted from the parameters before anything is built.
 unsigned long degrees_of_freedom(const PlateParameters& p);
 // Cross-parameter checks (window inside plate, ...); throws std::runtime_error.

@@ -1,4 +1,6 @@
 // Mesh, degrees of freedom, matrices, static solve, critical explicit step.
+#include "fem/mesh_steps.h"
+
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/utilities.h>
 #include <deal.II/dofs/dof_tools.h>
@@ -32,32 +34,11 @@ std::vector<double> uniform_steps(double length, unsigned int n) {
   return std::vector<double>(n, length / n);
 }
 
-// In-plane steps for the window support: the window edges are mesh lines, the rim cells are
-// about as wide as the window cells.
-std::vector<double> window_steps(double length, double window, unsigned int n_window) {
-  const double rim = 0.5 * (length - window);
-  const double h = window / n_window;
-  const unsigned int n_rim = std::max(1u, static_cast<unsigned int>(std::lround(rim / h)));
-  std::vector<double> steps(n_rim, rim / n_rim);
-  const auto mid = uniform_steps(window, n_window);
-  steps.insert(steps.end(), mid.begin(), mid.end());
-  steps.insert(steps.end(), n_rim, rim / n_rim);
-  return steps;
-}
-
 } // namespace
 
 unsigned long degrees_of_freedom(const PlateParameters& p) {
-  unsigned long layers = p.layers_isotropic;
-  if (p.material == MaterialType::orthotropic)
-    layers = p.element_layers > 0
-                 ? p.element_layers
-                 : p.layers_per_group * group_plies(parse_layup(p.layup), p.thickness).size();
-  const bool window = p.support == SupportType::clamped_window;
-  const unsigned long nx =
-      window ? window_steps(p.length_x, p.window_x, p.cells_x).size() : p.cells_x;
-  const unsigned long ny =
-      window ? window_steps(p.length_y, p.window_y, p.cells_y).size() : p.cells_y;
+  const unsigned long layers = element_layer_count(p);
+  const unsigned long nx = in_plane_steps(p, 0).size(), ny = in_plane_steps(p, 1).size();
   return 3ul * (2 * nx + 1) * (2 * ny + 1) * (2 * layers + 1); // Q2: three per node
 }
 
@@ -154,15 +135,8 @@ void PlateSolver::make_mesh() {
     cell_quadrature_.push_back(
         QAnisotropic<dim>(gauss, gauss, ply_by_ply_rule(bottom_z, top_z, group_bottom_)));
   }
-  std::vector<std::vector<double>> steps(3);
-  if (prm_.support == SupportType::clamped_window) {
-    steps[0] = window_steps(prm_.length_x, prm_.window_x, prm_.cells_x);
-    steps[1] = window_steps(prm_.length_y, prm_.window_y, prm_.cells_y);
-  } else {
-    steps[0] = uniform_steps(prm_.length_x, prm_.cells_x);
-    steps[1] = uniform_steps(prm_.length_y, prm_.cells_y);
-  }
-  steps[2] = z_steps;
+  std::vector<std::vector<double>> steps = {in_plane_steps(prm_, 0), in_plane_steps(prm_, 1),
+                                            z_steps};
   layer_z_ = {-prm_.thickness};
   for (const double h : z_steps)
     layer_z_.push_back(layer_z_.back() + h);

@@ -4,7 +4,7 @@
 add_library(softimpact_studies STATIC paper_tests.cc paper_study.cc paper_ensemble.cc statements.cc
             rung_results.cc coupled_outputs.cc coupled_ensemble.cc coupled_experiment.cc
             throughput_bench.cc lammps_peer.cc side_by_side.cc child_process.cc plots.cc
-            threshold.cc)
+            threshold.cc converged_value.cc mesh_convergence.cc)
 target_link_libraries(softimpact_studies PUBLIC softimpact_scene)
 target_compile_options(softimpact_studies PRIVATE ${SOFTIMPACT_WARNINGS})
 if(SOFTIMPACT_PYTHON)

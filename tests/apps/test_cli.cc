@@ -12,6 +12,7 @@
 #include <iterator>
 #include <map>
 #include <random>
+#include <set>
 #include <sstream>
 #include <string>
 #include <sys/stat.h>
@@ -2168,4 +2169,156 @@ TEST(Cli, TheThresholdSpeedIsBracketedByItsOwnTrials) {
   EXPECT_NE(r.output.find("Target/Type = rigid plane has no ply stresses"), std::string::npos)
       << r.output;
   EXPECT_FALSE(fs::exists(d + "/x"));
+}
+
+namespace {
+
+// A csv file's rows as column -> text.
+std::vector<std::map<std::string, std::string>> csv_rows(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> names = csv_cells(line);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> c = csv_cells(line);
+    EXPECT_EQ(c.size(), names.size()) << path << ": " << line;
+    std::map<std::string, std::string> row;
+    for (std::size_t k = 0; k < c.size() && k < names.size(); ++k)
+      row[names[k]] = c[k];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+} // namespace
+
+// softimpact convergence (docs/convergence.md): the full plate on each mesh and seed, its
+// figures those of the run's own files (the peak force in N from summary.csv's in units of
+// Stiffness x Length); each mesh's mean the mean over the seeds; the converged peak either
+// Richardson's value, whose order p solves (h1^p - h2^p) / (h2^p - h3^p) = (f1 - f2) / (f2 - f3)
+// with h the cube root of the cell count's inverse, or the finest mesh's; the unknowns growing
+// with the mesh; the rigid plane without a deflection; a second study reuses the first's runs
+// and runs only the mesh it adds. Bad meshes and a scene without a plate are refused by name
+// before any work.
+TEST(Cli, TheMeshConvergenceStudyReadsItsRunsAndExtrapolatesTheirMeans) {
+  NEEDS_THE_PLATE();
+  const std::string d = temp_dir("convergence");
+  const std::string plate = coarse_plate(d);
+  const std::string scene = write(
+      d + "/s.prm", target_scene(d, "  set Type = plate\n  set Plate file = " + plate + "\n"));
+  const std::string out = d + "/out";
+  auto r = softimpact("convergence --out " + out + " --scene " + scene +
+                      " --meshes 6x4x1,9x6x2,12x8x2 --seeds 2010,2011 --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const double newton = 10471975.511966 * 0.001; // the scene's force unit [N]
+  std::map<std::string, std::vector<double>> peaks;
+  std::vector<std::string> order;
+  std::map<std::string, double> unknowns;
+  std::set<std::string> rungs;
+  for (const auto& row : csv_rows(out + "/runs.csv")) {
+    const std::string dir = row.at("target") == "plate"
+                                ? out + "/mesh_" + row.at("mesh") + "/seed" + row.at("seed")
+                                : out + "/rungs/" + row.at("target") + "/seed" + row.at("seed");
+    const std::string folder = row.at("target") == "plate" ? dir : [&] {
+      std::string f = dir;
+      std::replace(f.begin(), f.end(), ' ', '_');
+      return f;
+    }();
+    const double peak = csv_columns(folder + "/summary.csv")["peak_force"].at(0) * newton;
+    EXPECT_NEAR(std::stod(row.at("peak_N")), peak, 1e-8 * peak) << folder;
+    EXPECT_LT(std::stod(row.at("ledger_error")), 0.1) << folder;
+    if (row.at("target") != "plate") {
+      rungs.insert(row.at("target"));
+      continue;
+    }
+    if (peaks.find(row.at("mesh")) == peaks.end())
+      order.push_back(row.at("mesh"));
+    peaks[row.at("mesh")].push_back(peak);
+    unknowns[row.at("mesh")] = std::stod(row.at("unknowns"));
+  }
+  ASSERT_EQ(order, (std::vector<std::string>{"6x4x1", "9x6x2", "12x8x2"}));
+  EXPECT_EQ(rungs, (std::set<std::string>{"rigid plane", "spring mass", "modal plate"}));
+  EXPECT_LT(unknowns["6x4x1"], unknowns["9x6x2"]);
+  EXPECT_LT(unknowns["9x6x2"], unknowns["12x8x2"]);
+  EXPECT_NE(bytes_of(out + "/mesh_9x6x2/plate.prm").find("set Cells x = 9"), std::string::npos);
+  std::vector<double> f;
+  for (const std::string& m : order) {
+    ASSERT_EQ(peaks[m].size(), 2u) << m;
+    f.push_back(0.5 * (peaks[m][0] + peaks[m][1]));
+  }
+  for (const auto& row : csv_rows(out + "/meshes.csv"))
+    if (row.at("measure") == "peak force") {
+      const std::size_t i = std::find(order.begin(), order.end(), row.at("mesh")) - order.begin();
+      ASSERT_LT(i, f.size()) << row.at("mesh");
+      EXPECT_NEAR(std::stod(row.at("mean")), f[i], 1e-8 * f[i]);
+    }
+  bool found = false;
+  for (const auto& row : csv_rows(out + "/converged.csv")) {
+    if (row.at("measure") != "peak force")
+      continue;
+    found = true;
+    const double value = std::stod(row.at("value")), p = std::stod(row.at("order"));
+    if (row.at("how").rfind("Richardson", 0) != 0) {
+      EXPECT_NEAR(value, f[2], 1e-8 * f[2]) << row.at("how");
+      continue;
+    }
+    const double h1 = 1, h2 = std::cbrt(24.0 / (9 * 6 * 2)), h3 = std::cbrt(24.0 / (12 * 8 * 2));
+    const auto hp = [&](double h) { return std::pow(h, p); };
+    EXPECT_NEAR((hp(h1) - hp(h2)) / (hp(h2) - hp(h3)), (f[0] - f[1]) / (f[1] - f[2]), 1e-6);
+    EXPECT_NEAR(value, f[2] - (f[1] - f[2]) * hp(h3) / (hp(h2) - hp(h3)), 1e-8 * f[2]);
+  }
+  EXPECT_TRUE(found);
+  for (const auto& row : csv_rows(out + "/rungs.csv"))
+    EXPECT_FALSE(row.at("rung") == "rigid plane" && row.at("measure") == "largest deflection");
+  EXPECT_NE(bytes_of(out + "/report.md").find("The scene's own mesh (6x4x1)"), std::string::npos);
+
+  // Again with a graded mesh beside the sequence, the rest taken from the first study: its 12
+  // runs copied (their files the same bits), the graded one's 2 run, and judged.
+  r = softimpact("convergence --out " + d + "/again --scene " + scene +
+                 " --meshes 6x4x1,9x6x2,12x8x2 --also 8x6x2g2 --reuse " + out +
+                 " --seeds 2010,2011 --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(bytes_of(d + "/again/report.md").find("12 of the 14 runs copied from"),
+            std::string::npos)
+      << bytes_of(d + "/again/report.md");
+  EXPECT_EQ(bytes_of(d + "/again/mesh_9x6x2/seed2011/force.csv"),
+            bytes_of(out + "/mesh_9x6x2/seed2011/force.csv"));
+  EXPECT_FALSE(fs::exists(d + "/again/mesh_8x6x2g2/seed2010/reused_from.txt"));
+  bool graded = false;
+  for (const auto& row : csv_rows(d + "/again/meshes.csv"))
+    graded = graded || (row.at("mesh") == "8x6x2g2" && row.at("in_sequence") == "no");
+  EXPECT_TRUE(graded);
+  EXPECT_NE(bytes_of(d + "/again/mesh_8x6x2g2/plate.prm").find("set Grading = 2"),
+            std::string::npos);
+}
+
+// convergence refuses before any work, by name: a mesh that does not read, a sequence that
+// coarsens, a single mesh, a mesh the plate refuses (cells too flat), one that cannot fit the
+// machine, a scene without a plate.
+TEST(Cli, TheMeshConvergenceStudyRefusesBadMeshesByName) {
+  NEEDS_THE_PLATE();
+  const std::string d = temp_dir("convergence_refused");
+  const std::string plate = coarse_plate(d);
+  const std::string scene = write(
+      d + "/s.prm", target_scene(d, "  set Type = plate\n  set Plate file = " + plate + "\n"));
+  const auto refused = [&](const std::string& args, const std::string& message) {
+    const auto x = softimpact("convergence --out " + d + "/x --scene " + args);
+    EXPECT_EQ(x.code, 2) << args;
+    EXPECT_NE(x.output.find(message), std::string::npos) << x.output;
+    EXPECT_FALSE(fs::exists(d + "/x")) << args;
+  };
+  refused(scene + " --meshes 6x4,9x6x2", "--meshes 6x4,9x6x2: '6x4' is not a mesh");
+  refused(scene + " --meshes 9x6x2,6x4x1", "--meshes: 6x4x1 after 9x6x2");
+  refused(scene + " --meshes 9x6x2", "--meshes: 1 mesh(es) (allowed: two at least");
+  const std::string thin =
+      write(d + "/thin_scene.prm",
+            target_scene(d, "  set Type = plate\n  set Plate file = " +
+                                coarse_plate(d, "thin",
+                                             "subsection Geometry\n  set Thickness = 2e-5\nend\n") +
+                                "\n"));
+  refused(thin + " --meshes 6x4x1,6x4x50", "--meshes' 6x4x50: Parameter 'Geometry/Thickness");
+  refused(scene + " --meshes 6x4x1,400x400x50", "the largest share is --meshes' 400x400x50");
+  const std::string rigid = write(d + "/rigid.prm", target_scene(d, "  set Type = rigid plane\n"));
+  refused(rigid, "Target/Type = rigid plane has no mesh");
 }

@@ -2,6 +2,7 @@
 #include "fem/failure_criteria.h"
 #include "fem/laminate.h"
 #include "fem/library_messages.h"
+#include "fem/mesh_steps.h"
 #include "fem/plate_command.h"
 #include "fem/plate_model.h"
 #include "fem/plate_parameters.h"

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "fem/mesh_steps.h"
 #include "fem/plate_model.h"
 #include "fem/plate_solver.h"
 #include "plate_test_util.h"
@@ -32,6 +33,19 @@ TEST(StaticPlate, SimplySupportedUniformLoadMatchesKirchhoff) {
   const double w = centre_deflection(p);
   std::printf("SS uniform a/h=50 8x8x1 Q2: w = %.6e, Kirchhoff %.6e, error %+.3f %%\n", w, expected,
               100 * (w / expected - 1));
+  EXPECT_NEAR(w / expected, 1.0, 0.01);
+}
+
+// Mesh/Grading: the same closed form on cells 2.5 times as wide at the edges as at the centre.
+TEST(StaticPlate, AGradedMeshMeetsKirchhoffToo) {
+  PlateParameters p = test::isotropic_square(1.0, 0.02, 8, SupportType::simply_supported);
+  p.grading = 2.5;
+  p.static_load = StaticLoadType::uniform;
+  p.load_magnitude = 1e3;
+  const double expected = 0.0040624 * p.load_magnitude / test::flexural_rigidity(p);
+  const double w = centre_deflection(p);
+  std::printf("SS uniform a/h=50 8x8x1 Q2 graded 2.5: w = %.6e, Kirchhoff %.6e, error %+.3f %%\n",
+              w, expected, 100 * (w / expected - 1));
   EXPECT_NEAR(w / expected, 1.0, 0.01);
 }
 
@@ -126,10 +140,38 @@ TEST(PlateMesh, UnknownsCountedFromTheParametersAreTheBuiltMeshs) {
   cases[4].cells_x = 5;
   cases[4].cells_y = 3;
   cases[4].window_x = 0.05;
+  cases.push_back(cases[0]);
+  cases.back().grading = 3; // wider outer window cells: fewer, wider rim cells
   for (const PlateParameters& p : cases) {
     PlateModel m(p);
     EXPECT_EQ(degrees_of_freedom(p), m.degrees_of_freedom());
   }
+}
+
+// graded_steps: n widths that fill the span, mirror-symmetric, growing from the middle by one
+// ratio per cell so that the outermost over the innermost is the grading; a grading of 1 is
+// the uniform mesh to the bit.
+TEST(PlateMesh, GradedStepsFillTheSpanSymmetricallyWithTheAskedRatio) {
+  for (unsigned int n : {3u, 4u, 5u, 12u, 13u})
+    for (double g : {1.0, 1.7, 3.0}) {
+      const std::vector<double> w = graded_steps(0.125, n, g);
+      ASSERT_EQ(w.size(), n);
+      double sum = 0;
+      for (double x : w)
+        sum += x;
+      EXPECT_NEAR(sum, 0.125, 1e-15) << n << " " << g;
+      for (unsigned int i = 0; i < n; ++i)
+        EXPECT_NEAR(w[i], w[n - 1 - i], 1e-15) << n << " " << g;
+      const double inner = w[n / 2], outer = w[0];
+      EXPECT_NEAR(outer / inner, g, 1e-12) << n;
+      for (unsigned int i = 0; i + 1 < n / 2; ++i) {
+        EXPECT_GE(w[i], w[i + 1]) << n << " " << g;
+      }
+      if (g == 1.0) {
+        for (double x : w)
+          EXPECT_EQ(x, 0.125 / n);
+      }
+    }
 }
 
 // Pagano's exact 3D solution (J Compos Mater 4 (1970) 20), simply supported square [0/90/0]
