@@ -26,7 +26,6 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
-#include <mutex>
 #include <optional>
 #include <sstream>
 #include <unistd.h>
@@ -127,13 +126,6 @@ constexpr const char* reused_note = "reused_from.txt";
 // Beside a run that diverged (exit 3), its folder's name with this: the log's last line.
 constexpr const char* diverged_note = ".diverged";
 
-std::string text_of(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream t;
-  t << in.rdbuf();
-  return in ? t.str() : std::string("\0missing", 8);
-}
-
 // The run of the same job in an earlier study's folder `reuse`, copied into place, when the
 // scene it read was this job's byte for byte, its plate the same plate (coupling::same_plate:
 // an entry added since with its default changes nothing) and it finished (its summary.csv):
@@ -142,12 +134,13 @@ bool take_earlier_run(const Job& j, const std::string& stage, const std::string&
   if (reuse.empty())
     return false;
   const auto earlier = [&](const std::string& path) { return reuse + path.substr(stage.size()); };
-  const std::string folder = fs::path(j.scene).parent_path().string();
-  if (!fs::exists(earlier(j.dir) + "/summary.csv") ||
-      text_of(earlier(j.scene)) != text_of(j.scene) ||
-      (fs::exists(folder + "/plate.prm") &&
-       !coupling::same_plate(text_of(earlier(folder + "/plate.prm")),
-                             text_of(folder + "/plate.prm"))))
+  const std::string plate = fs::path(j.scene).parent_path().string() + "/plate.prm";
+  if (!fs::exists(earlier(j.dir) + "/summary.csv") || !fs::exists(earlier(j.scene)) ||
+      dem::file_bytes(earlier(j.scene)) != dem::file_bytes(j.scene))
+    return false;
+  if (fs::exists(plate) &&
+      !(fs::exists(earlier(plate)) &&
+        coupling::same_plate(dem::file_bytes(earlier(plate)), dem::file_bytes(plate))))
     return false;
   fs::copy(earlier(j.dir), j.dir, fs::copy_options::recursive);
   if (fs::exists(earlier(j.dir) + ".log"))
@@ -182,8 +175,7 @@ void run_job(const Job& j, const coupling::Scene& s) {
     return;
   }
   const std::string m = "convergence: the run of seed " + std::to_string(j.seed) + " in " + j.dir +
-                        " " + (status == 3 ? "diverged" : "failed") + " (" + how_it_ended(status) +
-                        "): " + last_line(j.dir + ".log");
+                        " failed (" + how_it_ended(status) + "): " + last_line(j.dir + ".log");
   if (status == 2)
     throw UsageError(m);
   throw std::runtime_error(m);
@@ -227,7 +219,7 @@ std::vector<PlateMesh> default_meshes(const coupling::Scene& s) {
   const auto times = [&](double f) {
     return PlateMesh{static_cast<unsigned>(std::lround(f * m.cells_x)),
                      static_cast<unsigned>(std::lround(f * m.cells_y)),
-                     static_cast<unsigned>(std::lround(f * m.layers))};
+                     static_cast<unsigned>(std::lround(f * m.layers)), m.grading};
   };
   return {m, times(1.5), times(2)};
 }
@@ -344,28 +336,10 @@ std::vector<Job> make_jobs(const ConvergenceStudy& x, const std::string& stage, 
 
 // Each job's run, or its earlier run from x.reuse.
 void run_jobs(const ConvergenceStudy& x, const std::vector<Job>& jobs, const std::string& stage) {
-  const std::vector<std::size_t> mine = coupling::this_ranks_share(jobs.size());
-  coupling::ProgressLine line(coupling::job_size() > 1 ? "convergence (rank 0's share)"
-                                                       : "convergence");
-  std::mutex progress;
-  std::size_t done = 0;
-  coupling::on_every_job_rank_or_throw(
-      coupling::caught([&] {
-        const auto errors = run_side_by_side(x.jobs, mine.size(), [&](std::size_t k) {
-          if (!take_earlier_run(jobs[mine[k]], stage, x.reuse))
-            run_job(jobs[mine[k]], x.scene);
-          const std::lock_guard<std::mutex> lock(progress);
-          ++done;
-          if (coupling::job_rank() == 0)
-            line.update(double(done) / mine.size(),
-                        std::to_string(done) + " of " + std::to_string(mine.size()) + " runs");
-        });
-        for (const std::exception_ptr& e : errors)
-          if (e)
-            std::rethrow_exception(e);
-      }),
-      "convergence");
-  line.finish();
+  run_share_on_ranks(x.jobs, jobs.size(), "convergence", "runs", [&](std::size_t task) {
+    if (!take_earlier_run(jobs[task], stage, x.reuse))
+      run_job(jobs[task], x.scene);
+  });
 }
 
 } // namespace

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <exception>
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace softimpact::studies {
@@ -14,5 +15,12 @@ namespace softimpact::studies {
 // that never started), once all are done.
 std::vector<std::exception_ptr> run_side_by_side(int jobs, std::size_t count,
                                                  const std::function<void(std::size_t)>& job);
+
+// A study's tasks 0 .. count - 1 over the MPI ranks (coupling::this_ranks_share), each rank's
+// share side by side as run_side_by_side runs them, with a progress line on rank 0 ("`command`
+// (rank 0's share)" under several ranks, counting `items`); throws on every rank, naming
+// `command`, once any task of any rank has thrown (coupling::on_every_job_rank_or_throw).
+void run_share_on_ranks(int jobs, std::size_t count, const std::string& command,
+                        const std::string& items, const std::function<void(std::size_t)>& task);
 
 } // namespace softimpact::studies

@@ -20,7 +20,6 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <mutex>
 #include <optional>
 #include <sstream>
 
@@ -410,30 +409,11 @@ void run_threshold_study(const ThresholdStudy& x) {
   coupling::on_every_job_rank_or_throw(coupling::caught(make), "threshold");
   const std::string stage = coupling::from_first_job_rank(folder ? folder->path() : "");
   const double t0 = coupling::wall_clock();
-  const std::vector<std::size_t> mine = coupling::this_ranks_share(x.seeds.size());
-  coupling::ProgressLine line(coupling::job_size() > 1 ? "threshold (rank 0's share)"
-                                                       : "threshold");
-  std::mutex progress;
-  std::size_t done = 0;
-  coupling::on_every_job_rank_or_throw(
-      coupling::caught([&] {
-        const auto errors = run_side_by_side(x.jobs, mine.size(), [&](std::size_t k) {
-          const int seed = x.seeds[mine[k]];
-          const std::string dir = stage + "/seed" + std::to_string(seed);
-          write_trials(dir + "/trials.csv", seed,
-                       bisect(x, modes, stage + "/scene.prm", seed, dir));
-          const std::lock_guard<std::mutex> lock(progress);
-          ++done;
-          if (coupling::job_rank() == 0)
-            line.update(double(done) / mine.size(),
-                        std::to_string(done) + " of " + std::to_string(mine.size()) + " seeds");
-        });
-        for (const std::exception_ptr& e : errors)
-          if (e)
-            std::rethrow_exception(e);
-      }),
-      "threshold");
-  line.finish();
+  run_share_on_ranks(x.jobs, x.seeds.size(), "threshold", "seeds", [&](std::size_t task) {
+    const int seed = x.seeds[task];
+    const std::string dir = stage + "/seed" + std::to_string(seed);
+    write_trials(dir + "/trials.csv", seed, bisect(x, modes, stage + "/scene.prm", seed, dir));
+  });
   if (coupling::job_rank() != 0)
     return;
   std::vector<SeedThreshold> seeds;
