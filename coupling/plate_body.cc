@@ -24,22 +24,21 @@ InterfaceMesh centred_face(const std::vector<double>& x, const std::vector<doubl
   return InterfaceMesh(x, y).rescaled(o[0], o[1], 1.0);
 }
 
-long explicit_sub_steps(fem::PlateModel& plate, double dt) {
+long exchange_step_parts(fem::PlateModel& plate, double step) {
   if (plate.parameters().method != fem::TimeMethod::automatic)
     return 1;
   const double critical = plate.critical_time_step();
-  if (!(dt > critical))
+  if (!(step > critical))
     return 1;
-  // The margin keeps dt / m within the critical step whatever the rounding of the quotient.
-  const double m = std::ceil(dt / critical * (1 + 1e-12));
-  return m <= most_sub_steps ? static_cast<long>(m) : 1;
+  // The margin keeps step / m within the critical step whatever the rounding of the quotient.
+  const double m = std::ceil(step / critical * (1 + 1e-12));
+  return m <= most_step_parts ? static_cast<long>(m) : 1;
 }
 
 PlateBody::PlateBody(fem::PlateModel& plate, double dt, std::array<double, 2> impact_point)
     : plate_(plate), impact_point_(impact_point),
-      mesh_(centred_face(plate.top_x_vertices(), plate.top_y_vertices(), impact_point)), dt_(dt),
-      sub_steps_(explicit_sub_steps(plate, dt)),
-      stable_step_(sub_steps_ * plate.start(dt / sub_steps_)) {}
+      mesh_(centred_face(plate.top_x_vertices(), plate.top_y_vertices(), impact_point)),
+      stable_step_(plate.start(dt)) {}
 
 std::string PlateBody::name() const {
   return "plate";
@@ -47,12 +46,7 @@ std::string PlateBody::name() const {
 
 std::string PlateBody::stepping() const {
   std::ostringstream o;
-  if (sub_steps_ > 1)
-    o << sub_steps_ << " explicit sub-steps of " << dt_ / sub_steps_ << " s per plate step "
-      << "(auto, coupled: the plate's step " << dt_ << " s is past the explicit critical step "
-      << plate_.critical_time_step() << " s, and Newmark's fast modes, which answer a grain "
-      << "without inertia, would make the explicit exchange drift); ";
-  else if (plate_.method() == fem::TimeMethod::newmark)
+  if (plate_.method() == fem::TimeMethod::newmark)
     o << "warning: the exchange with Newmark's plate drifts once the grains' contacts are stiff "
          "against the face (its modes above 1 / step answer without inertia; docs/coupling.md), "
          "and the run watches its ledger; ";
@@ -61,8 +55,7 @@ std::string PlateBody::stepping() const {
 
 void PlateBody::advance(double dt, const std::vector<double>& nodal_force) {
   plate_.set_top_face_load(nodal_force);
-  for (long k = 0; k < sub_steps_; ++k)
-    plate_.advance(dt / sub_steps_);
+  plate_.advance(dt);
 }
 
 void PlateBody::surface(std::vector<double>& w, std::vector<double>& w_dot) const {

@@ -19,19 +19,24 @@ namespace softimpact::coupling {
 InterfaceMesh centred_face(const std::vector<double>& x, const std::vector<double>& y,
                            std::array<double, 2> impact_point = {{0.0, 0.0}});
 
-// The explicit sub-steps a coupled plate takes per step of dt [s]: with the plate file's
-// `Method = auto` and dt past the explicit critical step, as many as bring each within it, up
-// to most_sub_steps (beyond, 1: auto's Newmark); 1 otherwise. Newmark would be stable alone,
-// but its modes above 1 / dt answer a grain's force within the step without inertia, and the
-// explicit exchange with such a face drifts or diverges (docs/coupling.md); the sub-steps keep
-// the face's inertia, and cost less than Newmark's solve up to about most_sub_steps.
-constexpr long most_sub_steps = 16;
-long explicit_sub_steps(fem::PlateModel& plate, double dt);
+// The parts a coupled plate's step of `step` [s] is cut into so that a plate file's
+// `Method = auto` steps explicitly, exchanged with the impactor at every part: with the step past
+// the explicit critical step, as many as bring each part within it, up to most_step_parts
+// (beyond, 1: auto's Newmark); 1 otherwise. The run cuts its DEM step by as many (the body steps
+// every `rate` of them as before). Newmark would be stable alone, but its modes above 1 / step
+// answer a grain's force within the step without inertia, and the explicit exchange with such a
+// face drifts or diverges; explicit sub-steps of the plate under one force drifted too (up to
+// 1.9 % of the incident energy on the finer meshes, docs/coupling.md), where the same plate
+// exchanged at every one of its steps closes. Up to most_step_parts the parts cost less than
+// Newmark's solve.
+constexpr long most_step_parts = 16;
+long exchange_step_parts(fem::PlateModel& plate, double step);
 
 class PlateBody final : public ElasticBody {
 public:
-  // dt: the body's step [s], fixed for the run (it chooses the plate's method and its explicit
-  // sub-steps); impact_point: from the top face's centre [m].
+  // dt: the body's step [s], fixed for the run (the plate's `auto` chooses its method from it:
+  // explicit within the critical step, else Newmark, which the exchange warns of; a coupled run
+  // cuts its step by exchange_step_parts first); impact_point: from the top face's centre [m].
   PlateBody(fem::PlateModel& plate, double dt, std::array<double, 2> impact_point = {{0.0, 0.0}});
   std::string name() const override;
   // How the plate steps, and why (the plate's method and auto's reasons).
@@ -57,8 +62,6 @@ private:
   fem::PlateModel& plate_;
   std::array<double, 2> impact_point_;
   InterfaceMesh mesh_;
-  double dt_;
-  long sub_steps_;
   double stable_step_;
 };
 

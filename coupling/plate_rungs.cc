@@ -75,25 +75,35 @@ private:
 
 class BuiltPlate final : public BuiltTarget {
 public:
+  // dt: the scene's DEM step; the plate steps every c.rate of its parts.
   BuiltPlate(const fem::PlateParameters& p, const TargetChoice& c, const PhysicalScales& u,
              double dt)
-      : plate_(p), body_(plate_, c.rate * dt * u.time(), c.impact_point),
-        target_(body_, u, c.rate) {
+      : plate_(p), parts_(exchange_step_parts(plate_, c.rate * dt * u.time())),
+        body_(plate_, c.rate * dt * u.time() / parts_, c.impact_point), target_(body_, u, c.rate) {
+    const double step = c.rate * dt * u.time() / parts_;
     std::ostringstream o;
-    o << "plate: " << plate_.mass() << " kg, stepping every " << c.rate << " DEM step(s) ("
-      << c.rate * dt * u.time() << " s)";
+    o << "plate: " << plate_.mass() << " kg, stepping every " << c.rate << " DEM step(s) (" << step
+      << " s)";
+    if (parts_ > 1)
+      o << "; Run/Time step = " << dt << " cut in " << parts_ << " (" << dt / parts_
+        << "), the plate exchanged at every explicit step (auto, coupled: its step "
+        << parts_ * step << " s was past the explicit critical step " << plate_.critical_time_step()
+        << " s; Newmark's fast modes, and explicit sub-steps under one force, make the exchange "
+           "drift)";
     what_ = o.str();
   }
   Target& target() override { return target_; }
   ElasticTarget* elastic() override { return &target_; }
   std::string describe() const override { return what_ + "; " + body_.stepping(); }
   unsigned long degrees_of_freedom() const override { return plate_.degrees_of_freedom(); }
+  long step_parts() const override { return parts_; }
   std::unique_ptr<DamageWatch> watch_damage(double reach) override {
     return plate_damage_watch(plate_, body_.face_origin(), reach);
   }
 
 private:
   fem::PlateModel plate_;
+  long parts_;
   PlateBody body_;
   ElasticTarget target_;
   std::string what_;

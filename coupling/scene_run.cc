@@ -148,6 +148,14 @@ void write_damage(const DamageWatch& damage, const std::string& dir, const RunFi
     std::cout << "  damage onset (onset.csv):\n" << damage.summary(force);
 }
 
+// The scene with its DEM step cut in `parts` (BuiltTarget::step_parts), and its step cap as long
+// in time.
+Scene with_step_parts(const Scene& scene, long parts) {
+  Scene s = scene;
+  s.impact.dt /= parts;
+  s.impact.max_steps *= parts;
+  return s;
+}
 } // namespace
 
 std::unique_ptr<coupling::BuiltTarget> scene_target(const Scene& s, const dem::ParticleSet& bag) {
@@ -161,14 +169,16 @@ std::unique_ptr<coupling::BuiltTarget> scene_target(const Scene& s, const dem::P
   }
 }
 
-coupling::ImpactResult run_impact(const Scene& s, const dem::Impactor& bag, const std::string& dir,
-                                  const RunFiles& files, const std::string& label) {
+coupling::ImpactResult run_impact(const Scene& scene, const dem::Impactor& bag,
+                                  const std::string& dir, const RunFiles& files,
+                                  const std::string& label) {
   dem::DemSystem sys;
   sys.particles = bag.particles;
   sys.joints = bag.joints;
-  sys.model = s.contact;
-  sys.set_threads(s.threads);
-  const std::unique_ptr<coupling::BuiltTarget> target = scene_target(s, sys.particles);
+  sys.model = scene.contact;
+  sys.set_threads(scene.threads);
+  const std::unique_ptr<coupling::BuiltTarget> target = scene_target(scene, sys.particles);
+  const Scene s = with_step_parts(scene, target->step_parts());
   coupling::ImpactRun run = [&] {
     try {
       return coupling::ImpactRun(sys, target->target(), s.impact, s.carve.radius);

@@ -1,5 +1,6 @@
 #include "coupling/target_choice.h"
 
+#include "coupling/damage_watch.h"
 #include "coupling/model_ladder.h"
 #include "coupling/plate_rungs.h"
 #include "coupling/rigid_plane.h"
@@ -121,6 +122,10 @@ public:
   ElasticTarget* elastic() override { return rung_->elastic(); }
   std::string describe() const override { return reasons_ + "\n" + rung_->describe(); }
   unsigned long degrees_of_freedom() const override { return rung_->degrees_of_freedom(); }
+  long step_parts() const override { return rung_->step_parts(); }
+  std::unique_ptr<DamageWatch> watch_damage(double reach) override {
+    return rung_->watch_damage(reach);
+  }
 
 private:
   std::unique_ptr<BuiltTarget> rung_;

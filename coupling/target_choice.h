@@ -65,6 +65,10 @@ public:
   // The target's unknowns: none for the rigid plane, one for the spring mass, the modal
   // coordinates of the modal rung, the plate's degrees of freedom.
   virtual unsigned long degrees_of_freedom() const { return 0; }
+  // The parts the run cuts each of its DEM steps into for this target: 1 but for a coupled
+  // plate on `Method = auto` whose step is past its explicit critical step
+  // (coupling/plate_body.h: exchange_step_parts).
+  virtual long step_parts() const { return 1; }
 };
 
 // Reads what the choice names (the plate file) so that a bad one fails before any output;

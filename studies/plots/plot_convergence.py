@@ -1,7 +1,8 @@
 """The full plate's mesh convergence (meshes.csv, converged.csv and rungs.csv of `softimpact
 convergence`): for each measure, its mean over the bags on each mesh with one standard error,
-against the mesh's unknowns, the converged value with its error as a band, and the other rungs
-as dashed lines; the last panel, each mesh's and rung's run time.
+against the mesh's unknowns (the sequence joined by a line, the meshes judged beside it as
+squares), the converged value with its error as a band, and the other rungs as dashed lines;
+the last panel, each mesh's and rung's run time.
 
 usage: plot_convergence.py MESHES_CSV CONVERGED_CSV RUNGS_CSV OUT_PNG
 """
@@ -37,13 +38,19 @@ def main(meshes_path, converged_path, rungs_path, out):
     fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.0 * rows), squeeze=False)
     flat = [a for row in axes for a in row]
     for ax, name in zip(flat, names):
-        m = [r for r in meshes if r["measure"] == name]
-        x = [float(r["unknowns"]) for r in m]
-        y = [float(r["mean"]) for r in m]
-        e = [float(r["standard_error"]) for r in m]
-        ax.errorbar(x, y, yerr=e, fmt="o-", color="C0", capsize=3, label="full plate")
-        for xi, yi, r in zip(x, y, m):
-            ax.annotate(r["mesh"], (xi, yi), fontsize=6, xytext=(3, 3), textcoords="offset points")
+        for beside, fmt, label in ((False, "o-", "full plate"), (True, "s", "full plate, beside")):
+            m = [r for r in meshes
+                 if r["measure"] == name and (r["in_sequence"] != "yes") == beside]
+            if not m:
+                continue
+            x = [float(r["unknowns"]) for r in m]
+            y = [float(r["mean"]) for r in m]
+            e = [float(r["standard_error"]) for r in m]
+            ax.errorbar(x, y, yerr=e, fmt=fmt, color="C0", mfc="white" if beside else "C0",
+                        capsize=3, label=label)
+            for xi, yi, r in zip(x, y, m):
+                ax.annotate(r["mesh"], (xi, yi), fontsize=6, xytext=(3, 3),
+                            textcoords="offset points")
         c = converged[name]
         v, err = float(c["value"]), float(c["error"])
         ax.axhline(v, color="k", lw=0.8)
@@ -57,9 +64,11 @@ def main(meshes_path, converged_path, rungs_path, out):
         ax.tick_params(labelsize=7)
     flat[0].legend(fontsize=6)
     ax = flat[len(names)]
-    first = [r for r in meshes if r["measure"] == names[0]]
-    ax.plot([float(r["unknowns"]) for r in first], [float(r["wall_s"]) for r in first], "o-",
-            color="C0", label="full plate")
+    for beside, fmt, label in ((False, "o-", "full plate"), (True, "s", "full plate, beside")):
+        m = [r for r in meshes
+             if r["measure"] == names[0] and (r["in_sequence"] != "yes") == beside]
+        ax.plot([float(r["unknowns"]) for r in m], [float(r["wall_s"]) for r in m], fmt,
+                color="C0", mfc="white" if beside else "C0", label=label)
     for r in (r for r in rungs if r["measure"] == names[0]):
         ax.axhline(float(r["wall_s"]), color=COLOURS.get(r["rung"], "C4"), ls="--", lw=0.8,
                    label=r["rung"])

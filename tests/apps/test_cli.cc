@@ -433,7 +433,8 @@ TEST(Cli, TheDefaultSceneKeepsItsLedgerWithStifferGrainsAndAThinPlateOrSaysItDoe
   // 2. A 1.5 mm aluminium coupon, whose explicit critical step is just below the DEM step, on
   //    Newmark: the exchange drifts (5.6 % measured), and the run says so, exit 0 with its
   //    numbers, on its output and in warnings.txt.
-  // 3. The same coupon on auto: explicit sub-steps, the ledger within 1 % and no warning.
+  // 3. The same coupon on auto: the DEM step cut, the plate explicit at every exchange, the
+  //    ledger within 1 % and no warning.
   const std::string d = temp_dir("default_stability");
   const std::string scene =
       std::string("include ") + SOFTIMPACT_SCENES +
@@ -459,7 +460,7 @@ TEST(Cli, TheDefaultSceneKeepsItsLedgerWithStifferGrainsAndAThinPlateOrSaysItDoe
        true, "warning: the exchange with Newmark's plate drifts"},
       {"auto",
        scene + "subsection Target\n  set Plate file = " + write(d + "/auto.prm", thin) + "\nend\n",
-       false, "explicit sub-steps"}};
+       false, "the plate exchanged at every explicit step"}};
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
     const std::string out = d + "/" + c.name;
@@ -646,6 +647,18 @@ TEST(Cli, AutoPrintsItsCriteriaAndPicksTheRigidPlaneForASmallBag) {
   EXPECT_NE(r.output.find("small-mass"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("auto: picks rigid plane"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(d + "/out/summary.csv"));
+  EXPECT_FALSE(fs::exists(d + "/out/damage.csv")); // the rigid plane has no plies
+  // At 0.1 % no lighter rung is expected within: auto picks the full plate (a coarse
+  // aluminium coupon, for speed), whose damage is watched as when the scene names it.
+  fs::remove_all(d + "/out");
+  r = softimpact("run " + write(d + "/p.prm", target_scene(d, "  set Type = auto\n"
+                                                              "  set Tolerance = 0.001\n"
+                                                              "  set Plate file = " +
+                                                                  coarse_plate(d) + "\n")));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("auto: picks plate"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(d + "/out/damage.csv")) << r.output;
+  EXPECT_TRUE(fs::exists(d + "/out/onset.csv"));
   r = softimpact("run " +
                  write(d + "/t.prm", target_scene(d, "  set Type = auto\n  set Tolerance = 0\n")));
   EXPECT_EQ(r.code, 2);

@@ -126,6 +126,7 @@ namespace {
 struct Seen {
   std::vector<std::string> warnings;
   std::string stepping;
+  long parts = 1; // the DEM step's parts (coupling::exchange_step_parts)
 };
 
 coupling::ImpactResult grain_on_plate(const fem::PlateParameters& pp,
@@ -134,9 +135,14 @@ coupling::ImpactResult grain_on_plate(const fem::PlateParameters& pp,
                                       std::array<double, 2> at = {{0.0, 0.0}},
                                       Seen* seen = nullptr) {
   fem::PlateModel plate(pp);
+  // As a coupled run cuts its DEM step for a plate on auto (coupling/scene_run.cc).
+  const long parts = coupling::exchange_step_parts(plate, rate * dt * scales.time());
+  dt /= parts;
   coupling::PlateBody body(plate, rate * dt * scales.time(), at);
-  if (seen)
+  if (seen) {
     seen->stepping = body.stepping();
+    seen->parts = parts;
+  }
   coupling::ElasticTarget target(body, scales, rate);
   dem::DemSystem s;
   s.particles.add(0, 0, 0, 1.0, 1.0, 1.0);
@@ -275,13 +281,13 @@ TEST(PlateImpact, OffCentreGrainMeetsThePlatesStiffnessWhereItFalls) {
     ASSERT_NEAR(f_turned[n], f_off[n], 1e-9 * largest(f_off)) << "step " << n;
 }
 
-TEST(PlateImpact, NewmarkDivergesWhereAutosExplicitSubStepsHoldTheLedger) {
+TEST(PlateImpact, NewmarkDivergesWhereAutosCutStepHoldsTheLedger) {
   // The heavy grain above with its spring at 0.6 of the plate's static stiffness: Newmark's
   // face answers it without inertia within the step, and the explicit exchange diverges (the
   // ledger passes Run/Ledger limit, 10 % of the incident energy; at 0.5 it closed to 5e-3, at
   // 0.25 below 1e-3). The same plate on auto, whose step is past the explicit critical step,
-  // takes explicit sub-steps instead: its face keeps its nodes' mass, and the ledger closes
-  // below 1e-3 with no warning.
+  // has the DEM step cut until the plate steps explicitly, exchanged at every step: its face
+  // keeps its nodes' mass, and the ledger closes below 1e-3 with no warning.
   const fem::PlateParameters pp = small_coupon();
   const fem::SpringEquivalent centre = fem::spring_equivalent(pp);
   const double k = 0.6 * centre.stiffness;
@@ -292,7 +298,8 @@ TEST(PlateImpact, NewmarkDivergesWhereAutosExplicitSubStepsHoldTheLedger) {
                coupling::BlowUpError);
   const auto closing = heavy_grain_stepped_by(fem::TimeMethod::automatic, k, m, automatic);
   std::cout << "ledger " << closing.ledger_max_error << " on " << automatic.stepping << "\n";
-  EXPECT_NE(automatic.stepping.find("explicit sub-steps"), std::string::npos);
+  EXPECT_GT(automatic.parts, 1);
+  EXPECT_NE(automatic.stepping.find("explicit"), std::string::npos) << automatic.stepping;
   EXPECT_LT(closing.ledger_max_error, 1e-3);
   EXPECT_TRUE(automatic.warnings.empty());
 }
