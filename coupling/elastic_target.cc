@@ -28,10 +28,14 @@ void ElasticTarget::prepare(double dt) {
   if (step > limit) {
     std::ostringstream o;
     o << "the target's step (coupling rate " << rate_ << " x " << dt << " T_c = " << step
-      << " s) exceeds the stable step of " << body_.name() << " (" << limit
-      << " s): use a coupling rate <= "
-      << std::max(0L, static_cast<long>(limit / (dt * scales_.time())))
-      << " or an unconditionally stable method";
+      << " s) exceeds the stable step of " << body_.name() << " (" << limit << " s): use ";
+    const long most = static_cast<long>(limit / (dt * scales_.time()));
+    if (most >= 1)
+      o << "a coupling rate <= " << most;
+    else
+      o << "a time step <= " << limit / scales_.time()
+        << " T_c (a scene's run cuts it for a plate on auto: coupling::stepped_for)";
+    o << " or an unconditionally stable method";
     throw std::invalid_argument(o.str());
   }
   pull_surface();

@@ -22,8 +22,9 @@ InterfaceMesh centred_face(const std::vector<double>& x, const std::vector<doubl
 // The parts a coupled plate's step of `step` [s] is cut into so that a plate file's
 // `Method = auto` steps explicitly, exchanged with the impactor at every part: with the step past
 // the explicit critical step, as many as bring each part within it, up to most_step_parts
-// (beyond, 1: auto's Newmark); 1 otherwise. The run cuts its DEM step by as many (the body steps
-// every `rate` of them as before). Newmark would be stable alone, but its modes above 1 / step
+// (beyond, 1: auto's Newmark); 1 otherwise. A scene's run cuts its DEM step by as many
+// (coupling::stepped_for; the body steps every `rate` of them as before), and a program that
+// builds its own PlateBody should too. Newmark would be stable alone, but its modes above 1 / step
 // answer a grain's force within the step without inertia, and the explicit exchange with such a
 // face drifts or diverges; explicit sub-steps of the plate under one force drifted too (up to
 // 1.9 % of the incident energy on the finer meshes, docs/coupling.md), where the same plate

@@ -75,19 +75,22 @@ private:
 
 class BuiltPlate final : public BuiltTarget {
 public:
-  // dt: the scene's DEM step; the plate steps every c.rate of its parts.
+  // dt: the scene's DEM step; the plate steps every c.rate of its parts, by the step
+  // ElasticTarget will advance it by (the same double: a checkpoint holds the step).
   BuiltPlate(const fem::PlateParameters& p, const TargetChoice& c, const PhysicalScales& u,
              double dt)
       : plate_(p), parts_(exchange_step_parts(plate_, c.rate * dt * u.time())),
-        body_(plate_, c.rate * dt * u.time() / parts_, c.impact_point), target_(body_, u, c.rate) {
-    const double step = c.rate * dt * u.time() / parts_;
+        body_(plate_, c.rate * (dt / parts_) * u.time(), c.impact_point),
+        target_(body_, u, c.rate) {
+    const double step = c.rate * (dt / parts_) * u.time();
     std::ostringstream o;
     o << "plate: " << plate_.mass() << " kg, stepping every " << c.rate << " DEM step(s) (" << step
       << " s)";
     if (parts_ > 1)
       o << "; Run/Time step = " << dt << " cut in " << parts_ << " (" << dt / parts_
         << "), the plate exchanged at every explicit step (auto, coupled: its step "
-        << parts_ * step << " s was past the explicit critical step " << plate_.critical_time_step()
+        << c.rate * dt * u.time() << " s was past the explicit critical step "
+        << plate_.critical_time_step()
         << " s; Newmark's fast modes, and explicit sub-steps under one force, make the exchange "
            "drift)";
     what_ = o.str();

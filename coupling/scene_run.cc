@@ -148,15 +148,14 @@ void write_damage(const DamageWatch& damage, const std::string& dir, const RunFi
     std::cout << "  damage onset (onset.csv):\n" << damage.summary(force);
 }
 
-// The scene with its DEM step cut in `parts` (BuiltTarget::step_parts), and its step cap as long
-// in time.
-Scene with_step_parts(const Scene& scene, long parts) {
+} // namespace
+
+Scene stepped_for(const Scene& scene, const BuiltTarget& target) {
   Scene s = scene;
-  s.impact.dt /= parts;
-  s.impact.max_steps *= parts;
+  s.impact.dt /= target.step_parts();
+  s.impact.max_steps *= target.step_parts();
   return s;
 }
-} // namespace
 
 std::unique_ptr<coupling::BuiltTarget> scene_target(const Scene& s, const dem::ParticleSet& bag) {
   try {
@@ -178,7 +177,7 @@ coupling::ImpactResult run_impact(const Scene& scene, const dem::Impactor& bag,
   sys.model = scene.contact;
   sys.set_threads(scene.threads);
   const std::unique_ptr<coupling::BuiltTarget> target = scene_target(scene, sys.particles);
-  const Scene s = with_step_parts(scene, target->step_parts());
+  const Scene s = stepped_for(scene, *target);
   coupling::ImpactRun run = [&] {
     try {
       return coupling::ImpactRun(sys, target->target(), s.impact, s.carve.radius);

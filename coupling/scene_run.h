@@ -15,7 +15,13 @@ namespace softimpact::coupling {
 
 // The scene's target for this bag (its mass sets auto's criteria), with the modal reduction
 // cached beside the cubes; one the factory refuses is a UsageError, before any output.
+// Run it on stepped_for(s, *target).impact, not on s.impact.
 std::unique_ptr<BuiltTarget> scene_target(const Scene& s, const dem::ParticleSet& bag);
+
+// The scene as a run on `target` steps it: Run/Time step cut in target.step_parts() (a coupled
+// plate on auto past its explicit critical step, coupling/plate_body.h), Run/Max steps scaled
+// to the same length in time.
+Scene stepped_for(const Scene& s, const BuiltTarget& target);
 
 struct RunFiles {
   bool force = true, loads = true;

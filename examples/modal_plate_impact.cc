@@ -29,7 +29,9 @@ int main(int argc, char** argv) {
     bag.joints = carved.joints;
     bag.model = scene.contact;
     const auto target = coupling::scene_target(scene, bag.particles);
-    coupling::ImpactRun run(bag, target->target(), scene.impact, scene.carve.radius);
+    // The target's own step (a plate on auto may cut the scene's: coupling/scene_run.h).
+    const coupling::Scene stepped = coupling::stepped_for(scene, *target);
+    coupling::ImpactRun run(bag, target->target(), stepped.impact, scene.carve.radius);
     const coupling::ImpactResult r = run.run();
     const double peak = r.peak_force * scene.units.force();
     std::printf("%s: %zu grains, peak force %.6g N, impulse %.6g N s (momentum change %.6g)\n",

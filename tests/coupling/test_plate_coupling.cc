@@ -138,7 +138,7 @@ coupling::ImpactResult grain_on_plate(const fem::PlateParameters& pp,
   // As a coupled run cuts its DEM step for a plate on auto (coupling/scene_run.cc).
   const long parts = coupling::exchange_step_parts(plate, rate * dt * scales.time());
   dt /= parts;
-  coupling::PlateBody body(plate, rate * dt * scales.time(), at);
+  coupling::PlateBody body(plate, rate * dt * scales.time(), at); // as ElasticTarget steps it
   if (seen) {
     seen->stepping = body.stepping();
     seen->parts = parts;
@@ -313,14 +313,19 @@ std::vector<double> small_bag_on_plate() {
   fem::PlateParameters pp = small_coupon();
   pp.thickness = 0.001; // compliant: the plate takes part
   fem::PlateModel plate(pp);
-  coupling::PlateBody body(plate, 0.1 * units.time());
+  // The 1 mm coupon is past its explicit critical step at 0.1 T_c: the step cut as a run cuts
+  // it (coupling::stepped_for), so that the plate steps explicitly.
+  const long parts = coupling::exchange_step_parts(plate, 0.1 * units.time());
+  const double dt = 0.1 / parts;
+  coupling::PlateBody body(plate, dt * units.time());
+  EXPECT_NE(body.stepping().find("explicit"), std::string::npos) << body.stepping();
   coupling::ElasticTarget target(body, units, 1);
   coupling::ImpactParameters p;
   p.speed = 0.02;
-  p.dt = 0.1;
+  p.dt = dt;
   p.gap = 3.0; // R + e + the largest grain radius stays below R + 3: clear of the face
   p.window = 10.0;
-  p.max_steps = 2500;
+  p.max_steps = 2500 * parts;
   coupling::ImpactRun run(s, target, p, 4.0);
   const auto r = run.run();
   EXPECT_NEAR(r.target_impulse / r.momentum_change, 1.0, 1e-9);
