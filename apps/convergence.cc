@@ -25,9 +25,6 @@ int convergence_command(const Args& arguments) {
   x.out = o.get("--out");
   check_output_directory(x.out, "--out");
   x.scene = study_scene(o, x.scene_path);
-  if (x.scene.target.type == coupling::TargetType::plate ||
-      x.scene.target.type == coupling::TargetType::automatic)
-    coupling::check_target(x.scene.target);
   x.meshes = o.has("--meshes") ? parse_meshes(o.get("--meshes"), "--meshes")
                                : std::vector<coupling::PlateMesh>{};
   if (o.has("--also"))

@@ -80,11 +80,10 @@ public:
   BuiltPlate(const fem::PlateParameters& p, const TargetChoice& c, const PhysicalScales& u,
              double dt)
       : plate_(p), parts_(exchange_step_parts(plate_, c.rate * dt * u.time())),
-        body_(plate_, c.rate * (dt / parts_) * u.time(), c.impact_point),
+        step_(c.rate * (dt / parts_) * u.time()), body_(plate_, step_, c.impact_point),
         target_(body_, u, c.rate) {
-    const double step = c.rate * (dt / parts_) * u.time();
     std::ostringstream o;
-    o << "plate: " << plate_.mass() << " kg, stepping every " << c.rate << " DEM step(s) (" << step
+    o << "plate: " << plate_.mass() << " kg, stepping every " << c.rate << " DEM step(s) (" << step_
       << " s)";
     if (parts_ > 1)
       o << "; Run/Time step = " << dt << " cut in " << parts_ << " (" << dt / parts_
@@ -107,6 +106,7 @@ public:
 private:
   fem::PlateModel plate_;
   long parts_;
+  double step_; // the body's [s]
   PlateBody body_;
   ElasticTarget target_;
   std::string what_;
