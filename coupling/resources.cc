@@ -22,7 +22,8 @@ namespace {
 
 // Lower bounds of what a grain, a step, an unknown cost, below what this machine has ever
 // measured (docs/performance.md: at most 41 million grain-steps per second on one thread, 51 on
-// two; the full plate's step about 1e-7 s per unknown), so that a refusal is never a false alarm.
+// two; the full plate's step 2.4e-8 to 2.6e-8 s per unknown, M25), so that a refusal is never a
+// false alarm.
 // Per phase (measured 2026-12-24 with /usr/bin/time, docs/reliability.md): a run holds its bag
 // at about 800 bytes a grain (R = 40, 44 147 grains, with its cube read: 36 MB over the
 // program's 156), a compaction its cube at 580 to 650 (27 000 to 729 000 grains at its start;
@@ -31,7 +32,7 @@ constexpr double bytes_per_grain = 300;
 constexpr double bytes_per_compacted_grain = 450;
 constexpr double grain_steps_per_second = 1e8; // twice the fastest run here
 constexpr double bytes_per_unknown = 4000;     // a Q2 stiffness row alone: ~375 entries
-constexpr double seconds_per_unknown_step = 5e-8;
+constexpr double seconds_per_unknown_step = 1e-8;
 constexpr double compaction_steps = 20000; // converged cubes took 27500 (docs/paper_report.md)
 constexpr double csv_row_bytes = 25;       // the shortest row of rings.csv or grid.csv
 // A ParaView frame (measured: 178 bytes a grain, 47 a load-map cell, in ASCII .vtu).

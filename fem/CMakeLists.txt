@@ -20,6 +20,9 @@ add_library(softimpact_fem
 target_include_directories(softimpact_fem PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
                                                  $<INSTALL_INTERFACE:include/softimpact>)
 target_compile_options(softimpact_fem PRIVATE ${SOFTIMPACT_WARNINGS})
+# No contraction into fused multiply-adds in the stiffness product: its AVX2 kernel and its
+# scalar twin (chosen at run time) then give the same bits, whatever -march.
+set_source_files_properties(symmetric_block_matrix.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 deal_ii_setup_target(softimpact_fem)
 
 

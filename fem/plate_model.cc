@@ -112,6 +112,9 @@ double PlateModel::start(double dt) {
                              ? std::numeric_limits<double>::infinity()
                              : solver_->critical_time_step();
   const TimeMethod m = choose_time_method(solver_->parameters(), dt, dt_crit, &method_reason_);
+  if (m == TimeMethod::explicit_central_difference &&
+      solver_->parameters().explicit_values == StiffnessValues::single)
+    method_reason_ += "; the stiffness's values in float (Transient/Explicit stiffness values)";
   solver_->start_dynamics(m, dt);
   return m == TimeMethod::explicit_central_difference ? dt_crit
                                                       : std::numeric_limits<double>::infinity();

@@ -272,6 +272,15 @@ std::vector<Entry> transient() {
       bound(
           t, "Pulse width", [](PlateParameters& p) -> double& { return p.pulse_width; }, positive,
           "Standard deviation [s]"),
+      choice(
+          t, "Explicit stiffness values",
+          [](PlateParameters& p) -> StiffnessValues& { return p.explicit_values; },
+          std::vector<std::pair<std::string, StiffnessValues>>{
+              {"double", StiffnessValues::double_precision}, {"single", StiffnessValues::single}},
+          "The explicit step's K u with the stiffness's values in double, or rounded to float "
+          "(each within 2^-24 of itself, sums in double: the product's traffic halved, but a "
+          "bending response moves by about 2^-24 (L/h)^2 of itself, L the length, h the "
+          "thickness: 2.5e-4 on the 4 mm coupon, 3e-3 at 2 mm; docs/plate.md)"),
       bound(
           t, "Enforce critical step",
           [](PlateParameters& p) -> bool& { return p.enforce_critical_step; }, Patterns::Bool(),

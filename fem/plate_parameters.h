@@ -21,6 +21,9 @@ enum class MaterialType { isotropic, orthotropic };
 enum class SupportType { clamped, simply_supported, clamped_window };
 enum class AnalysisType { static_load, modal, transient };
 enum class StaticLoadType { uniform, sinusoidal, point };
+// The precision of the stiffness values the explicit step reads.
+enum class StiffnessValues { single, double_precision };
+
 enum class TimeMethod { automatic, explicit_central_difference, newmark, modal };
 
 struct PlateParameters {
@@ -75,6 +78,9 @@ struct PlateParameters {
   double pulse_centre = 5.0e-5;      // s
   double pulse_width = 1.0e-5;       // s, standard deviation of the Gaussian
   bool enforce_critical_step = true; // refuse explicit steps above the estimate
+  // The explicit step's stiffness values: double, or float (half the bytes of its bound
+  // product; a bending response moves by about 2^-24 (L/h)^2 of itself: docs/plate.md).
+  StiffnessValues explicit_values = StiffnessValues::double_precision;
 };
 
 // Reads a .prm file; throws std::runtime_error naming the parameter, value and allowed range.

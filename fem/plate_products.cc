@@ -1,6 +1,7 @@
-// The explicit plate's cost is its K u product (60 % of a coupled run's profile). This
-// benchmark times the assembled PETSc product against deal.II's MatrixFree operator (sum
-// factorisation on Q2) on the plate's own mesh and dofs:
+// The explicit plate's cost is its K u product. This benchmark times PETSc's general sparse
+// product, deal.II's MatrixFree operator (sum factorisation on Q2) and the upper triangle the
+// stepping methods use (ours, in double and in float) on the plate's own mesh and dofs, beside
+// the rate at which one core reads as many bytes as the upper triangle holds:
 //   plate_products [FILE.prm] [REPEATS]   (built with -DSOFTIMPACT_MATRIX_FREE_BENCH=ON)
 // Kept out of the library: the matrix-free headers cost a minute of compile on two cores.
 #include <deal.II/base/vectorization.h>
@@ -9,9 +10,11 @@
 #include <deal.II/matrix_free/matrix_free.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <random>
+#include <vector>
 
 #include "fem/plate_model.h"
 #include "fem/plate_solver.h"
@@ -73,15 +76,44 @@ double milliseconds_since(std::chrono::steady_clock::time_point t0, unsigned int
 
 // Times K u with the assembled PETSc matrix, with deal.II's MatrixFree (sum factorisation,
 // QGauss(3), the cell's stiffness at its centre) and with the upper triangle in 3 x 3 blocks
-// that the stepping methods use (symmetric_block_matrix.h), over `repeats` products of the same
-// u; the largest difference of each to the first relative to its largest entry (the
-// matrix-free operator is the same when each cell holds one material and QGauss(3) is its
-// rule); and the time to make the upper copy.
+// that the stepping methods use (symmetric_block_matrix.h, in double and in float), over
+// `repeats` products of the same u; the largest difference of each to the first relative to its
+// largest entry (the matrix-free operator is the same when each cell holds one material and
+// QGauss(3) is its rule); the time to make the upper copy, and each copy's bytes.
 struct StiffnessProducts {
   double sparse_ms, matrix_free_ms, difference;
   double symmetric_ms, symmetric_difference, copy_ms; // the upper triangle in 3 x 3 blocks
+  double single_ms, single_difference;                // the same in float
+  double bytes, single_bytes;                         // each one's values and indices
   static StiffnessProducts timed(PlateSolver& plate, unsigned int repeats);
 };
+
+// The rate [GB/s] at which one core reads `bytes` (two arrays of doubles, summed as a product's
+// pairs are), the best of passes that take at least 0.2 s in all: the limit of a product that
+// reads that many bytes, from the caches or from memory as its size decides.
+double read_bandwidth(double bytes) {
+  constexpr std::size_t lanes = 16; // sums apart: the adds' latency is not the limit
+  const std::size_t n = std::max<std::size_t>(1024, static_cast<std::size_t>(bytes / 16)) /
+                        lanes * lanes;
+  std::vector<double> a(n, 1.0), b(n, 0.5);
+  double best = INFINITY, sum = 0, spent = 0;
+  int passes = 0;
+  for (; passes < 5 || spent < 0.2; ++passes) {
+    const auto t0 = std::chrono::steady_clock::now();
+    double s[lanes] = {};
+    for (std::size_t i = 0; i < n; i += lanes)
+      for (std::size_t k = 0; k < lanes; ++k)
+        s[k] += a[i + k] * b[i + k];
+    for (const double x : s)
+      sum += x;
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    best = std::min(best, t);
+    spent += t;
+  }
+  if (sum != passes * 0.5 * double(n))
+    throw std::logic_error("read_bandwidth: the sums are wrong");
+  return 2.0 * double(n) * sizeof(double) / best * 1e-9;
+}
 
 StiffnessProducts StiffnessProducts::timed(PlateSolver& plate, unsigned int repeats) {
   const auto& mapping_ = plate.mapping_;
@@ -131,16 +163,30 @@ StiffnessProducts StiffnessProducts::timed(PlateSolver& plate, unsigned int repe
   largest = Utilities::MPI::max(largest, comm_);
 
   t0 = std::chrono::steady_clock::now();
-  const SymmetricBlockMatrix upper(stiffness_, dim);
+  const SymmetricBlockMatrix<double> upper(stiffness_);
   const double copy = milliseconds_since(t0, 1);
-  Vector su(owned_, comm_);
+  const SymmetricBlockMatrix<float> single(stiffness_);
+  Vector su(owned_, comm_), fu(owned_, comm_);
   t0 = std::chrono::steady_clock::now();
   for (unsigned int r = 0; r < repeats; ++r)
     upper.vmult(su, u);
   const double symmetric = milliseconds_since(t0, repeats);
+  t0 = std::chrono::steady_clock::now();
+  for (unsigned int r = 0; r < repeats; ++r)
+    single.vmult(fu, u);
+  const double single_ms = milliseconds_since(t0, repeats);
   su.add(-1.0, ku);
-  return {sparse, matrix_free, diff / largest, symmetric, su.linfty_norm() / ku.linfty_norm(),
-          copy};
+  fu.add(-1.0, ku);
+  return {sparse,
+          matrix_free,
+          diff / largest,
+          symmetric,
+          su.linfty_norm() / ku.linfty_norm(),
+          copy,
+          single_ms,
+          fu.linfty_norm() / ku.linfty_norm(),
+          Utilities::MPI::sum(double(upper.bytes()), comm_),
+          Utilities::MPI::sum(double(single.bytes()), comm_)};
 }
 
 } // namespace softimpact::fem
@@ -155,13 +201,24 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("REPEATS must be a whole number > 0");
     PlateSolver plate(p, MPI_COMM_WORLD);
     const auto t = StiffnessProducts::timed(plate, repeats);
+    const double in_double = read_bandwidth(t.bytes), in_float = read_bandwidth(t.single_bytes),
+                 from_memory = read_bandwidth(1e9);
     if (process_rank() == 0)
       std::cout << plate.n_dofs() << " dofs, " << plate.n_cells() << " cells, " << repeats
                 << " products: sparse " << t.sparse_ms << " ms, matrix-free " << t.matrix_free_ms
                 << " ms (" << t.sparse_ms / t.matrix_free_ms << " x); largest difference "
                 << t.difference << " of the largest entry; upper triangle in 3 x 3 blocks "
                 << t.symmetric_ms << " ms (" << t.sparse_ms / t.symmetric_ms << " x), differs by "
-                << t.symmetric_difference << ", copied in " << t.copy_ms << " ms\n";
+                << t.symmetric_difference << ", copied in " << t.copy_ms
+                << " ms; the same in float " << t.single_ms << " ms (" << t.sparse_ms / t.single_ms
+                << " x), differs by " << t.single_difference << "\nupper triangle " << t.bytes / 1e6
+                << " MB, read at " << in_double << " GB/s by one core (" << from_memory
+                << " GB/s from memory): at least " << t.bytes / in_double * 1e-6 << " ms, took "
+                << t.symmetric_ms << " (" << t.symmetric_ms * 1e6 / double(plate.n_dofs())
+                << " ns a dof); in float " << t.single_bytes / 1e6 << " MB at " << in_float
+                << " GB/s: at least " << t.single_bytes / in_float * 1e-6 << " ms, took "
+                << t.single_ms << " (" << t.single_ms * 1e6 / double(plate.n_dofs())
+                << " ns a dof)\n";
   } catch (const std::exception& e) {
     std::cerr << "plate_products: " << e.what() << "\n";
     return 2;

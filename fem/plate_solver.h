@@ -34,7 +34,7 @@ class SparseDirectMUMPS;
 
 namespace softimpact::fem {
 
-class SymmetricBlockMatrix;
+template <typename Number> class SymmetricBlockMatrix;
 constexpr int dim = 3;
 using Point3 = dealii::Point<dim>;
 using Tensor1 = dealii::Tensor<1, dim>;
@@ -175,7 +175,9 @@ private:
   Vector effective_load() const;
   // dst = K src, through the stored upper triangle once the dynamics have started.
   void multiply_stiffness(Vector& dst, const Vector& src) const;
-  void step_explicit(const Vector& f);
+  // One step of each kind; each returns the load's work over it.
+  double step_explicit();
+  double step_implicit(); // Newmark's or the modal one
   void step_newmark(const Vector& f);
   void step_modal(const Vector& f);
   void sync_ghosts() const;
@@ -204,8 +206,10 @@ private:
   std::vector<dealii::Quadrature<dim>> cell_quadrature_;
 
   Matrix stiffness_, mass_;
-  // K's upper triangle in 3 x 3 blocks, a third of its bytes: the stepping methods' product.
-  std::unique_ptr<SymmetricBlockMatrix> upper_stiffness_;
+  // K's upper triangle in 3 x 3 blocks, a third of its bytes: the stepping methods' product,
+  // in double, or in float for the explicit step if Transient/Explicit stiffness values asks.
+  std::unique_ptr<SymmetricBlockMatrix<double>> upper_stiffness_;
+  std::unique_ptr<SymmetricBlockMatrix<float>> upper_stiffness_single_;
   Vector lumped_mass_, inverse_lumped_mass_; // inverse is 0 on constrained dofs
   Vector u_, v_, internal_force_;            // internal_force_ = K u (explicit)
   Vector point_load_, pattern_;
@@ -227,6 +231,7 @@ private:
   std::vector<double> top_xv_, top_yv_;
   // This rank's owned z dofs of the top face and their interface node numbers.
   std::vector<dealii::types::global_dof_index> top_dofs_;
+  std::vector<std::size_t> top_entries_; // their places among this rank's entries
   std::vector<unsigned int> top_nodes_;
 
   mutable std::unique_ptr<dealii::Utilities::MPI::RemotePointEvaluation<dim, dim>> eval_cache_;

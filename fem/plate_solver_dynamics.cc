@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "fem/library_messages.h"
+#include "fem/local_values.h"
 #include "fem/plate_solver.h"
 #include "fem/symmetric_block_matrix.h"
 
@@ -25,6 +26,8 @@ void PlateSolver::start_dynamics(TimeMethod method, double dt) {
     throw std::invalid_argument("start_dynamics: time step must be > 0");
   method_ = method;
   dt_ = dt;
+  upper_stiffness_.reset();
+  upper_stiffness_single_.reset();
   switch (method) {
   case TimeMethod::explicit_central_difference: {
     const double dt_crit = critical_time_step();
@@ -36,12 +39,16 @@ void PlateSolver::start_dynamics(TimeMethod method, double dt) {
         << dt_crit << " or the newmark method.";
       throw UnstableStep(s.str(), dt_crit);
     }
-    upper_stiffness_ = std::make_unique<SymmetricBlockMatrix>(stiffness_, dim);
+    if (prm_.explicit_values == StiffnessValues::single)
+      upper_stiffness_single_ = std::make_unique<SymmetricBlockMatrix<float>>(stiffness_);
+    else
+      upper_stiffness_ = std::make_unique<SymmetricBlockMatrix<double>>(stiffness_);
     multiply_stiffness(internal_force_, u_);
     break;
   }
   case TimeMethod::newmark: {
-    upper_stiffness_ = std::make_unique<SymmetricBlockMatrix>(stiffness_, dim);
+    // Double: the right-hand side's K u must be the factorised K's for the energy to be kept.
+    upper_stiffness_ = std::make_unique<SymmetricBlockMatrix<double>>(stiffness_);
     // Effective matrix K + 4/dt^2 M, factorised by MUMPS on the first solve and reused.
     newmark_matrix_ = 0;
     newmark_matrix_.add(1.0, stiffness_);
@@ -84,26 +91,26 @@ void PlateSolver::start_dynamics(TimeMethod method, double dt) {
 void PlateSolver::advance() {
   if (dt_ <= 0)
     throw std::logic_error("advance: call start_dynamics first");
-  const Vector f = effective_load();
-  Vector u_old(u_);
-  switch (method_) {
-  case TimeMethod::explicit_central_difference:
-    step_explicit(f);
-    break;
-  case TimeMethod::newmark:
-    step_newmark(f);
-    break;
-  case TimeMethod::modal:
-    step_modal(f);
-    break;
-  default:
-    throw std::logic_error("advance: no method");
-  }
-  // Work of the load held over the step: f . (u_{n+1} - u_n).
-  u_old.sadd(-1.0, 1.0, u_);
-  work_ += f * u_old;
+  if (method_ == TimeMethod::explicit_central_difference)
+    work_ += step_explicit();
+  else
+    work_ += step_implicit();
   time_ += dt_;
   ++step_;
+}
+
+double PlateSolver::step_implicit() {
+  const Vector f = effective_load();
+  Vector u_old(u_);
+  if (method_ == TimeMethod::newmark)
+    step_newmark(f);
+  else if (method_ == TimeMethod::modal)
+    step_modal(f);
+  else
+    throw std::logic_error("advance: no method");
+  // Work of the load held over the step: f . (u_{n+1} - u_n).
+  u_old.sadd(-1.0, 1.0, u_);
+  return f * u_old;
 }
 
 namespace {
@@ -165,25 +172,44 @@ void PlateSolver::restore_dynamic_state(const PlateState& s) {
 }
 
 void PlateSolver::multiply_stiffness(Vector& dst, const Vector& src) const {
-  if (upper_stiffness_)
+  if (upper_stiffness_single_)
+    upper_stiffness_single_->vmult(dst, src);
+  else if (upper_stiffness_)
     upper_stiffness_->vmult(dst, src);
   else
     stiffness_.vmult(dst, src);
 }
 
-void PlateSolver::step_explicit(const Vector& f) {
+double PlateSolver::step_explicit() {
   // Velocity Verlet (= central difference) with the diagonal Lobatto mass:
-  // v+ = v + dt/2 M^-1 (f - K u); u += dt v+; v = v+ + dt/2 M^-1 (f - K u_new).
-  Vector a(f);
-  a.add(-1.0, internal_force_);
-  a.scale(inverse_lumped_mass_); // zero acceleration on supported dofs
-  v_.add(0.5 * dt_, a);
-  u_.add(dt_, v_);
+  // v+ = v + dt/2 M^-1 (f - K u); u += dt v+; v = v+ + dt/2 M^-1 (f - K u_new), in one pass
+  // over the entries each (no vector made per step). M^-1 is 0 on a supported dof: its load
+  // moves nothing and does no work, so f is not cleared there.
+  const std::size_t n = owned_.n_elements();
+  const double h = 0.5 * dt_, scale = pattern_scale_;
+  const bool patterned = scale != 0.0;
+  double work = 0;
+  {
+    const ConstLocalValues point(point_load_), pattern(pattern_), m_inv(inverse_lumped_mass_),
+        ku(internal_force_);
+    LocalValues u(u_), v(v_);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double f = patterned ? point[i] + scale * pattern[i] : point[i];
+      v[i] += h * (f - ku[i]) * m_inv[i];
+      const double du = dt_ * v[i];
+      u[i] += du;
+      work += f * du;
+    }
+  }
   multiply_stiffness(internal_force_, u_);
-  a = f;
-  a.add(-1.0, internal_force_);
-  a.scale(inverse_lumped_mass_);
-  v_.add(0.5 * dt_, a);
+  const ConstLocalValues point(point_load_), pattern(pattern_), m_inv(inverse_lumped_mass_),
+      ku(internal_force_);
+  LocalValues v(v_);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double f = patterned ? point[i] + scale * pattern[i] : point[i];
+    v[i] += h * (f - ku[i]) * m_inv[i];
+  }
+  return Utilities::MPI::sum(work, comm_);
 }
 
 void PlateSolver::step_newmark(const Vector& f) {

@@ -9,6 +9,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "fem/local_values.h"
 #include "fem/plate_solver.h"
 
 namespace softimpact::fem {
@@ -40,11 +41,13 @@ void PlateSolver::index_top_face() {
   const unsigned int nx = 2 * (top_xv_.size() - 1) + 1;
   const double tol = 1e-9 * prm_.thickness;
   top_dofs_.clear();
+  top_entries_.clear();
   top_nodes_.clear();
   for (const auto& [dof, p] : support) {
     if (!owned_.is_element(dof) || !z_dofs.is_element(dof) || std::abs(p[2]) > tol)
       continue;
     top_dofs_.push_back(dof);
+    top_entries_.push_back(owned_.index_within_set(dof));
     top_nodes_.push_back(node_index(top_yv_, p[1]) * nx + node_index(top_xv_, p[0]));
   }
 }
@@ -57,15 +60,20 @@ void PlateSolver::set_top_face_load(const std::vector<double>& fz) {
   if (fz.size() != top_face_nodes())
     throw std::invalid_argument("set_top_face_load: one force per top-face node is needed");
   point_load_ = 0; // sized at setup: no vector is made per step
-  for (std::size_t k = 0; k < top_dofs_.size(); ++k)
-    point_load_[top_dofs_[k]] = fz[top_nodes_[k]];
-  point_load_.compress(VectorOperation::insert);
+  LocalValues load(point_load_);
+  for (std::size_t k = 0; k < top_entries_.size(); ++k)
+    load[top_entries_[k]] = fz[top_nodes_[k]];
 }
 
 std::vector<double> PlateSolver::on_top_face(const Vector& x) const {
   std::vector<double> mine(top_face_nodes(), 0.0), all(top_face_nodes());
-  for (std::size_t k = 0; k < top_dofs_.size(); ++k)
-    mine[top_nodes_[k]] = x[top_dofs_[k]];
+  {
+    const ConstLocalValues values(x);
+    for (std::size_t k = 0; k < top_entries_.size(); ++k)
+      mine[top_nodes_[k]] = values[top_entries_[k]];
+  }
+  if (Utilities::MPI::n_mpi_processes(comm_) == 1)
+    return mine;
   // Each dof is owned by one rank: the sum puts every node's value on every rank.
   Utilities::MPI::sum(mine, comm_, all);
   return all;

@@ -1951,6 +1951,14 @@ TEST(Cli, OutputPathsThatCannotTakeAResultAreRefusedBeforeAnyWork) {
 // round-off. Each onset is the first window whose load factor is at most 1, with that
 // window's force (force.csv's, in newtons); a mode that never reaches it says how far it
 // stayed. Both materials: the isotropic coupon's two modes, the laminate's seven.
+namespace {
+// A thousand times the weak plate's load factor over the strong one's: 1 also where both are
+// infinite (no stress of the mode's kind anywhere, in either).
+double thousand_times(double weak, double strong) {
+  return std::isinf(weak) && std::isinf(strong) ? 1.0 : weak * 1000 / strong;
+}
+} // namespace
+
 TEST(Cli, APlateRunWritesItsDamageAndEveryLoadFactorScalesWithTheStrengths) {
   NEEDS_THE_PLATE();
   const std::string d = temp_dir("damage");
@@ -2044,7 +2052,7 @@ TEST(Cli, APlateRunWritesItsDamageAndEveryLoadFactorScalesWithTheStrengths) {
         continue;
       ++factors;
       for (std::size_t k = 0; k < values.size(); ++k)
-        EXPECT_NEAR(damage[1][name][k] * 1000 / values[k], 1, 1e-9) << name << " window " << k;
+        EXPECT_NEAR(thousand_times(damage[1][name][k], values[k]), 1, 1e-9) << name << " " << k;
     }
     EXPECT_EQ(factors, laminate ? 7u : 2u);
     EXPECT_NE(onset_text[1].find(",yes,"), std::string::npos) << onset_text[1];

@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 
 using namespace softimpact;
@@ -64,11 +65,14 @@ LadderRun on_plate(const fem::PlateParameters& pp, long rate, long max_steps) {
   return r;
 }
 
-// Largest difference of the windows up to the reference's peak window, over that peak.
-double loading_difference(const coupling::ImpactResult& a, const coupling::ImpactResult& ref) {
-  const std::size_t top =
-      static_cast<std::size_t>(std::max_element(ref.window_force.begin(), ref.window_force.end()) -
-                               ref.window_force.begin());
+// Largest difference of the windows up to the reference's peak window, over that peak; the
+// peak sought among the first `windows` only (all: every window).
+double loading_difference(const coupling::ImpactResult& a, const coupling::ImpactResult& ref,
+                          std::size_t windows = SIZE_MAX) {
+  const auto end = ref.window_force.begin() +
+                   static_cast<std::ptrdiff_t>(std::min(windows, ref.window_force.size()));
+  const std::size_t top = static_cast<std::size_t>(std::max_element(ref.window_force.begin(), end) -
+                                                   ref.window_force.begin());
   double d = 0;
   for (std::size_t k = 0; k <= top && k < a.window_force.size(); ++k)
     d = std::max(d, std::abs(a.window_force[k] - ref.window_force[k]));
@@ -116,7 +120,12 @@ TEST(PlateLadder, ModalRungFollowsTheFullPlate) {
   // misses it, where the full plate itself is 2.3 to 4.2 % (force) and 3.3 % (deflection) off
   // its twin on a mesh twice as fine, and the modal rung 2.2 to 2.3 % (docs/coupling.md): the
   // grains' contacts ring at 160 to 220 kHz, which neither mesh resolves. The default scene's
-  // ensemble holds 2 %; this guards the rung at 3 % for the force.
+  // ensemble holds 2 %; this guards the rung at 3 % for the force. The peak is sought among the
+  // windows to 160 T_c: the force comes within 1 % of it again at 260 T_c, after the chaos has
+  // acted, and a last-bit change can lift that window above it (the plate's product summed in
+  // another order than PETSc's did), stretching the comparison over windows that no longer
+  // compare the rungs. Float stiffness values, 6e-8 from double's, moved the windows to 140
+  // T_c by 3e-5 of the peak and those from 180 T_c by 1e-3 to 10 %.
   const fem::PlateParameters coupon; // the default: explicit at dt = 0.1 us
   const LadderRun full = on_plate(coupon, 1, loading_steps);
   const coupling::PhysicalScales units = coupling::glass_bead_scales();
@@ -127,7 +136,7 @@ TEST(PlateLadder, ModalRungFollowsTheFullPlate) {
   coupling::ElasticTarget target(body, units, 1);
   const LadderRun modal = impact(target, &target, loading_steps);
   EXPECT_NEAR(modal.r.target_impulse / modal.r.momentum_change, 1.0, 1e-9);
-  const double force = loading_difference(modal.r, full.r);
+  const double force = loading_difference(modal.r, full.r, 8);
   // The deflection under the impact point, averaged over the force's windows as the force is:
   // a grain resting on that point indents the face locally, step by step.
   const std::vector<double> a = window_means(full.deflection, 200),
