@@ -1,5 +1,6 @@
-// This rank's entries of a PETSc vector as a plain array, for the loops that run at every step
-// (deal.II's element access goes through PETSc once per entry). Internal header.
+// This rank's entries of a PETSc vector (a deal.II one converts) as a plain array, for the loops
+// that run at every step (deal.II's element access goes through PETSc once per entry); the
+// array is handed back when the object goes. Internal header.
 #pragma once
 
 #include <deal.II/lac/petsc_vector.h>
@@ -13,7 +14,7 @@ namespace softimpact::fem {
 
 class LocalValues {
 public:
-  explicit LocalValues(dealii::PETScWrappers::MPI::Vector& x) : vec_(x) {
+  explicit LocalValues(Vec x) : vec_(x) {
     if (VecGetArray(vec_, &p_) != 0)
       throw std::runtime_error("PETSc failed in VecGetArray");
   }
@@ -21,6 +22,7 @@ public:
   LocalValues(const LocalValues&) = delete;
   LocalValues& operator=(const LocalValues&) = delete;
   double& operator[](std::size_t i) { return p_[i]; }
+  double* data() { return p_; }
 
 private:
   Vec vec_;
@@ -29,7 +31,7 @@ private:
 
 class ConstLocalValues {
 public:
-  explicit ConstLocalValues(const dealii::PETScWrappers::MPI::Vector& x) : vec_(x) {
+  explicit ConstLocalValues(Vec x) : vec_(x) {
     if (VecGetArrayRead(vec_, &p_) != 0)
       throw std::runtime_error("PETSc failed in VecGetArrayRead");
   }
@@ -37,6 +39,7 @@ public:
   ConstLocalValues(const ConstLocalValues&) = delete;
   ConstLocalValues& operator=(const ConstLocalValues&) = delete;
   double operator[](std::size_t i) const { return p_[i]; }
+  const double* data() const { return p_; }
 
 private:
   Vec vec_;

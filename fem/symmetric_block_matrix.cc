@@ -1,5 +1,7 @@
 #include "fem/symmetric_block_matrix.h"
 
+#include "fem/local_values.h"
+
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/mpi.h>
 
@@ -234,24 +236,21 @@ template <typename Number>
 void SymmetricBlockMatrix<Number>::vmult(dealii::PETScWrappers::MPI::Vector& dst,
                                          const dealii::PETScWrappers::MPI::Vector& src,
                                          Kernel kernel) const {
-  const bool alone = one_rank_;
-  if (!alone)
+  Vec local = nullptr; // src with the other ranks' columns after this rank's entries
+  if (!one_rank_) {
     ghosted_ = src; // copies this rank's entries and fetches the others' columns
-  Vec local = nullptr;
-  if (!alone)
     check(VecGhostGetLocalForm(ghosted_, &local), "VecGhostGetLocalForm");
-  const PetscScalar* x = nullptr;
-  PetscScalar* y = nullptr;
-  check(VecGetArrayRead(alone ? static_cast<Vec>(src) : local, &x), "VecGetArrayRead");
-  check(VecGetArray(dst, &y), "VecGetArray");
-  const std::size_t n = block * (upper_.start.size() - 1);
-  std::fill(y, y + n, 0.0);
-  add_upper(y, x, kernel);
-  if (!alone)
-    add_ghosts(y, x + n);
-  check(VecRestoreArray(dst, &y), "VecRestoreArray");
-  check(VecRestoreArrayRead(alone ? static_cast<Vec>(src) : local, &x), "VecRestoreArrayRead");
-  if (!alone)
+  }
+  {
+    const ConstLocalValues x(one_rank_ ? static_cast<Vec>(src) : local);
+    LocalValues y(dst);
+    const std::size_t n = block * (upper_.start.size() - 1);
+    std::fill(y.data(), y.data() + n, 0.0);
+    add_upper(y.data(), x.data(), kernel);
+    if (!one_rank_)
+      add_ghosts(y.data(), x.data() + n);
+  }
+  if (!one_rank_)
     check(VecGhostRestoreLocalForm(ghosted_, &local), "VecGhostRestoreLocalForm");
 }
 
