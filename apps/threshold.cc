@@ -14,16 +14,22 @@ namespace softimpact::app {
 int threshold_command(const Args& arguments) {
   const Options o(arguments,
                   {"--out", "--scene", "--mode", "--speeds", "--resolution", "--seeds", "--jobs",
-                   "--cache-dir", "--max-hours"},
+                   "--cache-dir", "--max-hours", "--target"},
                   {"--no-limits"}, 0);
   if (!o.has("--out"))
     throw UsageError("--out DIR is required (softimpact threshold --out DIR [--scene FILE] "
-                     "[--mode any|delamination|matrix|fibre] [--speeds LO,HI] [--seeds LIST])");
+                     "[--mode any|delamination|matrix|fibre] [--speeds LO,HI] [--seeds LIST] "
+                     "[--target plate|'modal plate'])");
   ThresholdStudy x;
   x.out = o.get("--out");
   check_output_directory(x.out, "--out");
   x.scene = study_scene(o, x.scene_path);
   x.mode = o.get("--mode", "any");
+  try {
+    x.rung = threshold_rung(x.scene, o.get("--target", ""));
+  } catch (const std::invalid_argument& e) { // an unknown rung's name
+    throw UsageError(e.what());
+  }
   const std::vector<double> speeds = o.get_double_list("--speeds", {10, 80}, 1e-6, 1e4);
   if (speeds.size() != 2)
     throw UsageError("--speeds needs two speeds LO,HI [m/s], got " + std::to_string(speeds.size()));
@@ -40,7 +46,7 @@ int threshold_command(const Args& arguments) {
                                          std::vector<RunDemand> demand;
                                          for (int seed : x.seeds) {
                                            Scene one = with_bag_seed(x.scene, seed);
-                                           one.target.type = coupling::TargetType::plate;
+                                           one.target.type = x.rung;
                                            one.impact.speed = x.high / one.units.velocity();
                                            for (RunDemand& c : cube_demand(one, one.carve.radius))
                                              demand.push_back(std::move(c));

@@ -14,7 +14,7 @@ target_compile_options(softimpact_coupling PRIVATE ${SOFTIMPACT_WARNINGS})
 # plate: job_ranks.cc spreads ensembles over its ranks (SOFTIMPACT_HAVE_MPI).
 if(TARGET softimpact_fem)
   add_library(softimpact_coupling_plate STATIC target_choice.cc plate_rungs.cc plate_body.cc
-              plate_damage.cc
+              plate_damage.cc modal_damage.cc
               reduction_cache.cc job_ranks.cc)
   target_link_libraries(softimpact_coupling_plate PUBLIC softimpact_coupling softimpact_fem)
   target_compile_definitions(softimpact_coupling_plate PRIVATE SOFTIMPACT_HAVE_MPI)

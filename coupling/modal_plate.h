@@ -49,6 +49,14 @@ public:
   double stable_step() const override { return std::numeric_limits<double>::infinity(); }
   double mass() const override { return mass_; }
   std::size_t modes() const { return omega_.size(); }
+  // The state its stresses come from (coupling/modal_damage.h): the modal coordinates, and the
+  // load on each node that the residual flexibility answers (the relaxed one).
+  const std::vector<double>& coordinates() const { return q_; }
+  const std::vector<double>& relaxed_load() const { return load_; }
+  double omega(std::size_t mode) const { return omega_[mode]; } // [rad/s]
+  double shape(std::size_t mode, std::size_t node) const {
+    return shape_[node * omega_.size() + mode];
+  }
   double highest_frequency() const { return omega_.empty() ? 0.0 : omega_.back(); } // [rad/s]
   bool can_checkpoint() const override { return true; }
   void save_state(dem::StateWriter& w) const override;

@@ -8,15 +8,12 @@
 
 namespace softimpact::coupling {
 
-namespace {
-// The impact point in the face's own coordinates, from its offset from the face's centre.
 std::array<double, 2> impact_point_on_face(const std::vector<double>& x,
                                            const std::vector<double>& y,
                                            std::array<double, 2> impact_point) {
   return {{0.5 * (x.front() + x.back()) + impact_point[0],
            0.5 * (y.front() + y.back()) + impact_point[1]}};
 }
-} // namespace
 
 InterfaceMesh centred_face(const std::vector<double>& x, const std::vector<double>& y,
                            std::array<double, 2> impact_point) {

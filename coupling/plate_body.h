@@ -14,6 +14,12 @@ class PlateModel;
 
 namespace softimpact::coupling {
 
+// The impact point in the face's own coordinates (its vertices'), from its offset from the
+// face's centre.
+std::array<double, 2> impact_point_on_face(const std::vector<double>& x,
+                                           const std::vector<double>& y,
+                                           std::array<double, 2> impact_point);
+
 // The plate's top face as an interface mesh measured from the impact point, from its cells'
 // vertices along x and y; impact_point: from the face's centre, in the vertices' units.
 InterfaceMesh centred_face(const std::vector<double>& x, const std::vector<double>& y,

@@ -48,14 +48,16 @@ std::vector<std::array<double, 2>> centres(const std::vector<FaceCell>& cells) {
 
 class PlateDamageWatch final : public DamageWatch {
 public:
-  PlateDamageWatch(const fem::PlateModel& plate, std::array<double, 2> origin, double reach)
-      : plate_(plate), origin_(origin),
-        cells_(cells_near(plate.top_x_vertices(), plate.top_y_vertices(), origin, reach)),
-        columns_(centres(cells_)), modes_(fem::damage_modes(plate.parameters())) {}
+  PlateDamageWatch(const fem::PlateParameters& p, const std::vector<double>& xv,
+                   const std::vector<double>& yv, std::array<double, 2> origin, double reach,
+                   DamageIndices indices, std::function<std::string()> remark)
+      : parameters_(p), indices_(std::move(indices)), remark_(std::move(remark)), origin_(origin),
+        cells_(cells_near(xv, yv, origin, reach)), columns_(centres(cells_)),
+        modes_(fem::damage_modes(p)) {}
 
   void take(std::size_t window, double t) override {
     const auto start = std::chrono::steady_clock::now();
-    latest_ = plate_.damage_at(columns_);
+    latest_ = indices_(columns_);
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     windows_.push_back(window);
     times_.push_back(t);
@@ -92,6 +94,8 @@ public:
     std::ostringstream o;
     o << std::setprecision(3) << "  " << columns_.size() << " columns, " << rows_.size()
       << " windows, " << seconds_ << " s of the run\n";
+    if (remark_)
+      o << remark_();
     for (std::size_t m = 0; m < modes_.size(); ++m) {
       const std::size_t k = first_onset(m);
       o << "  " << std::left << std::setw(19) << fem::mode_name(modes_[m]) << std::right;
@@ -191,9 +195,8 @@ private:
   // The map of no stress: its modes and layers, every index 0.
   fem::DamageMap empty_map() const {
     std::vector<std::vector<fem::PlyStress>> zero(
-        columns_.size(),
-        std::vector<fem::PlyStress>(fem::damage_depths(plate_.parameters()).size()));
-    return fem::damage_map(plate_.parameters(), columns_, zero);
+        columns_.size(), std::vector<fem::PlyStress>(fem::damage_depths(parameters_).size()));
+    return fem::damage_map(parameters_, columns_, zero);
   }
 
   void write_windows(std::ostream& o, const std::vector<double>& window_force) const {
@@ -249,7 +252,7 @@ private:
     if (mode == none)
       return 0;
     const unsigned int layers = latest_.layers[mode];
-    const double t = plate_.parameters().thickness / (interfaces ? layers + 1 : layers);
+    const double t = parameters_.thickness / (interfaces ? layers + 1 : layers);
     for (const FaceCell& c : cells_)
       for (unsigned int l = 0; l < layers; ++l)
         cell(c, -t * (l + 1), interfaces ? -t * (l + 1) : -t * l);
@@ -313,7 +316,9 @@ private:
     o << "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
   }
 
-  const fem::PlateModel& plate_;
+  fem::PlateParameters parameters_;
+  DamageIndices indices_;
+  std::function<std::string()> remark_;
   std::array<double, 2> origin_;
   std::vector<FaceCell> cells_;
   std::vector<std::array<double, 2>> columns_;
@@ -327,9 +332,28 @@ private:
 
 } // namespace
 
+std::vector<std::array<double, 2>> damage_columns(const std::vector<double>& xv,
+                                                  const std::vector<double>& yv,
+                                                  std::array<double, 2> origin, double reach) {
+  return centres(cells_near(xv, yv, origin, reach));
+}
+
+std::unique_ptr<DamageWatch>
+damage_watch(const fem::PlateParameters& p, const std::vector<double>& xv,
+             const std::vector<double>& yv, std::array<double, 2> origin, double reach,
+             DamageIndices indices, std::function<std::string()> remark) {
+  return std::make_unique<PlateDamageWatch>(p, xv, yv, origin, reach, std::move(indices),
+                                            std::move(remark));
+}
+
 std::unique_ptr<DamageWatch> plate_damage_watch(const fem::PlateModel& plate,
                                                 std::array<double, 2> origin, double reach) {
-  return std::make_unique<PlateDamageWatch>(plate, origin, reach);
+  return damage_watch(
+      plate.parameters(), plate.top_x_vertices(), plate.top_y_vertices(), origin, reach,
+      [&plate](const std::vector<std::array<double, 2>>& columns) {
+        return plate.damage_at(columns);
+      },
+      nullptr);
 }
 
 } // namespace softimpact::coupling

@@ -1,5 +1,6 @@
 #include "coupling/plate_rungs.h"
 
+#include "coupling/modal_damage.h"
 #include "coupling/modal_plate.h"
 #include "coupling/plate_body.h"
 #include "coupling/plate_damage.h"
@@ -28,8 +29,13 @@ namespace {
 class BuiltModal final : public BuiltTarget {
 public:
   BuiltModal(const PlateFile& plate, const TargetChoice& c, const PhysicalScales& u)
-      : body_(reduce(plate, c, note_)), target_(body_, u, c.rate) {
+      : body_(reduce(plate, c, note_, damage_plate_)), target_(body_, u, c.rate) {
     const fem::PlateParameters& p = plate.parameters;
+    damage_plate_.parameters = p;
+    damage_plate_.text = plate.text;
+    damage_plate_.origin =
+        impact_point_on_face(damage_plate_.x_vertices, damage_plate_.y_vertices, c.impact_point);
+    damage_plate_.cache_directory = c.cache_directory;
     std::ostringstream o;
     const double top_hz = body_.highest_frequency() / (2 * M_PI);
     o << "modal plate: " << body_.modes() << " modes up to " << top_hz / 1e3 << " kHz (cut-off "
@@ -60,14 +66,21 @@ public:
   ElasticTarget* elastic() override { return &target_; }
   std::string describe() const override { return what_; }
   unsigned long degrees_of_freedom() const override { return body_.modes(); }
+  std::unique_ptr<DamageWatch> watch_damage(double reach) override {
+    return modal_damage_watch(damage_plate_, body_, reach);
+  }
 
 private:
-  static ModalPlate reduce(const PlateFile& plate, const TargetChoice& c, std::string& note) {
+  static ModalPlate reduce(const PlateFile& plate, const TargetChoice& c, std::string& note,
+                           ModalDamagePlate& damage) {
     fem::TopFaceModes m = obtain_reduction(plate.parameters, plate.text, c.cache_directory, note);
+    damage.x_vertices = m.x_vertices;
+    damage.y_vertices = m.y_vertices;
     return ModalPlate(centred_face(m.x_vertices, m.y_vertices, c.impact_point), std::move(m.omega),
                       std::move(m.shape), std::move(m.flexibility), m.mass);
   }
-  std::string note_; // before body_: reduce() writes it
+  std::string note_; // before body_: reduce() writes them
+  ModalDamagePlate damage_plate_;
   ModalPlate body_;
   ElasticTarget target_;
   std::string what_;

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include <cstdint>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -73,56 +74,63 @@ bool from_payload(const std::string& body, fem::TopFaceModes& m) {
   return true;
 }
 
-bool read_checked(const std::string& path, const std::string& key, fem::TopFaceModes& m) {
-  const dem::CheckedBody file = dem::read_checked_file(path, reduction_format, key);
-  return file.ok() && from_payload(file.body, m);
-}
+} // namespace
 
-// The reduction in path if it is whole and made from key; false otherwise. Never throws: a
-// bad file is made anew, and every rank must reach the agreement that follows.
-bool read_reduction(const std::string& path, const std::string& key, fem::TopFaceModes& m) {
+void obtain_cached(const std::string& directory, const std::string& stem,
+                   const dem::FileFormat& format, const std::string& key,
+                   const std::function<bool(const std::string& body)>& read,
+                   const std::function<std::string()>& make, std::string& note) {
+  const std::string path = directory.empty() ? ""
+                                             : directory + "/" + stem + "-" +
+                                                   dem::sha256_hex(key).substr(0, 16) + ".bin";
+  std::error_code ec;
+  const bool present = !path.empty() && std::filesystem::exists(path, ec);
+  bool whole = false;
+  if (present)
+    try { // never throws: a bad file is made anew, and every rank must reach the agreement
+      const dem::CheckedBody file = dem::read_checked_file(path, format, key);
+      whole = file.ok() && read(file.body);
+    } catch (const std::exception&) {
+      whole = false;
+    }
+  // Every rank reads the same file; the numbers are made on all of them or none.
+  if (fem::on_every_rank(whole)) {
+    note = "read from " + path;
+    return;
+  }
+  if (present && fem::process_rank() == 0)
+    std::cerr << "warning: the cached " << format.name << ' ' << path
+              << " does not match its key or checksum: making it anew\n";
+  const std::string body = make();
+  note = "made";
+  if (path.empty() || fem::process_rank() != 0)
+    return;
   try {
-    return read_checked(path, key, m);
-  } catch (const std::exception&) {
-    return false;
+    std::filesystem::create_directories(directory);
+    dem::write_checked_file(path, format, key, body);
+    note += " and cached in " + path;
+  } catch (const std::exception& e) {
+    std::cerr << "warning: could not cache the " << format.name << ": " << e.what() << "\n";
   }
 }
 
-} // namespace
+std::string reduction_key(const std::string& plate_text) {
+  // The defaults are part of the key: a file that leaves an entry unset takes its default.
+  return dem::sha256_hex(plate_text) + " " + dem::sha256_hex(fem::default_plate_parameters_text());
+}
 
 fem::TopFaceModes obtain_reduction(const fem::PlateParameters& p, const std::string& plate_text,
                                    const std::string& cache_directory, std::string& note) {
-  // The defaults are part of the key: a file that leaves an entry unset takes its default.
-  const std::string key =
-      dem::sha256_hex(plate_text) + " " + dem::sha256_hex(fem::default_plate_parameters_text());
-  const std::string path =
-      cache_directory.empty()
-          ? ""
-          : cache_directory + "/modal-" + dem::sha256_hex(key).substr(0, 16) + ".bin";
   fem::TopFaceModes m;
-  std::error_code ec;
-  const bool present = !path.empty() && std::filesystem::exists(path, ec);
-  const bool whole = present && read_reduction(path, key, m);
-  // Every rank reads the same file; the reduction is made on all of them or none.
-  if (fem::on_every_rank(whole)) {
-    note = "read from " + path;
-    return m;
-  }
-  if (present && fem::process_rank() == 0)
-    std::cerr << "warning: the cached modal reduction " << path
-              << " does not match its key or checksum: making it anew\n";
-  fem::PlateModel plate(p);
-  m = plate.top_face_modes(p.frequency_cutoff);
-  note = "made";
-  if (path.empty() || fem::process_rank() != 0)
-    return m;
-  try {
-    std::filesystem::create_directories(cache_directory);
-    dem::write_checked_file(path, reduction_format, key, payload(m));
-    note += " and cached in " + path;
-  } catch (const std::exception& e) {
-    std::cerr << "warning: could not cache the modal reduction: " << e.what() << "\n";
-  }
+  obtain_cached(
+      cache_directory, "modal", reduction_format, reduction_key(plate_text),
+      [&](const std::string& body) { return from_payload(body, m); },
+      [&] {
+        fem::PlateModel plate(p);
+        m = plate.top_face_modes(p.frequency_cutoff);
+        return payload(m);
+      },
+      note);
   return m;
 }
 

@@ -57,8 +57,7 @@ public:
   // The deformable target's exchange, or null for the rigid plane.
   virtual ElasticTarget* elastic() { return nullptr; }
   // The watch of the damage done to the target, on the columns within `reach` [m] of the
-  // impact point; null for a target without ply stresses (the rigid plane, the spring mass,
-  // the modal rung today).
+  // impact point; null for a target without ply stresses (the rigid plane, the spring mass).
   virtual std::unique_ptr<DamageWatch> watch_damage(double /*reach*/) { return nullptr; }
   // One line on what was built and why (spring constants, the plate's method).
   virtual std::string describe() const = 0;

@@ -10,6 +10,7 @@ add_library(softimpact_fem
   plate_solver_setup.cc
   plate_solver_points.cc
   plate_solver_recovery.cc
+  plate_solver_modal_stress.cc
   plate_solver_dynamics.cc
   plate_output.cc
   plate_model.cc

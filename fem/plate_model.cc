@@ -157,16 +157,13 @@ std::string PlateModel::method_used() const {
 }
 
 DamageMap PlateModel::damage_at(const std::vector<std::array<double, 2>>& columns) const {
-  const PlateParameters& p = solver_->parameters();
-  std::vector<double> z;
-  for (const DamageDepth& d : damage_depths(p))
-    z.push_back(d.z);
-  const auto t = solver_->recovered_stress_at(columns, z);
-  std::vector<std::vector<PlyStress>> stress(columns.size());
-  for (std::size_t c = 0; c < columns.size(); ++c)
-    for (const auto& s : t[c])
-      stress[c].push_back({{s[0][0], s[1][1], s[2][2], s[1][2], s[0][2], s[0][1]}});
-  return damage_map(p, columns, stress);
+  return damage_map(solver_->parameters(), columns, solver_->damage_stresses(columns));
+}
+
+ModalStressBasis PlateModel::modal_stress_basis(double frequency_cutoff,
+                                                const std::vector<std::array<double, 2>>& columns,
+                                                const std::vector<std::size_t>& nodes) {
+  return solver_->modal_stress_basis(frequency_cutoff, columns, nodes);
 }
 
 } // namespace softimpact::fem

@@ -43,6 +43,22 @@ struct TopFaceModes {
   std::vector<double> flexibility;        // G(i, j) at [j * nodes + i] [m/N], symmetric
 };
 
+// The stresses of the modal rung's state on damage columns (docs/damage.md). They are linear in
+// its modal coordinates q and in the load L on the face's nodes that its residual flexibility
+// answers: at column c and damage depth d (damage_depths, `depths` of them),
+//   sum_m q_m mode[m][c * depths + d] + sum_k L[nodes[k]] residual[k][c * depths + d],
+// mode[m] the stress of mode m's shape, residual[k] that of the static answer to a unit load on
+// face node nodes[k] less the kept modes' static share (the residual flexibility's column, in
+// the whole plate). The transverse stresses recovered as PlateModel::damage_at's.
+struct ModalStressBasis {
+  std::vector<double> omega;                  // the modes' [rad/s]
+  std::vector<std::vector<double>> shape;     // their top-face shapes (TopFaceModes' numbering)
+  std::vector<std::array<double, 2>> columns; // (x, y) in the plate's frame [m]
+  std::size_t depths = 0;
+  std::vector<std::size_t> nodes;
+  std::vector<std::vector<PlyStress>> mode, residual; // [Pa per unit q; Pa/N]
+};
+
 // The dynamics between two steps, for checkpoints: every dof's displacement and velocity
 // [m, m/s], the modal coordinates (modal method), the time [s], the steps and the work [J].
 struct PlateState {
@@ -111,6 +127,14 @@ public:
   // (PlateSolver::recovered_stress_at), judged by the material's criteria (ply_damage.h).
   // Every rank passes its own columns (maybe none). Collective.
   DamageMap damage_at(const std::vector<std::array<double, 2>>& columns) const;
+
+  // The basis above for the modes below frequency_cutoff [Hz] (computed unless the model has
+  // them from top_face_modes), on `columns` (every rank passes all of them) with the residual
+  // answers of the top-face `nodes`: one static solve and one recovery each. The model's
+  // displacement is left as it was. Collective.
+  ModalStressBasis modal_stress_basis(double frequency_cutoff,
+                                      const std::vector<std::array<double, 2>>& columns,
+                                      const std::vector<std::size_t>& nodes);
 
   PlateSolver& solver() { return *solver_; }
 

@@ -152,6 +152,15 @@ public:
   // The modes below f_cut and the residual flexibility on the top face (plate_model.h).
   TopFaceModes top_face_modes(double f_cut);
 
+  // The modal rung's stresses on damage columns (plate_model.h; plate_solver_modal_stress.cc).
+  ModalStressBasis modal_stress_basis(double f_cut,
+                                      const std::vector<std::array<double, 2>>& columns,
+                                      const std::vector<std::size_t>& nodes);
+  // The stresses of the present displacement at damage_depths on each column, in Voigt order
+  // (the in-plane ones displacement-based, the transverse ones recovered). Collective.
+  std::vector<std::vector<PlyStress>>
+  damage_stresses(const std::vector<std::array<double, 2>>& columns) const;
+
   // The benchmark of the stiffness product (plate_products.cc, built with it only) reads the
   // assembled operator.
   friend struct StiffnessProducts;

@@ -126,9 +126,12 @@ std::vector<Trial> bisect(const ThresholdStudy& x, const std::vector<std::string
   std::vector<Trial> trials;
   const auto trial = [&](double v) {
     const std::string out = dir + "/" + speed_folder(v);
-    std::vector<std::string> argv = {program(),  "run",    scene_copy, "--no-limits",
-                                     "--target", "plate",  "--seed",   std::to_string(seed),
-                                     "--speed",  exact(v), "--out",    out};
+    std::vector<std::string> argv = {program(),  "run",
+                                     scene_copy, "--no-limits",
+                                     "--target", coupling::name_of(x.rung),
+                                     "--seed",   std::to_string(seed),
+                                     "--speed",  exact(v),
+                                     "--out",    out};
     if (!x.scene.cache_directory.empty())
       argv.insert(argv.end(), {"--cache-dir", x.scene.cache_directory});
     const int status = run_program(argv, "", false, out + ".log");
@@ -299,9 +302,11 @@ void write_outputs(const std::string& stage, const ThresholdStudy& x,
   const Spread v = spread_of(thresholds), f = spread_of(forces);
   std::ostringstream r;
   r << std::setprecision(4) << "# Threshold speed of damage onset\n\n"
-    << "Scene: `" << x.scene_path << "`, on the full plate; modes: " << x.mode
-    << "; speeds bracketed between " << x.low << " and " << x.high << " m/s by bisection to "
-    << x.resolution << " m/s; " << seeds.size() << " bag(s), " << seconds << " s.\n\n"
+    << "Scene: `" << x.scene_path << "`, on the "
+    << (x.rung == coupling::TargetType::plate ? "full plate" : "modal rung")
+    << "; modes: " << x.mode << "; speeds bracketed between " << x.low << " and " << x.high
+    << " m/s by bisection to " << x.resolution << " m/s; " << seeds.size() << " bag(s), " << seconds
+    << " s.\n\n"
     << "| seed | threshold (m/s) | bracket (m/s) | first mode | force at onset (N) | statement |\n"
     << "|---|---|---|---|---|---|\n";
   for (const SeedThreshold& s : seeds) {
@@ -362,16 +367,26 @@ std::vector<std::string> threshold_modes(const std::string& mode, const coupling
                    " (allowed: " + allowed + ")");
 }
 
+coupling::TargetType threshold_rung(const coupling::Scene& s, const std::string& name) {
+  using coupling::TargetType;
+  const std::string entry = name.empty() ? "Target/Type" : "--target";
+  const TargetType t = name.empty() ? s.target.type : coupling::target_type(name, entry);
+  if (t == TargetType::plate || t == TargetType::automatic)
+    return TargetType::plate;
+  if (t == TargetType::modal_plate)
+    return t;
+  throw UsageError("threshold: " + entry + (name.empty() ? " = " : " '") + coupling::name_of(t) +
+                   (name.empty() ? "" : "'") +
+                   " has no ply stresses (allowed: plate, modal plate, or auto, which the "
+                   "threshold takes as the full plate)");
+}
+
 void check_threshold_study(const ThresholdStudy& x) {
   const coupling::Scene& s = x.scene;
   if (!s.units.active())
     throw UsageError("threshold: the scene needs its physical units (Units: Length, Mass, "
                      "Stiffness > 0): the plate and the speeds are in SI");
-  if (s.target.type != coupling::TargetType::plate &&
-      s.target.type != coupling::TargetType::automatic)
-    throw UsageError("threshold: Target/Type = " + coupling::name_of(s.target.type) +
-                     " has no ply stresses (allowed: plate, or auto, which the threshold takes "
-                     "as the full plate: no other rung gives ply stresses yet)");
+  threshold_rung(s, coupling::name_of(x.rung));
   coupling::check_target(s.target);
   if (!(x.low > 0 && x.high > x.low))
     throw UsageError("--speeds " + shown(x.low) + "," + shown(x.high) +

@@ -1957,9 +1957,45 @@ namespace {
 double thousand_times(double weak, double strong) {
   return std::isinf(weak) && std::isinf(strong) ? 1.0 : weak * 1000 / strong;
 }
+
+// onset.csv against damage.csv's columns: each mode's onset the first window at a load factor
+// of at most 1 with its window's force, its smallest load factor the run's. Columns: mode,
+// onset, window, t_s, F_N, x_m, y_m, z_m, ply, index, smallest_load_factor. Returns its rows.
+std::size_t checked_onsets(const std::string& onset_text,
+                           std::map<std::string, std::vector<double>>& damage) {
+  const auto& windows = damage["window"];
+  std::istringstream lines(onset_text);
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line, "mode,onset,window,t_s,F_N,x_m,y_m,z_m,ply,index,smallest_load_factor");
+  std::size_t row = 0;
+  for (; std::getline(lines, line); ++row) {
+    const std::vector<std::string> cell = csv_cells(line);
+    EXPECT_EQ(cell.size(), 11u) << line;
+    if (cell.size() != 11u)
+      return row;
+    const std::string& mode = cell[0];
+    const auto& factor = damage[mode + "_load_factor"];
+    EXPECT_EQ(factor.size(), windows.size()) << mode;
+    std::size_t first = factor.size();
+    double smallest = INFINITY;
+    for (std::size_t k = 0; k < factor.size(); ++k) {
+      smallest = std::min(smallest, factor[k]);
+      if (factor[k] <= 1 && first == factor.size())
+        first = k;
+    }
+    EXPECT_NEAR(std::stod(cell[10]), smallest, 1e-7 * smallest) << mode;
+    EXPECT_EQ(cell[1] == "yes", first < factor.size()) << line;
+    if (cell[1] == "yes" && first < windows.size()) {
+      EXPECT_EQ(std::stod(cell[2]), windows[first]) << mode;
+      EXPECT_NEAR(std::stod(cell[4]), damage["F_N"][first], 1e-9) << mode;
+    }
+  }
+  return row;
+}
 } // namespace
 
-TEST(Cli, APlateRunWritesItsDamageAndEveryLoadFactorScalesWithTheStrengths) {
+TEST(Cli, APlateOrModalRunWritesItsDamageAndEveryLoadFactorScalesWithTheStrengths) {
   NEEDS_THE_PLATE();
   const std::string d = temp_dir("damage");
   const std::string isotropic = "subsection Material\n  set Type = isotropic\nend\n";
@@ -1970,93 +2006,76 @@ TEST(Cli, APlateRunWritesItsDamageAndEveryLoadFactorScalesWithTheStrengths) {
                                  "  set Yt = 62.3e3\n  set Yc = 199.8e3\n  set S12 = 92.3e3\n"
                                  "  set S23 = 75.3e3\n  set Zt = 62.3e3\n  set S13 = 92.3e3\nend\n";
   const double newton = 10471975.511966 * 0.001; // K_moy r_moy of target_scene's units
-  for (const bool laminate : {false, true}) {
-    SCOPED_TRACE(laminate ? "laminate" : "isotropic");
-    std::map<std::string, std::vector<double>> damage[2];
-    std::string onset_text[2];
-    for (int weak = 0; weak < 2; ++weak) {
-      const std::string name = std::string(laminate ? "l" : "i") + (weak ? "_weak" : "");
-      const std::string plate = write(d + "/" + name + ".prm",
-                                      (laminate ? "" : isotropic) + mesh +
-                                          (weak ? (laminate ? weak_plies : weak_isotropic) : ""));
-      const std::string scene =
-          write(d + "/" + name + "_s.prm",
-                target_scene(d, "  set Type = plate\n  set Plate file = " + plate + "\n"));
-      const std::string out = d + "/" + name;
-      const auto r = softimpact("run " + scene + " --out " + out);
-      ASSERT_EQ(r.code, 0) << r.output;
-      EXPECT_NE(r.output.find("damage onset (onset.csv)"), std::string::npos) << r.output;
-      damage[weak] = csv_columns(out + "/damage.csv");
-      onset_text[weak] = bytes_of(out + "/onset.csv");
-      auto force = csv_columns(out + "/force.csv");
-      const auto& windows = damage[weak]["window"];
-      ASSERT_FALSE(windows.empty());
-      for (std::size_t k = 0; k < windows.size(); ++k)
-        EXPECT_NEAR(damage[weak]["F_N"][k],
-                    force["F"][static_cast<std::size_t>(windows[k])] * newton,
-                    1e-6 * std::abs(damage[weak]["F_N"][k]) + 1e-9);
-      // Each mode's onset: the first window at a load factor of at most 1. Columns: mode,
-      // onset, window, t_s, F_N, x_m, y_m, z_m, ply, index, smallest_load_factor.
-      std::istringstream lines(onset_text[weak]);
-      std::string line;
-      std::getline(lines, line);
-      EXPECT_EQ(line, "mode,onset,window,t_s,F_N,x_m,y_m,z_m,ply,index,smallest_load_factor");
-      std::size_t row = 0;
-      for (; std::getline(lines, line); ++row) {
-        const std::vector<std::string> cell = csv_cells(line);
-        ASSERT_EQ(cell.size(), 11u) << line;
-        const std::string& mode = cell[0];
-        const auto& factor = damage[weak][mode + "_load_factor"];
-        ASSERT_EQ(factor.size(), windows.size()) << mode;
-        std::size_t first = factor.size();
-        double smallest = INFINITY;
-        for (std::size_t k = 0; k < factor.size(); ++k) {
-          smallest = std::min(smallest, factor[k]);
-          if (factor[k] <= 1 && first == factor.size())
-            first = k;
-        }
-        EXPECT_NEAR(std::stod(cell[10]), smallest, 1e-7 * smallest) << mode;
-        EXPECT_EQ(cell[1] == "yes", first < factor.size()) << line;
-        if (cell[1] == "yes") {
-          EXPECT_EQ(std::stod(cell[2]), windows[first]) << mode;
-          EXPECT_NEAR(std::stod(cell[4]), damage[weak]["F_N"][first], 1e-9) << mode;
-        }
-      }
-      EXPECT_EQ(row, laminate ? 7u : 2u);
-      // ParaView: each window's plies (and a laminate's interfaces) in impact.pvd; the last
-      // frame's envelope of each mode is the largest index damage.csv had for it (for the
-      // criteria of degree one or two alone: there the hotspot's index is the largest).
-      const std::string pvd = bytes_of(out + "/impact.pvd");
-      EXPECT_NE(pvd.find("vtk/damage_plies_0000.vtu"), std::string::npos) << pvd;
-      EXPECT_EQ(pvd.find("vtk/damage_interfaces_0000.vtu") != std::string::npos, laminate) << pvd;
-      char last[64];
-      std::snprintf(last, sizeof last, "/vtk/damage_plies_%04zu.vtu", windows.size() - 1);
-      const std::string vtu = bytes_of(out + last);
-      for (const std::string mode : {laminate ? "fibre_tension" : "von_mises",
-                                     laminate ? "matrix_tension" : "max_principal"}) {
-        const std::size_t at = vtu.find("Name=\"" + mode + "_envelope\"");
-        ASSERT_NE(at, std::string::npos) << mode;
-        std::istringstream values(vtu.substr(vtu.find('>', at) + 1));
-        double largest = 0;
-        for (double v; values >> v;)
-          largest = std::max(largest, v);
-        const auto& index = damage[weak][mode + "_index"];
-        EXPECT_NEAR(largest, *std::max_element(index.begin(), index.end()), 1e-7 * largest) << mode;
-      }
-    }
-    // The weak plate: the same windows, every load factor a thousandth, and onset.
-    ASSERT_EQ(damage[1]["window"], damage[0]["window"]);
-    std::size_t factors = 0;
-    for (const auto& [name, values] : damage[0]) {
-      if (name.find("_load_factor") == std::string::npos)
+  // The full plate's stresses, and the laminate's on the modal rung (summed from its basis,
+  // docs/damage.md; each plate text has its own reduction and basis in the cache).
+  for (const std::string target : {"plate", "modal plate"})
+    for (const bool laminate : {false, true}) {
+      if (target != "plate" && !laminate)
         continue;
-      ++factors;
-      for (std::size_t k = 0; k < values.size(); ++k)
-        EXPECT_NEAR(thousand_times(damage[1][name][k], values[k]), 1, 1e-9) << name << " " << k;
+      SCOPED_TRACE(target + (laminate ? ", laminate" : ", isotropic"));
+      std::map<std::string, std::vector<double>> damage[2];
+      std::string onset_text[2];
+      for (int weak = 0; weak < 2; ++weak) {
+        const std::string name = std::string(target == "plate" ? "" : "modal_") +
+                                 (laminate ? "l" : "i") + (weak ? "_weak" : "");
+        const std::string plate = write(d + "/" + name + ".prm",
+                                        (laminate ? "" : isotropic) + mesh +
+                                            (weak ? (laminate ? weak_plies : weak_isotropic) : ""));
+        const std::string scene = write(
+            d + "/" + name + "_s.prm",
+            target_scene(d, "  set Type = " + target + "\n  set Plate file = " + plate + "\n"));
+        const std::string out = d + "/" + name;
+        const auto r = softimpact("run " + scene + " --out " + out);
+        ASSERT_EQ(r.code, 0) << r.output;
+        EXPECT_NE(r.output.find("damage onset (onset.csv)"), std::string::npos) << r.output;
+        EXPECT_EQ(r.output.find("the modal rung's stresses:") != std::string::npos,
+                  target != "plate")
+            << r.output;
+        damage[weak] = csv_columns(out + "/damage.csv");
+        onset_text[weak] = bytes_of(out + "/onset.csv");
+        auto force = csv_columns(out + "/force.csv");
+        const auto& windows = damage[weak]["window"];
+        ASSERT_FALSE(windows.empty());
+        for (std::size_t k = 0; k < windows.size(); ++k)
+          EXPECT_NEAR(damage[weak]["F_N"][k],
+                      force["F"][static_cast<std::size_t>(windows[k])] * newton,
+                      1e-6 * std::abs(damage[weak]["F_N"][k]) + 1e-9);
+        EXPECT_EQ(checked_onsets(onset_text[weak], damage[weak]), laminate ? 7u : 2u);
+        // ParaView: each window's plies (and a laminate's interfaces) in impact.pvd; the last
+        // frame's envelope of each mode is the largest index damage.csv had for it (for the
+        // criteria of degree one or two alone: there the hotspot's index is the largest).
+        const std::string pvd = bytes_of(out + "/impact.pvd");
+        EXPECT_NE(pvd.find("vtk/damage_plies_0000.vtu"), std::string::npos) << pvd;
+        EXPECT_EQ(pvd.find("vtk/damage_interfaces_0000.vtu") != std::string::npos, laminate) << pvd;
+        char last[64];
+        std::snprintf(last, sizeof last, "/vtk/damage_plies_%04zu.vtu", windows.size() - 1);
+        const std::string vtu = bytes_of(out + last);
+        for (const std::string mode : {laminate ? "fibre_tension" : "von_mises",
+                                       laminate ? "matrix_tension" : "max_principal"}) {
+          const std::size_t at = vtu.find("Name=\"" + mode + "_envelope\"");
+          ASSERT_NE(at, std::string::npos) << mode;
+          std::istringstream values(vtu.substr(vtu.find('>', at) + 1));
+          double largest = 0;
+          for (double v; values >> v;)
+            largest = std::max(largest, v);
+          const auto& index = damage[weak][mode + "_index"];
+          EXPECT_NEAR(largest, *std::max_element(index.begin(), index.end()), 1e-7 * largest)
+              << mode;
+        }
+      }
+      // The weak plate: the same windows, every load factor a thousandth, and onset.
+      ASSERT_EQ(damage[1]["window"], damage[0]["window"]);
+      std::size_t factors = 0;
+      for (const auto& [name, values] : damage[0]) {
+        if (name.find("_load_factor") == std::string::npos)
+          continue;
+        ++factors;
+        for (std::size_t k = 0; k < values.size(); ++k)
+          EXPECT_NEAR(thousand_times(damage[1][name][k], values[k]), 1, 1e-9) << name << " " << k;
+      }
+      EXPECT_EQ(factors, laminate ? 7u : 2u);
+      EXPECT_NE(onset_text[1].find(",yes,"), std::string::npos) << onset_text[1];
     }
-    EXPECT_EQ(factors, laminate ? 7u : 2u);
-    EXPECT_NE(onset_text[1].find(",yes,"), std::string::npos) << onset_text[1];
-  }
 }
 
 namespace {

@@ -24,7 +24,10 @@ if(TARGET softimpact_fem)
                    --gtest_filter=PlateExchange.*)
   add_test(NAME coupling_plate_impedance
            COMMAND test_coupling_plate --gtest_filter=PlateImpact.*)
-  add_test(NAME coupling_plate_modal COMMAND test_coupling_plate --gtest_filter=PlateModal.*)
+  add_test(NAME coupling_plate_modal COMMAND test_coupling_plate --gtest_filter=PlateModal.*:PlateModalStress.*)
+  add_test(NAME coupling_plate_modal_stress_np2
+           COMMAND ${MPIEXEC_EXECUTABLE} -np 2 --oversubscribe $<TARGET_FILE:test_coupling_plate>
+                   --gtest_filter=PlateModalStress.*)
   add_test(NAME coupling_plate_ranks_np1
            COMMAND test_coupling_plate --gtest_filter=PlateRanks.*)
   add_test(NAME coupling_plate_ranks_np2
@@ -40,6 +43,6 @@ if(TARGET softimpact_fem)
   set_tests_properties(coupling_plate_exchange_np1 coupling_plate_impedance coupling_plate_modal
                        coupling_plate_ladder PROPERTIES
                        LABELS "coupling;fem" ENVIRONMENT "${SOFTIMPACT_MPI_ENV}" TIMEOUT 600)
-  set_tests_properties(coupling_plate_exchange_np2 PROPERTIES
+  set_tests_properties(coupling_plate_exchange_np2 coupling_plate_modal_stress_np2 PROPERTIES
                        LABELS "coupling;fem" ENVIRONMENT "${SOFTIMPACT_MPI_ENV}" PROCESSORS 2 TIMEOUT 600)
 endif()

@@ -3,8 +3,10 @@
 // large thin plate meets the closed form of the infinite plate's point impedance (docs/oracles.md).
 #include "coupling/elastic_target.h"
 #include "coupling/impact_run.h"
+#include "coupling/modal_damage.h"
 #include "coupling/modal_plate.h"
 #include "coupling/plate_body.h"
+#include "coupling/plate_damage.h"
 #include "coupling/reduction_cache.h"
 #include "dem/impactor_builder.h"
 #include "fem/plate_model.h"
@@ -422,6 +424,117 @@ TEST(PlateModal, ReductionFollowsTheFullPlateUnderALoadBelowItsCutOff) {
   const double e_full = plate.kinetic_energy() + plate.strain_energy();
   const double e_modal = modal.kinetic_energy() + modal.strain_energy();
   EXPECT_NEAR(e_modal / e_full, 1.0, 0.01);
+}
+
+TEST(PlateModalStress, IndicesFollowTheFullPlateUnderALoadBelowItsCutOff) {
+  // The modal rung's failure indices (its modes' stresses and its residual flexibility's,
+  // summed from the basis) against the full plate's own (Newmark) on the laminate coupon,
+  // under a half-sine spread over a disc of 10 mm, lasting two first periods, then free
+  // vibration: the columns within 20 mm. As in the test above the load's spectrum lies far
+  // below the cut-off, so the two displacement fields agree to about (f / f_cut)^2 of the
+  // residual's share and Newmark's period error, and the stresses, linear in them and
+  // recovered the same way, as closely: the largest index of each mode over the run within
+  // 3 % (docs/damage.md). The modes alone, without the residual's stresses, are printed beside.
+  fem::PlateParameters pp; // the default laminate, coarser
+  pp.cells_x = 6;
+  pp.cells_y = 4;
+  pp.method = fem::TimeMethod::newmark;
+  fem::PlateModel full(pp);
+  const fem::TopFaceModes reduced = full.top_face_modes(pp.frequency_cutoff);
+  ASSERT_GT(reduced.omega.size(), 3u);
+  const double period = 2 * M_PI / reduced.omega[0], dt = period / 200, pulse = 2 * period;
+  coupling::ModalPlate modal(coupling::centred_face(reduced.x_vertices, reduced.y_vertices),
+                             reduced.omega, reduced.shape, reduced.flexibility, full.mass());
+  const std::array<double, 2> origin =
+      coupling::impact_point_on_face(reduced.x_vertices, reduced.y_vertices, {{0.0, 0.0}});
+  const double reach = 0.02;
+  const auto columns =
+      coupling::damage_columns(reduced.x_vertices, reduced.y_vertices, origin, reach);
+  fem::ModalStressBasis basis = full.modal_stress_basis(
+      pp.frequency_cutoff, columns,
+      coupling::face_nodes_within(reduced.x_vertices, reduced.y_vertices, origin, reach));
+  coupling::match_modes(basis, modal);
+  fem::ModalStressBasis modes_only = basis;
+  for (auto& r : modes_only.residual)
+    std::fill(r.begin(), r.end(), fem::PlyStress{});
+  coupling::PlateBody plate(full, dt);
+  const coupling::InterfaceMesh& face = modal.interface();
+  std::vector<double> f(face.size());
+  const std::vector<fem::DamageMode> modes = fem::damage_modes(pp);
+  // Per mode, the largest index and the largest 1 / load factor (matrix compression's index,
+  // with its linear term, may stay negative where its load factor is finite).
+  using Largest = std::vector<std::array<double, 2>>;
+  Largest of_full(modes.size()), of_modal(modes.size()), of_modes(modes.size());
+  const auto keep = [&](Largest& largest, const fem::DamageMap& map) {
+    for (std::size_t m = 0; m < modes.size(); ++m) {
+      largest[m][0] = std::max(largest[m][0], map.worst[m].index);
+      largest[m][1] = std::max(largest[m][1], 1 / map.worst[m].load_factor);
+    }
+  };
+  for (int step = 0; step < 600; ++step) {
+    const double t = (step + 0.5) * dt,
+                 amplitude = t < pulse ? 2000.0 * std::sin(M_PI * t / pulse) : 0.0;
+    std::fill(f.begin(), f.end(), 0.0);
+    for (int k = 0; k < 60; ++k) { // a disc of radius 10 mm, 60 points of equal area
+      const double r = 0.01 * std::sqrt((k + 0.5) / 60), a = 2.39996 * k;
+      face.spread(r * std::cos(a), r * std::sin(a), -amplitude / 60, f);
+    }
+    plate.advance(dt, f);
+    modal.advance(dt, f);
+    if (step % 10 != 9)
+      continue;
+    const auto modal_map = [&](const fem::ModalStressBasis& b) {
+      return fem::damage_map(
+          pp, columns, coupling::modal_stresses(b, modal.coordinates(), modal.relaxed_load()));
+    };
+    keep(of_full, full.damage_at(columns));
+    keep(of_modal, modal_map(basis));
+    keep(of_modes, modal_map(modes_only));
+  }
+  for (std::size_t m = 0; m < modes.size(); ++m) {
+    const std::string name = fem::mode_name(modes[m]);
+    if (fem::process_rank() == 0)
+      std::cout << name << ": full plate's largest index " << of_full[m][0]
+                << " and 1 / load factor " << of_full[m][1] << ", modal " << of_modal[m][0]
+                << " and " << of_modal[m][1] << ", its modes alone " << of_modes[m][0] << " and "
+                << of_modes[m][1] << "\n";
+    ASSERT_GT(of_full[m][1], 0.01) << name;
+    EXPECT_NEAR(of_modal[m][1] / of_full[m][1], 1.0, 0.03) << name;
+    if (of_full[m][0] > 1e-3) {
+      EXPECT_NEAR(of_modal[m][0] / of_full[m][0], 1.0, 0.03) << name;
+    }
+  }
+}
+
+TEST(PlateModalStress, ABasisTakesTheRungsModesSignsAndRefusesAnotherSolvesModes) {
+  // Two solves of a plate may give a mode either sign: the basis's stresses follow the rung's
+  // sign; a mode of another frequency or shape is refused, never summed.
+  const std::vector<double> v = {0.0, 0.5, 1.0};
+  const coupling::InterfaceMesh face = coupling::centred_face(v, v); // 5 x 5 nodes
+  const std::size_t n = face.size();
+  std::vector<std::vector<double>> shape(2, std::vector<double>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    shape[0][i] = 1.0 + 0.1 * static_cast<double>(i);
+    shape[1][i] = std::sin(0.7 * static_cast<double>(i));
+  }
+  const coupling::ModalPlate body(face, {100.0, 250.0}, shape, std::vector<double>(n * n, 0.0),
+                                  1.0);
+  fem::ModalStressBasis b;
+  b.omega = {100.0, 250.0};
+  b.shape = shape;
+  for (double& s : b.shape[1])
+    s = -s;
+  b.mode = {{fem::PlyStress{{1, 2, 3, 4, 5, 6}}}, {fem::PlyStress{{1, 2, 3, 4, 5, 6}}}};
+  fem::ModalStressBasis other = b;
+  coupling::match_modes(b, body);
+  EXPECT_EQ(b.shape, shape);
+  EXPECT_EQ(b.mode[0][0], (fem::PlyStress{{1, 2, 3, 4, 5, 6}}));
+  EXPECT_EQ(b.mode[1][0], (fem::PlyStress{{-1, -2, -3, -4, -5, -6}}));
+  other.omega[1] *= 1.001;
+  EXPECT_THROW(coupling::match_modes(other, body), std::runtime_error);
+  other.omega[1] = 250.0;
+  other.shape[0][3] += 0.01;
+  EXPECT_THROW(coupling::match_modes(other, body), std::runtime_error);
 }
 
 TEST(PlateModal, CachedReductionIsReadBackExactlyAndAnEditedOneIsMadeAnew) {
