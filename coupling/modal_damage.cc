@@ -1,5 +1,6 @@
 #include "coupling/modal_damage.h"
 
+#include "coupling/interface_mesh.h"
 #include "coupling/plate_damage.h"
 #include "coupling/reduction_cache.h"
 
@@ -18,7 +19,8 @@ namespace {
 // gives.
 constexpr dem::FileFormat basis_format{"modal stress basis", 1};
 
-// The numbers of a basis, in a row of doubles after their sizes.
+// A basis on disk: its five sizes, then its numbers as doubles (the nodes too, which are whole
+// and below the face's count: checked when read back, as every size is against the body).
 class BasisBytes {
 public:
   static std::string of(const fem::ModalStressBasis& b) {
@@ -77,6 +79,8 @@ public:
     for (std::size_t& j : b.nodes) {
       double v;
       get(&v, 1);
+      if (!(v >= 0 && v < static_cast<double>(face) && v == std::floor(v)))
+        return false; // not a node of the face
       j = static_cast<std::size_t>(v);
     }
     b.mode.assign(modes, std::vector<fem::PlyStress>(columns * depths));
@@ -88,7 +92,7 @@ public:
   }
 };
 
-// What the basis is made from: the plate, and where its stresses are read and loaded.
+// The plate's text alone would give a file of other columns or nodes: they are in the key.
 std::string basis_key(const std::string& plate_text,
                       const std::vector<std::array<double, 2>>& columns,
                       const std::vector<std::size_t>& nodes) {
@@ -102,21 +106,32 @@ std::string basis_key(const std::string& plate_text,
   return o.str();
 }
 
-fem::ModalStressBasis obtain_basis(const ModalDamagePlate& plate,
-                                   const std::vector<std::array<double, 2>>& columns,
-                                   const std::vector<std::size_t>& nodes, std::string& note) {
+} // namespace
+
+fem::ModalStressBasis modal_stress_basis(const ModalDamagePlate& plate, const ModalPlate& body,
+                                         const std::vector<std::array<double, 2>>& columns,
+                                         const std::vector<std::size_t>& nodes, std::string& note) {
   fem::ModalStressBasis b;
+  std::string why;
+  // A basis whose modes are not the rung's (its reduction made anew since, on other ranks) is
+  // made anew too, as a damaged file is.
   obtain_cached(
       plate.cache_directory, "modal-stress", basis_format, basis_key(plate.text, columns, nodes),
-      [&](const std::string& body) { return BasisBytes::read(body, b); },
+      [&](const std::string& bytes) {
+        return BasisBytes::read(bytes, b) && same_modes(b, body, why);
+      },
       [&] {
         fem::PlateModel model(plate.parameters);
         b = model.modal_stress_basis(plate.parameters.frequency_cutoff, columns, nodes);
         return BasisBytes::of(b);
       },
       note);
+  if (note.rfind("made", 0) == 0 && !same_modes(b, body, why))
+    throw std::runtime_error(why);
   return b;
 }
+
+namespace {
 
 // The face's load on nodes outside the basis's, whose residual answer is left out (the modes
 // take all of it), summed window by window beside the whole load: their ratio is the share of
@@ -128,7 +143,8 @@ struct LoadOutside {
     if (inside.size() != load.size()) {
       inside.assign(load.size(), 0);
       for (const std::size_t j : b.nodes)
-        inside[j] = 1;
+        if (j < inside.size())
+          inside[j] = 1;
     }
     for (std::size_t j = 0; j < load.size(); ++j) {
       all += std::abs(load[j]);
@@ -142,19 +158,11 @@ struct LoadOutside {
 std::vector<std::size_t> face_nodes_within(const std::vector<double>& xv,
                                            const std::vector<double>& yv,
                                            std::array<double, 2> origin, double reach) {
-  const auto nodes_along = [](const std::vector<double>& v) {
-    std::vector<double> n;
-    for (std::size_t i = 0; i + 1 < v.size(); ++i)
-      n.insert(n.end(), {v[i], 0.5 * (v[i] + v[i + 1])});
-    n.push_back(v.back());
-    return n;
-  };
-  const std::vector<double> x = nodes_along(xv), y = nodes_along(yv);
+  const InterfaceMesh face(xv, yv);
   std::vector<std::size_t> within;
-  for (std::size_t j = 0; j < y.size(); ++j)
-    for (std::size_t i = 0; i < x.size(); ++i)
-      if (std::hypot(x[i] - origin[0], y[j] - origin[1]) <= reach)
-        within.push_back(j * x.size() + i);
+  for (std::size_t k = 0; k < face.size(); ++k)
+    if (std::hypot(face.node_x(k) - origin[0], face.node_y(k) - origin[1]) <= reach)
+      within.push_back(k);
   return within;
 }
 
@@ -182,38 +190,51 @@ std::vector<std::vector<fem::PlyStress>> modal_stresses(const fem::ModalStressBa
   return by_column;
 }
 
-void match_modes(fem::ModalStressBasis& b, const ModalPlate& body) {
-  if (b.omega.size() != body.modes())
-    throw std::runtime_error("the modal stress basis has " + std::to_string(b.omega.size()) +
-                             " modes where the modal rung has " + std::to_string(body.modes()));
+bool same_modes(fem::ModalStressBasis& b, const ModalPlate& body, std::string& why) {
+  std::ostringstream o;
+  if (b.omega.size() != body.modes() || b.shape.size() != b.omega.size()) {
+    o << "the modal stress basis has " << b.omega.size() << " modes where the modal rung has "
+      << body.modes();
+    why = o.str();
+    return false;
+  }
+  const std::size_t n = body.interface().size();
   for (std::size_t m = 0; m < b.omega.size(); ++m) {
     // Mass-normalised modes: the same mode is the same shape up to its sign.
-    double dot = 0, own = 0;
-    for (std::size_t i = 0; i < b.shape[m].size(); ++i) {
-      dot += b.shape[m][i] * body.shape(m, i);
+    double dot = 0, own = 0, off = 0;
+    const std::vector<double>& s = b.shape[m];
+    for (std::size_t i = 0; i < n && s.size() == n; ++i) {
+      dot += s[i] * body.shape(m, i);
       own += body.shape(m, i) * body.shape(m, i);
     }
     const double c = dot / own;
-    double off = 0;
-    for (std::size_t i = 0; i < b.shape[m].size(); ++i)
-      off += std::pow(b.shape[m][i] - c * body.shape(m, i), 2);
-    if (std::abs(b.omega[m] - body.omega(m)) > 1e-6 * body.omega(m) ||
-        std::abs(std::abs(c) - 1) > 1e-5 || off > 1e-10 * own) {
-      std::ostringstream o;
+    for (std::size_t i = 0; i < n && s.size() == n; ++i)
+      off += std::pow(s[i] - c * body.shape(m, i), 2);
+    // Written so that a NaN (no shape, another face) fails every test.
+    if (!(s.size() == n && std::abs(b.omega[m] - body.omega(m)) <= 1e-6 * body.omega(m) &&
+          std::abs(std::abs(c) - 1) <= 1e-5 && off <= 1e-10 * own)) {
       o << "the modal stress basis's mode " << m + 1 << " (" << b.omega[m] / (2 * M_PI)
         << " Hz) is not the modal rung's (" << body.omega(m) / (2 * M_PI)
-        << " Hz): its modes came from another solve of the plate (delete the cache's "
-           "modal-*.bin files to make both anew)";
-      throw std::runtime_error(o.str());
+        << " Hz) up to its sign: a pair of modes of one frequency turned in their plane, or "
+           "another plate";
+      why = o.str();
+      return false;
     }
     if (c > 0)
       continue;
-    for (double& s : b.shape[m])
-      s = -s;
-    for (fem::PlyStress& s : b.mode[m])
-      for (double& v : s)
+    for (double& v : b.shape[m])
+      v = -v;
+    for (fem::PlyStress& stress : b.mode[m])
+      for (double& v : stress)
         v = -v;
   }
+  return true;
+}
+
+void match_modes(fem::ModalStressBasis& b, const ModalPlate& body) {
+  std::string why;
+  if (!same_modes(b, body, why))
+    throw std::runtime_error(why);
 }
 
 std::unique_ptr<DamageWatch> modal_damage_watch(const ModalDamagePlate& plate,
@@ -221,8 +242,8 @@ std::unique_ptr<DamageWatch> modal_damage_watch(const ModalDamagePlate& plate,
   const auto columns = damage_columns(plate.x_vertices, plate.y_vertices, plate.origin, reach);
   const auto nodes = face_nodes_within(plate.x_vertices, plate.y_vertices, plate.origin, reach);
   std::string note;
-  auto basis = std::make_shared<fem::ModalStressBasis>(obtain_basis(plate, columns, nodes, note));
-  match_modes(*basis, body);
+  auto basis = std::make_shared<fem::ModalStressBasis>(
+      modal_stress_basis(plate, body, columns, nodes, note));
   auto outside = std::make_shared<LoadOutside>();
   const fem::PlateParameters p = plate.parameters;
   auto indices = [basis, outside, p, &body](const std::vector<std::array<double, 2>>& c) {

@@ -29,7 +29,9 @@ std::vector<std::vector<fem::PlyStress>> modal_stresses(const fem::ModalStressBa
                                                         const std::vector<double>& load);
 
 // The basis's modes made to be the body's: a mode's sign may differ between two solves (the
-// basis's plate and the reduction's); std::runtime_error if a mode is not the body's.
+// basis's plate and the reduction's). False, with why, if a mode is not the body's up to its
+// sign (another frequency, shape or face); match_modes throws std::runtime_error then.
+bool same_modes(fem::ModalStressBasis& b, const ModalPlate& body, std::string& why);
 void match_modes(fem::ModalStressBasis& b, const ModalPlate& body);
 
 // Where the modal rung's plate is: its file's parameters and text (the cache's key), its top
@@ -42,9 +44,15 @@ struct ModalDamagePlate {
   std::string cache_directory;
 };
 
-// The watch on the columns within reach [m] of the impact point (as the full plate's), its
-// basis read from the cache or made (collective: a plate, its modes, a solve and a recovery a
-// node).
+// The basis on those columns and nodes, matched to the body's modes: read from the cache, or
+// made (collective: a plate, its modes, a solve and a recovery a node) when the file is
+// missing, damaged or of modes other than the body's. note: what was done.
+fem::ModalStressBasis modal_stress_basis(const ModalDamagePlate& plate, const ModalPlate& body,
+                                         const std::vector<std::array<double, 2>>& columns,
+                                         const std::vector<std::size_t>& nodes, std::string& note);
+
+// The watch on the columns within reach [m] of the impact point (as the full plate's) and
+// their basis.
 std::unique_ptr<DamageWatch> modal_damage_watch(const ModalDamagePlate& plate,
                                                 const ModalPlate& body, double reach);
 

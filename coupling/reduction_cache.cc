@@ -100,7 +100,8 @@ void obtain_cached(const std::string& directory, const std::string& stem,
   }
   if (present && fem::process_rank() == 0)
     std::cerr << "warning: the cached " << format.name << ' ' << path
-              << " does not match its key or checksum: making it anew\n";
+              << " does not match its key or checksum, or holds other numbers than this run's: "
+                 "making it anew\n";
   const std::string body = make();
   note = "made";
   if (path.empty() || fem::process_rank() != 0)

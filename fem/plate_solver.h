@@ -157,7 +157,8 @@ public:
                                       const std::vector<std::array<double, 2>>& columns,
                                       const std::vector<std::size_t>& nodes);
   // The stresses of the present displacement at damage_depths on each column, in Voigt order
-  // (the in-plane ones displacement-based, the transverse ones recovered). Collective.
+  // (the in-plane ones displacement-based, the transverse ones recovered;
+  // plate_solver_recovery.cc). Collective.
   std::vector<std::vector<PlyStress>>
   damage_stresses(const std::vector<std::array<double, 2>>& columns) const;
 
@@ -194,6 +195,10 @@ private:
   std::size_t top_face_nodes() const;
   // z of a vector on every top-face node, on every rank (collective).
   std::vector<double> on_top_face(const Vector& x) const;
+  // x = K^-1 of a unit z load on top-face node j through `solver` (which factorises K once and
+  // back-substitutes after); zero for a clamped node. Collective.
+  void unit_load_answer(dealii::PETScWrappers::SparseDirectMUMPS& solver, std::size_t j,
+                        Vector& x) const;
   dealii::Utilities::MPI::RemotePointEvaluation<dim, dim>&
   evaluation_cache(const std::vector<Point3>& points) const;
   std::vector<Tensor1> values_at(const Vector& ghosted, const std::vector<Point3>& points) const;

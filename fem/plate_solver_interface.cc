@@ -84,6 +84,21 @@ void PlateSolver::top_face_motion(std::vector<double>& w, std::vector<double>& w
   w_dot = on_top_face(v_);
 }
 
+void PlateSolver::unit_load_answer(PETScWrappers::SparseDirectMUMPS& solver, std::size_t j,
+                                   Vector& x) const {
+  Vector load(owned_, comm_);
+  bool free = false; // a clamped node's column of K^-1 is zero
+  for (std::size_t k = 0; k < top_dofs_.size(); ++k)
+    if (top_nodes_[k] == j && !constraints_.is_constrained(top_dofs_[k])) {
+      load[top_dofs_[k]] = 1.0;
+      free = true;
+    }
+  load.compress(VectorOperation::insert);
+  x = 0;
+  if (Utilities::MPI::logical_or(free, comm_))
+    solver.solve(stiffness_, x, load);
+}
+
 TopFaceModes PlateSolver::top_face_modes(double f_cut) {
   compute_modes_below(f_cut);
   TopFaceModes out;
@@ -95,29 +110,14 @@ TopFaceModes PlateSolver::top_face_modes(double f_cut) {
   for (const Vector& phi : modes_)
     out.shape.push_back(on_top_face(phi));
 
-  // Nodes free to move (a clamped node's column of K^-1 is zero), and where this rank holds them.
-  std::vector<int> local(n, -1);
-  std::vector<double> mine(n, 0.0), free_node(n);
-  for (std::size_t k = 0; k < top_dofs_.size(); ++k) {
-    local[top_nodes_[k]] = static_cast<int>(k);
-    mine[top_nodes_[k]] = constraints_.is_constrained(top_dofs_[k]) ? 0.0 : 1.0;
-  }
-  Utilities::MPI::sum(mine, comm_, free_node);
-
-  // Columns of K^-1 on the face: a unit load on each free node, one back-substitution each.
+  // Columns of K^-1 on the face: a unit load on each node, one back-substitution each.
   SolverControl control(1, 0);
   PETScWrappers::SparseDirectMUMPS solver(control, comm_);
   solver.set_symmetric_mode(true);
-  Vector load(owned_, comm_), x(owned_, comm_);
+  Vector x(owned_, comm_);
   std::vector<double> columns(n * n, 0.0);
   for (std::size_t j = 0; j < n; ++j) {
-    if (free_node[j] == 0.0)
-      continue;
-    load = 0;
-    if (local[j] >= 0)
-      load[top_dofs_[local[j]]] = 1.0;
-    load.compress(VectorOperation::insert);
-    solver.solve(stiffness_, x, load);
+    unit_load_answer(solver, j, x);
     for (std::size_t k = 0; k < top_dofs_.size(); ++k)
       columns[j * n + top_nodes_[k]] = x[top_dofs_[k]];
   }

@@ -226,4 +226,17 @@ PlateSolver::recovered_stress_at(const std::vector<std::array<double, 2>>& colum
   return result;
 }
 
+std::vector<std::vector<PlyStress>>
+PlateSolver::damage_stresses(const std::vector<std::array<double, 2>>& columns) const {
+  std::vector<double> z;
+  for (const DamageDepth& d : damage_depths(prm_))
+    z.push_back(d.z);
+  const auto t = recovered_stress_at(columns, z);
+  std::vector<std::vector<PlyStress>> stress(columns.size());
+  for (std::size_t c = 0; c < columns.size(); ++c)
+    for (const auto& s : t[c])
+      stress[c].push_back({{s[0][0], s[1][1], s[2][2], s[1][2], s[0][2], s[0][1]}});
+  return stress;
+}
+
 } // namespace softimpact::fem

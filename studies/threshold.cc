@@ -386,7 +386,9 @@ void check_threshold_study(const ThresholdStudy& x) {
   if (!s.units.active())
     throw UsageError("threshold: the scene needs its physical units (Units: Length, Mass, "
                      "Stiffness > 0): the plate and the speeds are in SI");
-  threshold_rung(s, coupling::name_of(x.rung));
+  if (x.rung != coupling::TargetType::plate && x.rung != coupling::TargetType::modal_plate)
+    throw UsageError("threshold: its rung is " + coupling::name_of(x.rung) +
+                     ", which has no ply stresses (allowed: plate, modal plate)");
   coupling::check_target(s.target);
   if (!(x.low > 0 && x.high > x.low))
     throw UsageError("--speeds " + shown(x.low) + "," + shown(x.high) +

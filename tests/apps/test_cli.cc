@@ -2192,22 +2192,29 @@ TEST(Cli, TheThresholdSpeedIsBracketedByItsOwnTrials) {
   const std::string text = bytes_of(d + "/slow/threshold.csv");
   EXPECT_NE(text.find(",,1,,no onset up to 1 m/s"), std::string::npos) << text;
   EXPECT_NE(bytes_of(d + "/slow/report.md").find("no threshold"), std::string::npos);
+}
 
-  // Refused before any work, by name.
-  r = softimpact("threshold --out " + d + "/x --scene " + scene + " --mode delamination");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("--mode delamination: not a mode of an isotropic plate (allowed: any, "
-                          "von_mises, max_principal)"),
-            std::string::npos)
-      << r.output;
-  r = softimpact("threshold --out " + d + "/x --scene " + scene + " --speeds 40,4");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("--speeds 40,4: needs 0 < LO < HI"), std::string::npos) << r.output;
+TEST(Cli, ThresholdRefusesWhatCannotGiveOnsetBeforeAnyWork) {
+  NEEDS_THE_PLATE();
+  const std::string d = temp_dir("threshold_refusals");
+  const std::string plate = coarse_plate(d, "weak", "");
+  const std::string scene = write(
+      d + "/s.prm", target_scene(d, "  set Type = plate\n  set Plate file = " + plate + "\n"));
+  // Each a usage error naming the entry, and nothing written.
+  const auto refused = [&](const std::string& options, const std::string& message) {
+    const auto r = softimpact("threshold --out " + d + "/x " + options);
+    EXPECT_EQ(r.code, 2) << options;
+    EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+  };
+  refused("--scene " + scene + " --mode delamination",
+          "--mode delamination: not a mode of an isotropic plate (allowed: any, von_mises, "
+          "max_principal)");
+  refused("--scene " + scene + " --speeds 40,4", "--speeds 40,4: needs 0 < LO < HI");
   const std::string rigid = write(d + "/rigid.prm", target_scene(d, "  set Type = rigid plane\n"));
-  r = softimpact("threshold --out " + d + "/x --scene " + rigid);
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("Target/Type = rigid plane has no ply stresses"), std::string::npos)
-      << r.output;
+  refused("--scene " + rigid, "Target/Type = rigid plane has no ply stresses");
+  refused("--scene " + scene + " --target 'spring mass'",
+          "--target 'spring mass' has no ply stresses (allowed: plate, modal plate, or auto");
+  refused("--scene " + scene + " --target rubber", "--target 'rubber' is not one of");
   EXPECT_FALSE(fs::exists(d + "/x"));
 }
 

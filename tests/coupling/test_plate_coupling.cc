@@ -63,6 +63,23 @@ std::vector<std::array<double, 2>> face_points(const coupling::InterfaceMesh& m,
   return p;
 }
 
+// The default laminate on a coarser mesh, the modal stress tests' plate.
+fem::PlateParameters coarse_laminate() {
+  fem::PlateParameters p;
+  p.cells_x = 6;
+  p.cells_y = 4;
+  return p;
+}
+
+// The modal rung of a reduction, its face centred, and the impact point in the plate's frame.
+coupling::ModalPlate rung_of(const fem::TopFaceModes& r, double mass) {
+  return coupling::ModalPlate(coupling::centred_face(r.x_vertices, r.y_vertices), r.omega, r.shape,
+                              r.flexibility, mass);
+}
+std::array<double, 2> centre_of(const fem::TopFaceModes& r) {
+  return coupling::impact_point_on_face(r.x_vertices, r.y_vertices, {{0.0, 0.0}});
+}
+
 } // namespace
 
 TEST(PlateExchange, NodalForcesKeepForceAndMomentOnThePlate) {
@@ -435,18 +452,14 @@ TEST(PlateModalStress, IndicesFollowTheFullPlateUnderALoadBelowItsCutOff) {
   // residual's share and Newmark's period error, and the stresses, linear in them and
   // recovered the same way, as closely: the largest index of each mode over the run within
   // 3 % (docs/damage.md). The modes alone, without the residual's stresses, are printed beside.
-  fem::PlateParameters pp; // the default laminate, coarser
-  pp.cells_x = 6;
-  pp.cells_y = 4;
+  fem::PlateParameters pp = coarse_laminate();
   pp.method = fem::TimeMethod::newmark;
   fem::PlateModel full(pp);
   const fem::TopFaceModes reduced = full.top_face_modes(pp.frequency_cutoff);
   ASSERT_GT(reduced.omega.size(), 3u);
   const double period = 2 * M_PI / reduced.omega[0], dt = period / 200, pulse = 2 * period;
-  coupling::ModalPlate modal(coupling::centred_face(reduced.x_vertices, reduced.y_vertices),
-                             reduced.omega, reduced.shape, reduced.flexibility, full.mass());
-  const std::array<double, 2> origin =
-      coupling::impact_point_on_face(reduced.x_vertices, reduced.y_vertices, {{0.0, 0.0}});
+  coupling::ModalPlate modal = rung_of(reduced, full.mass());
+  const std::array<double, 2> origin = centre_of(reduced);
   const double reach = 0.02;
   const auto columns =
       coupling::damage_columns(reduced.x_vertices, reduced.y_vertices, origin, reach);
@@ -504,6 +517,114 @@ TEST(PlateModalStress, IndicesFollowTheFullPlateUnderALoadBelowItsCutOff) {
       EXPECT_NEAR(of_modal[m][0] / of_full[m][0], 1.0, 0.03) << name;
     }
   }
+}
+
+TEST(PlateModalStress, AStaticLoadsStressesAreThePlatesOwnToRoundOff) {
+  // Under a load held still the modes' static answer, sum phi phi^T f / omega^2, and the
+  // residual's, (K^-1 - sum phi phi^T / omega^2) f, add up to K^-1 f: the basis's stresses
+  // with q_m = phi_m . f / omega_m^2 and L = f are the static plate's own, to round-off. That
+  // holds the residual's part, the face's node numbering and the basis's layout to account;
+  // and making the basis leaves the model's displacement as it was, bit for bit.
+  const fem::PlateParameters pp = coarse_laminate();
+  fem::PlateModel plate(pp);
+  const fem::TopFaceModes reduced = plate.top_face_modes(pp.frequency_cutoff);
+  const coupling::ModalPlate modal = rung_of(reduced, plate.mass());
+  const std::array<double, 2> origin = centre_of(reduced);
+  const double reach = 0.04;
+  const auto columns =
+      coupling::damage_columns(reduced.x_vertices, reduced.y_vertices, origin, reach);
+  const auto nodes =
+      coupling::face_nodes_within(reduced.x_vertices, reduced.y_vertices, origin, reach);
+  std::vector<double> f(modal.interface().size(), 0.0);
+  for (int k = 0; k < 30; ++k) { // a disc of 5 mm off the centre, on the central cells' nodes
+    const double r = 0.005 * std::sqrt((k + 0.5) / 30), a = 2.39996 * k;
+    modal.interface().spread(0.002 + r * std::cos(a), -0.001 + r * std::sin(a), -100.0 / 30, f);
+  }
+  for (std::size_t j = 0; j < f.size(); ++j) {
+    if (f[j] != 0.0) {
+      ASSERT_NE(std::find(nodes.begin(), nodes.end(), j), nodes.end()) << "node " << j;
+    }
+  }
+  plate.set_top_face_load(f);
+  plate.solver().solve_static();
+  const auto own = plate.solver().damage_stresses(columns);
+  fem::ModalStressBasis basis = plate.modal_stress_basis(pp.frequency_cutoff, columns, nodes);
+  coupling::match_modes(basis, modal);
+  EXPECT_EQ(plate.solver().damage_stresses(columns), own);
+  std::vector<double> q(modal.modes(), 0.0);
+  for (std::size_t m = 0; m < q.size(); ++m) {
+    for (std::size_t j = 0; j < f.size(); ++j)
+      q[m] += modal.shape(m, j) * f[j];
+    q[m] /= modal.omega(m) * modal.omega(m);
+  }
+  const auto summed = coupling::modal_stresses(basis, q, f);
+  double largest = 0, worst = 0;
+  ASSERT_EQ(summed.size(), own.size());
+  for (std::size_t c = 0; c < own.size(); ++c)
+    for (std::size_t d = 0; d < own[c].size(); ++d)
+      for (int k = 0; k < 6; ++k) {
+        largest = std::max(largest, std::abs(own[c][d][k]));
+        worst = std::max(worst, std::abs(summed[c][d][k] - own[c][d][k]));
+      }
+  if (fem::process_rank() == 0)
+    std::cout << nodes.size() << " nodes, " << columns.size() << " columns: largest stress "
+              << largest << " Pa, the basis's sum off by " << worst << " Pa\n";
+  EXPECT_GT(largest, 0.0);
+  EXPECT_LE(worst, 1e-9 * largest);
+}
+
+TEST(PlateModal, ACachedStressBasisIsReadBackExactlyAndADamagedOrForeignOneIsMadeAnew) {
+  // The basis's file gives back its numbers, or is made anew when damaged; one whose modes are
+  // not the rung's is made anew too, and a rung whose modes no plate gives is refused.
+  namespace fs = std::filesystem;
+  coupling::ModalDamagePlate where;
+  where.parameters = coarse_laminate();
+  where.text = "the plate's text " + std::to_string(::getpid());
+  where.cache_directory = "/tmp/softimpact_stress_cache_" + std::to_string(::getpid());
+  fs::remove_all(where.cache_directory);
+  fem::TopFaceModes reduced;
+  {
+    fem::PlateModel plate(where.parameters);
+    reduced = plate.top_face_modes(where.parameters.frequency_cutoff);
+  }
+  where.x_vertices = reduced.x_vertices;
+  where.y_vertices = reduced.y_vertices;
+  where.origin = centre_of(reduced);
+  const coupling::ModalPlate body = rung_of(reduced, 1.0);
+  const auto columns =
+      coupling::damage_columns(where.x_vertices, where.y_vertices, where.origin, 0.015);
+  const auto nodes =
+      coupling::face_nodes_within(where.x_vertices, where.y_vertices, where.origin, 0.015);
+  std::string note;
+  const fem::ModalStressBasis made =
+      coupling::modal_stress_basis(where, body, columns, nodes, note);
+  EXPECT_NE(note.find("cached"), std::string::npos) << note;
+  const auto same = [&](const fem::ModalStressBasis& b) {
+    return b.omega == made.omega && b.shape == made.shape && b.columns == made.columns &&
+           b.nodes == made.nodes && b.depths == made.depths && b.mode == made.mode &&
+           b.residual == made.residual;
+  };
+  EXPECT_TRUE(same(coupling::modal_stress_basis(where, body, columns, nodes, note)));
+  EXPECT_NE(note.find("read"), std::string::npos) << note;
+  ASSERT_EQ(std::distance(fs::directory_iterator(where.cache_directory), fs::directory_iterator()),
+            1);
+  const fs::path file = fs::directory_iterator(where.cache_directory)->path();
+  {
+    std::fstream bytes(file, std::ios::in | std::ios::out | std::ios::binary);
+    bytes.seekp(static_cast<std::streamoff>(fs::file_size(file) / 2));
+    bytes.put('\x5a'); // one byte of the numbers changed
+  }
+  EXPECT_TRUE(same(coupling::modal_stress_basis(where, body, columns, nodes, note)));
+  EXPECT_EQ(note.find("read"), std::string::npos) << note;
+  // A rung whose first mode is another: the file is refused, and so is the basis made anew.
+  fem::TopFaceModes another = reduced;
+  another.omega[0] *= 1.01;
+  const coupling::ModalPlate other = rung_of(another, 1.0);
+  EXPECT_THROW(coupling::modal_stress_basis(where, other, columns, nodes, note),
+               std::runtime_error);
+  EXPECT_TRUE(same(coupling::modal_stress_basis(where, body, columns, nodes, note)));
+  EXPECT_NE(note.find("read"), std::string::npos) << note;
+  fs::remove_all(where.cache_directory);
 }
 
 TEST(PlateModalStress, ABasisTakesTheRungsModesSignsAndRefusesAnotherSolvesModes) {
