@@ -113,6 +113,7 @@ fem::ModalStressBasis modal_stress_basis(const ModalDamagePlate& plate, const Mo
                                          const std::vector<std::size_t>& nodes, std::string& note) {
   fem::ModalStressBasis b;
   std::string why;
+  bool made = false;
   // A basis whose modes are not the rung's (its reduction made anew since, on other ranks) is
   // made anew too, as a damaged file is.
   obtain_cached(
@@ -123,10 +124,11 @@ fem::ModalStressBasis modal_stress_basis(const ModalDamagePlate& plate, const Mo
       [&] {
         fem::PlateModel model(plate.parameters);
         b = model.modal_stress_basis(plate.parameters.frequency_cutoff, columns, nodes);
+        made = true;
         return BasisBytes::of(b);
       },
       note);
-  if (note.rfind("made", 0) == 0 && !same_modes(b, body, why))
+  if (made && !same_modes(b, body, why))
     throw std::runtime_error(why);
   return b;
 }
